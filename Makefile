@@ -1,0 +1,53 @@
+# yawlab: the two setup commands (`make demo`, `make test`) and a few conveniences.
+# Everything here is a thin wrapper over an ordinary CMake project.
+
+BUILD      ?= build
+BUILD_SAN  ?= build-sanitize
+JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_ARGS ?=
+
+# Debian 12 packages yawlab needs to build, test and plot.
+DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libgtest-dev \
+               libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox
+
+.PHONY: all deps configure build test test-sanitize demo bench format clean
+
+all: build
+
+deps:
+	@missing=""; \
+	for p in $(DEB_PACKAGES); do \
+	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
+	done; \
+	if [ -n "$$missing" ]; then \
+	  echo "yawlab: installing Debian packages:$$missing"; \
+	  if [ "$$(id -u)" -eq 0 ]; then SUDO=""; else SUDO="sudo"; fi; \
+	  $$SUDO apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	fi
+
+configure: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+test-sanitize: deps
+	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON $(CMAKE_ARGS)
+	cmake --build $(BUILD_SAN) -j $(JOBS)
+	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS)
+
+demo: build
+	./$(BUILD)/cli/yawlab simulate --scenario data/scenarios/jturn_slippery.json --out results/demo
+
+bench: build
+	./$(BUILD)/bench/yawlab_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+
+format:
+	clang-format -i $$(git ls-files '*.h' '*.cc')
+
+clean:
+	rm -rf $(BUILD) $(BUILD_SAN)

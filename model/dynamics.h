@@ -1,0 +1,197 @@
+// The nonlinear 8-DOF vehicle model of the paper (section 2.1, eqs. 1-19), written once and
+// templated on the scalar: the simulator runs it on double, the Ceres fitter on ceres::Jet.
+//
+// Axes (MODEL.md): SAE body axes, x forward, y right, z down. Positive yaw rate r and positive steer
+// turn right. The left wheels sit at y = -T/2, the right ones at +T/2; front at x = a, rear at -b.
+// Positive roll phi is right side down: a right turn (ay > 0) rolls the body left (phi < 0).
+//
+// Body (I_xz = 0, Assumption 1):
+//   m*vx_dot  = m*vy*r + sum(F_x) - F_aero                                          (1)
+//   [m, ms*hs; ms*hs, Ixx] [vy_dot; p_dot] =
+//       [-m*vx*r + sum(F_y); -ms*hs*vx*r + ms*g*hs*sin(phi) - K_theta*phi - C_theta*p]  (2), (4)
+//   Izz*r_dot = a*(F_yfl + F_yfr) - b*(F_yrl + F_yrr) + T/2*((F_xfl + F_xrl) - (F_xfr + F_xrr))  (3)
+//   phi_dot   = p                                                                    (6)
+//   F_aero    = 0.5*rho_a*C_d*A_f*vx*|vx|                                            (7)
+//   X_dot = vx*cos(psi) - vy*sin(psi), Y_dot = vx*sin(psi) + vy*cos(psi), psi_dot = r
+// Tires:
+//   steer (roll steer, eqs. 10-11): delta_f = delta + K_rsf*phi, delta_r = K_rsr*phi
+//   wheel-centre velocity (u, v) = (vx - r*y_i, vy + r*x_i), rotated into the wheel frame:
+//   v_xw = u*cos(delta) + v*sin(delta) (eq. 17), v_yw = -u*sin(delta) + v*cos(delta)
+//   tan(alpha) = -v_yw / max(|v_xw|, v_min): exactly tan of eq. 16, without an atan
+//   slip ratio (eq. 15): Rw*omega/v - 1 when braking, 1 - v/(Rw*omega) when driving
+//   Dugoff forces (eqs. 12-14, model/tire.h); tire frame to body frame (eqs. 8-9):
+//   F_x = F_t*cos(delta) - F_s*sin(delta), F_y = F_t*sin(delta) + F_s*cos(delta)
+//   lateral lag (eq. 19): F_s_dot = (F_ss - F_s) / tau, tau = RL_y / max(|v_xw|, v_min)
+//   loads (eq. 18), from the filtered ax_f, ay_f; lateral transfer dF = m*ay*h/T - ms*g*hs*sin(phi)/T
+//     F_zf{l,r} = m*g*b/(2l) - m*ax*h/(2l) +/- K_RSF*dF
+//     F_zr{l,r} = m*g*a/(2l) + m*ax*h/(2l) +/- (1 - K_RSF)*dF,  each clamped at >= 0
+// Wheels:
+//   Iw*omega_dot = T_drive - T_brake - Rw*F_t, T_brake >= 0 a magnitude; a wheel does not spin
+//   backwards (omega <= 0 with a negative net torque gives omega_dot = 0).
+// Load-transfer filter: ax_f_dot = (ax - ax_f)/tau_a, ay_f_dot = (ay - ay_f)/tau_a, with the
+//   instantaneous ax = vx_dot - vy*r, ay = vy_dot + vx*r.
+//
+// [decision]s of MODEL.md, all here:
+// - Rear axle longitudinal transfer is + m*ax*h/(2l): the paper prints the front's sign, a typo
+//   (braking, ax < 0, moves load to the front axle).
+// - Wheel spin with a brake torque magnitude (the paper's eq. 5 writes +T_b), no backward spin.
+// - Dugoff with |lambda| (model/tire.h).
+// - Every division by a speed uses max(|v|, v_min), v_min = min_speed_mps (0.5 m/s).
+// - The filtered accelerations ax_f, ay_f in eq. 18 (model/state.h), time constant 0.02 s.
+// - hs in eqs. 2 and 4 is Table 1's h_c; h is the CG height of eq. 18.
+#pragma once
+
+#include <cmath>
+
+#include "model/state.h"
+#include "model/tire.h"
+#include "model/vehicle_params.h"
+
+namespace yawlab {
+
+template <class T>
+inline T MaxOf(const T& a, const T& b) {
+  return a > b ? a : b;
+}
+
+// xdot = f(x, u, params). When `outputs` is not null it also receives the per-wheel forces and the
+// instantaneous accelerations at this state.
+template <class T>
+void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p, State<T>* xdot,
+                VehicleOutputs<T>* outputs = nullptr) {
+  using std::abs;
+  using std::cos;
+  using std::sin;
+
+  const T& vx = x[kVx];
+  const T& vy = x[kVy];
+  const T& r = x[kR];
+  const T& phi = x[kPhi];
+  const T& roll_rate = x[kP];
+
+  const T m = p.mass_kg;
+  const T ms_hs = p.sprung_mass_kg * p.roll_arm_m;
+  const T g = p.gravity_mps2;
+  const T a = p.cg_to_front_axle_m;
+  const T b = p.cg_to_rear_axle_m;
+  const T l = a + b;
+  const T half_track = T(0.5) * p.track_width_m;
+  const T v_min = p.min_speed_mps;
+  const T sin_phi = sin(phi);
+
+  // Normal loads (eq. 18, rear sign corrected), from the filtered accelerations.
+  const T lateral_transfer =
+      (m * x[kAyF] * p.cg_height_m - ms_hs * g * sin_phi) / p.track_width_m;
+  const T longitudinal_transfer = m * x[kAxF] * p.cg_height_m / (T(2.0) * l);
+  const T front_static = m * g * b / (T(2.0) * l);
+  const T rear_static = m * g * a / (T(2.0) * l);
+  const T front_share = p.front_roll_stiffness_ratio;
+  T load[kNumWheels] = {
+      front_static - longitudinal_transfer + front_share * lateral_transfer,
+      front_static - longitudinal_transfer - front_share * lateral_transfer,
+      rear_static + longitudinal_transfer + (T(1.0) - front_share) * lateral_transfer,
+      rear_static + longitudinal_transfer - (T(1.0) - front_share) * lateral_transfer};
+
+  // Steer angles with roll steer (eqs. 10-11): one sin/cos per axle.
+  const T delta_front = u.delta_rw_rad + p.front_roll_steer_rad_per_rad * phi;
+  const T delta_rear = p.rear_roll_steer_rad_per_rad * phi;
+  const T sin_front = sin(delta_front), cos_front = cos(delta_front);
+  const T sin_rear = sin(delta_rear), cos_rear = cos(delta_rear);
+
+  const DugoffParams<T> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
+                             p.road_adhesion_reduction_s_per_m};
+  T sum_fx = T(0.0), sum_fy = T(0.0);
+  T fy_front = T(0.0), fy_rear = T(0.0), fx_left = T(0.0), fx_right = T(0.0);
+  for (int i = 0; i < kNumWheels; ++i) {
+    const bool front = IsFront(i);
+    const T& sd = front ? sin_front : sin_rear;
+    const T& cd = front ? cos_front : cos_rear;
+    const T xi = front ? a : -b;
+    const T yi = IsLeft(i) ? -half_track : half_track;
+    const T u_i = vx - r * yi;  // wheel-centre velocity in body axes
+    const T v_i = vy + r * xi;
+    const T v_xw = u_i * cd + v_i * sd;  // eq. 17
+    const T v_yw = -u_i * sd + v_i * cd;
+    const T speed = MaxOf(abs(v_xw), v_min);
+    const T tan_alpha = -v_yw / speed;  // tan of eq. 16
+
+    // Slip ratio, eq. 15.
+    const T rim_speed = p.wheel_radius_m * x[kOmega + i];
+    const T lambda = rim_speed < speed ? rim_speed / speed - T(1.0)
+                                       : T(1.0) - speed / MaxOf(rim_speed, v_min);
+
+    if (load[i] < T(0.0)) load[i] = T(0.0);
+    const TireForces<T> f = DugoffForces(tire, lambda, tan_alpha, load[i], u.mu[i], vx);
+    const T& fs = x[kFs + i];  // lagged lateral force (eq. 19)
+    const T fx_i = f.longitudinal_N * cd - fs * sd;  // eq. 8
+    const T fy_i = f.longitudinal_N * sd + fs * cd;  // eq. 9
+    sum_fx += fx_i;
+    sum_fy += fy_i;
+    (front ? fy_front : fy_rear) += fy_i;
+    (IsLeft(i) ? fx_left : fx_right) += fx_i;
+
+    (*xdot)[kFs + i] = (f.lateral_N - fs) * speed / p.relaxation_length_m;
+
+    const T net_torque =
+        u.drive_torque_Nm[i] - u.brake_torque_Nm[i] - p.wheel_radius_m * f.longitudinal_N;
+    (*xdot)[kOmega + i] = (x[kOmega + i] <= T(0.0) && net_torque < T(0.0))
+                              ? T(0.0)
+                              : net_torque / p.wheel_inertia_kgm2;
+    if (outputs != nullptr) {
+      WheelForces<T>& w = outputs->wheel[i];
+      w.normal_load_N = load[i];
+      w.slip_ratio = lambda;
+      w.tan_slip_angle = tan_alpha;
+      w.steer_rad = front ? delta_front : delta_rear;
+      w.wheel_speed_mps = v_xw;
+      w.longitudinal_force_N = f.longitudinal_N;
+      w.lateral_force_ss_N = f.lateral_N;
+      w.force_x_N = fx_i;
+      w.force_y_N = fy_i;
+    }
+  }
+
+  const T aero_N =
+      T(0.5) * p.air_density_kg_per_m3 * p.drag_coefficient * p.frontal_area_m2 * vx * abs(vx);
+  const T ax = (sum_fx - aero_N) / m;  // = vx_dot - vy*r
+  const T mz_x = half_track * (fx_left - fx_right);
+
+  // Coupled lateral and roll equations (2) and (4).
+  const T rhs_lateral = -m * vx * r + sum_fy;
+  const T rhs_roll = -ms_hs * vx * r + ms_hs * g * sin_phi - p.roll_stiffness_Nm_per_rad * phi -
+                     p.roll_damping_Nms_per_rad * roll_rate;
+  const T det = m * p.roll_inertia_kgm2 - ms_hs * ms_hs;
+  const T vy_dot = (p.roll_inertia_kgm2 * rhs_lateral - ms_hs * rhs_roll) / det;
+  const T p_dot = (m * rhs_roll - ms_hs * rhs_lateral) / det;
+  const T ay = vy_dot + vx * r;
+
+  const T sin_psi = sin(x[kPsi]), cos_psi = cos(x[kPsi]);
+  (*xdot)[kX] = vx * cos_psi - vy * sin_psi;
+  (*xdot)[kY] = vx * sin_psi + vy * cos_psi;
+  (*xdot)[kPsi] = r;
+  (*xdot)[kVx] = vy * r + ax;
+  (*xdot)[kVy] = vy_dot;
+  (*xdot)[kR] = (a * fy_front - b * fy_rear + mz_x) / p.yaw_inertia_kgm2;
+  (*xdot)[kPhi] = roll_rate;
+  (*xdot)[kP] = p_dot;
+  (*xdot)[kAxF] = (ax - x[kAxF]) / p.accel_filter_time_constant_s;
+  (*xdot)[kAyF] = (ay - x[kAyF]) / p.accel_filter_time_constant_s;
+
+  if (outputs != nullptr) {
+    outputs->ax_mps2 = ax;
+    outputs->ay_mps2 = ay;
+    outputs->yaw_moment_from_x_forces_Nm = mz_x;
+  }
+}
+
+// Straight running at speed_mps: wheels rolling freely (omega = vx/Rw), everything else 0.
+template <class T>
+State<T> InitialState(const VehicleParams<T>& p, const T& speed_mps) {
+  State<T> x;
+  x.fill(T(0.0));
+  x[kVx] = speed_mps;
+  for (int i = 0; i < kNumWheels; ++i) x[kOmega + i] = speed_mps / p.wheel_radius_m;
+  return x;
+}
+
+}  // namespace yawlab

@@ -1,0 +1,40 @@
+// Fixed-step integrators, templated on the scalar and the state size.
+//
+// RK4 is the default (MODEL.md): the inputs are held constant over the step (zero-order hold), which
+// is how the controller, the driver and the road are sampled. The accuracy of the default 1 ms step
+// against a 10x smaller one is measured in tests/model/integrator_test.cc.
+#pragma once
+
+#include <array>
+#include <cstddef>
+
+namespace yawlab {
+
+// One classical Runge-Kutta step of x_dot = f(x), with f(const std::array&, std::array*) filling
+// the derivative.
+template <class T, std::size_t N, class F>
+void Rk4Step(F&& f, const T& dt, std::array<T, N>* x) {
+  std::array<T, N> k1, k2, k3, k4, tmp;
+  f(*x, &k1);
+  const T half = T(0.5) * dt;
+  for (std::size_t i = 0; i < N; ++i) tmp[i] = (*x)[i] + half * k1[i];
+  f(tmp, &k2);
+  for (std::size_t i = 0; i < N; ++i) tmp[i] = (*x)[i] + half * k2[i];
+  f(tmp, &k3);
+  for (std::size_t i = 0; i < N; ++i) tmp[i] = (*x)[i] + dt * k3[i];
+  f(tmp, &k4);
+  const T sixth = dt / T(6.0);
+  for (std::size_t i = 0; i < N; ++i) {
+    (*x)[i] += sixth * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
+  }
+}
+
+// One explicit Euler step: the yardstick for integrator comparisons, not for production runs.
+template <class T, std::size_t N, class F>
+void EulerStep(F&& f, const T& dt, std::array<T, N>* x) {
+  std::array<T, N> k;
+  f(*x, &k);
+  for (std::size_t i = 0; i < N; ++i) (*x)[i] += dt * k[i];
+}
+
+}  // namespace yawlab

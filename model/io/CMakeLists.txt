@@ -1,0 +1,12 @@
+# model/io: strict JSON and CSV readers, atomic file writes, and the loaders of vehicle and
+# scenario files. Kept apart from yawlab_model so the model itself needs no JSON library.
+add_library(yawlab_model_io
+  atomic_file.cc
+  csv.cc
+  json_reader.cc
+  vehicle_io.cc
+  scenario_io.cc
+)
+target_include_directories(yawlab_model_io PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(yawlab_model_io PUBLIC yawlab_model nlohmann_json::nlohmann_json)
+yawlab_warnings(yawlab_model_io)

@@ -1,0 +1,59 @@
+#include "model/reference_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace yawlab {
+namespace {
+double SignedMin(double value, double limit) {
+  return std::copysign(std::min(std::abs(value), limit), value);
+}
+}  // namespace
+
+ReferenceModel::ReferenceModel(const VehicleParamsd& nominal, double time_constant_s)
+    : nominal_(nominal), time_constant_s_(time_constant_s) {
+  if (!(time_constant_s > 0.0)) {
+    throw std::invalid_argument("reference_time_constant_s must be > 0");
+  }
+}
+
+ReferenceOutput ReferenceModel::Targets(double delta_rw_rad, double vx_mps, double mu) const {
+  const VehicleParamsd& p = nominal_;
+  const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m, l = a + b;
+  const double m = p.mass_kg;
+  const double c = p.cornering_stiffness_N_per_rad;  // per tire, front = rear
+  const double vx = std::max(std::abs(vx_mps), p.min_speed_mps);
+  const double k_us = m * (b * c - a * c) / (2.0 * l * c * c);
+  const double denom = l + k_us * vx * vx;
+  ReferenceOutput out;
+  out.yaw_rate_ss_radps = vx / denom * delta_rw_rad;
+  out.beta_ss_rad = (b - a / l * m / (2.0 * c) * vx * vx) / denom * delta_rw_rad;
+  const double g = p.gravity_mps2;
+  out.beta_bound_rad = std::atan(0.02 * mu * g);
+  out.yaw_rate_target_radps = SignedMin(out.yaw_rate_ss_radps, 0.85 * mu * g / vx);
+  out.beta_target_rad = SignedMin(out.beta_ss_rad, out.beta_bound_rad);
+  return out;
+}
+
+ReferenceOutput ReferenceModel::Step(double delta_rw_rad, double vx_mps, double mu, double dt_s) {
+  ReferenceOutput out = Targets(delta_rw_rad, vx_mps, mu);
+  out.yaw_rate_radps = yaw_rate_state_;
+  out.beta_rad = beta_state_;
+  out.yaw_rate_dot_radps2 = (out.yaw_rate_target_radps - yaw_rate_state_) / time_constant_s_;
+  out.beta_dot_radps = (out.beta_target_rad - beta_state_) / time_constant_s_;
+  if (dt_s != cached_dt_s_) {
+    cached_dt_s_ = dt_s;
+    cached_blend_ = 1.0 - std::exp(-dt_s / time_constant_s_);
+  }
+  yaw_rate_state_ += cached_blend_ * (out.yaw_rate_target_radps - yaw_rate_state_);
+  beta_state_ += cached_blend_ * (out.beta_target_rad - beta_state_);
+  return out;
+}
+
+void ReferenceModel::Reset(double yaw_rate_radps, double beta_rad) {
+  yaw_rate_state_ = yaw_rate_radps;
+  beta_state_ = beta_rad;
+}
+
+}  // namespace yawlab

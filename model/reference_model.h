@@ -1,0 +1,54 @@
+// The 2-DOF reference model of the paper (section 2.3, eqs. 20-24): desired yaw rate and sideslip.
+//
+//   r_ss    = vx / (l + K_US*vx^2) * delta_f                                  (20)
+//   beta_ss = (b - a*m*vx^2/(2*l*C_alpha_r)) / (l + K_US*vx^2) * delta_f      (21)
+//   K_US    = m*(b*C_alpha_r - a*C_alpha_f) / (2*l*C_alpha_f*C_alpha_r)      (22)
+// with per-tire stiffness C_alpha (hence the factors 2), saturated at the adhesion limits
+//   r_d     = sign(r_ss) * min(|r_ss|, 0.85*mu*g/vx)                          (23)
+//   beta_d  = sign(beta_ss) * min(|beta_ss|, atan(0.02*mu*g))                 (24)
+// [decision] (MODEL.md) both targets pass a first-order filter (time constant
+// reference_time_constant_s, default 0.05 s), so the derivatives that eq. 32 needs exist and are
+// computed analytically ((target - filtered) / tau), never by differencing. mu is the friction
+// belief of whoever runs the model (the scenario's true mu for scoring, as in the paper).
+#pragma once
+
+#include "model/vehicle_params.h"
+
+namespace yawlab {
+
+struct ReferenceOutput {
+  double yaw_rate_ss_radps = 0;   // eq. 20, unsaturated
+  double beta_ss_rad = 0;         // eq. 21, unsaturated
+  double yaw_rate_target_radps = 0;  // eq. 23 applied (before the filter)
+  double beta_target_rad = 0;        // eq. 24 applied (before the filter)
+  double yaw_rate_radps = 0;      // r_d: filtered, what controllers track
+  double beta_rad = 0;            // beta_d: filtered
+  double yaw_rate_dot_radps2 = 0;  // analytic derivative of r_d
+  double beta_dot_radps = 0;       // analytic derivative of beta_d
+  double beta_bound_rad = 0;       // atan(0.02*mu*g): the sideslip bound itself
+};
+
+class ReferenceModel {
+ public:
+  ReferenceModel(const VehicleParamsd& nominal, double time_constant_s);
+
+  // Steady-state targets and the bound at road-wheel angle delta_rw_rad, speed vx_mps, friction mu.
+  ReferenceOutput Targets(double delta_rw_rad, double vx_mps, double mu) const;
+
+  // Advances the filters over one sample of length dt_s (exact for a target held over the sample)
+  // and returns the filtered reference at the start of the sample with its derivatives.
+  ReferenceOutput Step(double delta_rw_rad, double vx_mps, double mu, double dt_s);
+
+  void Reset(double yaw_rate_radps = 0.0, double beta_rad = 0.0);
+  double time_constant_s() const { return time_constant_s_; }
+
+ private:
+  VehicleParamsd nominal_;
+  double time_constant_s_;
+  double yaw_rate_state_ = 0.0;
+  double beta_state_ = 0.0;
+  double cached_dt_s_ = -1.0;
+  double cached_blend_ = 0.0;
+};
+
+}  // namespace yawlab

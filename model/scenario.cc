@@ -1,0 +1,25 @@
+#include "model/scenario.h"
+
+#include <stdexcept>
+
+namespace yawlab {
+
+VehicleParamsd ApplyFactors(const VehicleParamsd& params,
+                            const std::map<std::string, double>& factors) {
+  VehicleParamsd out = params;
+  for (const auto& [name, factor] : factors) {
+    bool found = false;
+    out.Visit([&](const char* field_name, double& value, const FieldInfo&) {
+      if (name == field_name) {
+        value *= factor;
+        found = true;
+      }
+    });
+    if (!found) throw std::invalid_argument("unknown vehicle field '" + name + "'");
+  }
+  return out;
+}
+
+VehicleParamsd Scenario::Plant() const { return ApplyFactors(vehicle, plant_factors); }
+
+}  // namespace yawlab

@@ -1,0 +1,46 @@
+// A scenario: which car, which plant it really is, on which road, with which steering, for how
+// long and at which step sizes. Loaded from data/scenarios/*.json by model/io/scenario_io.h.
+//
+// The plant differs from the controller's nominal vehicle by multiplicative factors on named
+// vehicle fields (VALIDATION.md: the paper's +10 % mass, +15 % yaw inertia, -15 % tire stiffness
+// are mass_kg and sprung_mass_kg x 1.10, yaw_inertia_kgm2 x 1.15, cornering_stiffness_N_per_rad and
+// longitudinal_stiffness_N x 0.85).
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "model/maneuver.h"
+#include "model/road.h"
+#include "model/vehicle_params.h"
+
+namespace yawlab {
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source_file;          // where it was loaded from (for messages and reports)
+  VehicleParamsd vehicle;           // nominal: what controllers and the reference model believe
+  std::map<std::string, double> plant_factors;  // vehicle field name -> factor for the plant
+  double initial_speed_mps = 22.0;
+  FrictionMap friction;
+  SteeringProfile steering;
+  double duration_s = 8.0;
+  double dt_s = 0.001;              // plant integration step (RK4)
+  double controller_dt_s = 0.001;   // controller sample time (zero-order hold); multiple of dt_s
+  double log_dt_s = 0.01;           // trace row spacing; multiple of dt_s
+  double score_from_s = 1.0;        // metrics such as the yaw-rate RMS error start here
+  double spin_beta_deg = 15.0;      // verdict `spun` when |beta| exceeds this
+  double terminate_beta_deg = 90.0;  // the run ends (status `spun`) beyond this sideslip
+  double drive_torque_Nm = 0.0;     // per driven wheel; 0 = coasting, as in the paper
+
+  // The plant: the nominal vehicle with plant_factors applied.
+  VehicleParamsd Plant() const;
+};
+
+// Multiplies the named fields of `params` by their factors; throws std::invalid_argument naming an
+// unknown field.
+VehicleParamsd ApplyFactors(const VehicleParamsd& params,
+                            const std::map<std::string, double>& factors);
+
+}  // namespace yawlab

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test executable per *_test.cc, mirroring the source tree (tests/model/dynamics_test.cc tests
+# model/dynamics.h). Every test links the whole stack; the libraries are small.
+file(GLOB_RECURSE YAWLAB_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
+foreach(src ${YAWLAB_TEST_SOURCES})
+  file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${src}")
+  string(REPLACE "/" "_" name "${rel}")
+  string(REPLACE ".cc" "" name "${name}")
+  add_executable(${name} ${src})
+  yawlab_warnings(${name})
+  target_link_libraries(${name} PRIVATE ${YAWLAB_TEST_LIBS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
+                                             YAWLAB_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                             YAWLAB_BINARY="$<TARGET_FILE:yawlab>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
