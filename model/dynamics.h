@@ -54,6 +54,29 @@ inline T MaxOf(const T& a, const T& b) {
   return a > b ? a : b;
 }
 
+// sin and cos of an angle that is small in practice (roll, roll steer, road-wheel steer). Below
+// kSmallAngle_rad a Taylor polynomial (terms to x^13, x^14; truncation error < 1e-15 at 0.5 rad)
+// replaces the library calls, which dominate the cost of the right-hand side; it is polynomial,
+// so it is exact under ceres::Jet too. Larger angles use the library.
+inline constexpr double kSmallAngle_rad = 0.5;
+template <class T>
+inline void SinCosSmall(const T& x, T* sin_x, T* cos_x) {
+  using std::abs;
+  if (abs(x) < T(kSmallAngle_rad)) {
+    const T x2 = x * x;
+    *sin_x = x * (T(1.0) + x2 * (T(-1.0 / 6) + x2 * (T(1.0 / 120) + x2 * (T(-1.0 / 5040) +
+             x2 * (T(1.0 / 362880) + x2 * (T(-1.0 / 39916800) + x2 * T(1.0 / 6227020800)))))));
+    *cos_x = T(1.0) + x2 * (T(-0.5) + x2 * (T(1.0 / 24) + x2 * (T(-1.0 / 720) +
+             x2 * (T(1.0 / 40320) + x2 * (T(-1.0 / 3628800) + x2 * (T(1.0 / 479001600) +
+             x2 * T(-1.0 / 87178291200)))))));
+  } else {
+    using std::cos;
+    using std::sin;
+    *sin_x = sin(x);
+    *cos_x = cos(x);
+  }
+}
+
 // xdot = f(x, u, params). When `outputs` is not null it also receives the per-wheel forces and the
 // instantaneous accelerations at this state.
 template <class T>
@@ -77,7 +100,8 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   const T l = a + b;
   const T half_track = T(0.5) * p.track_width_m;
   const T v_min = p.min_speed_mps;
-  const T sin_phi = sin(phi);
+  T sin_phi, cos_phi;
+  SinCosSmall(phi, &sin_phi, &cos_phi);
 
   // Normal loads (eq. 18, rear sign corrected), from the filtered accelerations.
   const T lateral_transfer =
@@ -95,8 +119,9 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   // Steer angles with roll steer (eqs. 10-11): one sin/cos per axle.
   const T delta_front = u.delta_rw_rad + p.front_roll_steer_rad_per_rad * phi;
   const T delta_rear = p.rear_roll_steer_rad_per_rad * phi;
-  const T sin_front = sin(delta_front), cos_front = cos(delta_front);
-  const T sin_rear = sin(delta_rear), cos_rear = cos(delta_rear);
+  T sin_front, cos_front, sin_rear, cos_rear;
+  SinCosSmall(delta_front, &sin_front, &cos_front);
+  SinCosSmall(delta_rear, &sin_rear, &cos_rear);
 
   const DugoffParams<T> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
                              p.road_adhesion_reduction_s_per_m};

@@ -10,12 +10,11 @@
 
 namespace yawlab {
 
-// One classical Runge-Kutta step of x_dot = f(x), with f(const std::array&, std::array*) filling
-// the derivative.
+// One classical Runge-Kutta step of x_dot = f(x) whose first stage k1 = f(x) the caller has
+// already evaluated (the simulator evaluates it anyway, for the measurements at the step start).
 template <class T, std::size_t N, class F>
-void Rk4Step(F&& f, const T& dt, std::array<T, N>* x) {
-  std::array<T, N> k1, k2, k3, k4, tmp;
-  f(*x, &k1);
+void Rk4StepFromK1(F&& f, const T& dt, const std::array<T, N>& k1, std::array<T, N>* x) {
+  std::array<T, N> k2, k3, k4, tmp;
   const T half = T(0.5) * dt;
   for (std::size_t i = 0; i < N; ++i) tmp[i] = (*x)[i] + half * k1[i];
   f(tmp, &k2);
@@ -27,6 +26,15 @@ void Rk4Step(F&& f, const T& dt, std::array<T, N>* x) {
   for (std::size_t i = 0; i < N; ++i) {
     (*x)[i] += sixth * (k1[i] + T(2.0) * (k2[i] + k3[i]) + k4[i]);
   }
+}
+
+// One classical Runge-Kutta step of x_dot = f(x), with f(const std::array&, std::array*) filling
+// the derivative.
+template <class T, std::size_t N, class F>
+void Rk4Step(F&& f, const T& dt, std::array<T, N>* x) {
+  std::array<T, N> k1;
+  f(*x, &k1);
+  Rk4StepFromK1(f, dt, k1, x);
 }
 
 // One explicit Euler step: the yardstick for integrator comparisons, not for production runs.

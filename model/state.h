@@ -39,6 +39,12 @@ enum StateIndex : int {
   kStateSize = 18
 };
 
+inline constexpr const char* kStateNames[kStateSize] = {
+    "x_m",        "y_m",        "psi_rad",    "vx_mps",     "vy_mps",     "yaw_rate_radps",
+    "roll_rad",   "roll_rate_radps", "omega_fl_radps", "omega_fr_radps", "omega_rl_radps",
+    "omega_rr_radps", "fs_fl_N", "fs_fr_N",  "fs_rl_N",    "fs_rr_N",    "ax_filtered_mps2",
+    "ay_filtered_mps2"};
+
 template <class T>
 using State = std::array<T, kStateSize>;
 using Stated = State<double>;

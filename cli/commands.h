@@ -1,0 +1,15 @@
+// The yawlab verbs. Each returns the process exit code: 0 success, 1 a failed check (or a run that
+// diverged), 2 bad usage or bad input.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace yawlab::cli {
+
+// Where the shipped data lives (compiled in; YAWLAB_DATA_DIR in the environment overrides it).
+std::string DataDir();
+
+int Simulate(const std::vector<std::string>& args);
+
+}  // namespace yawlab::cli

@@ -1,0 +1,54 @@
+// yawlab: the command. Thin: parses the verb and hands over to cli/*_command.cc.
+#include <cstdlib>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "model/io/errors.h"
+
+namespace yawlab::cli {
+
+std::string DataDir() {
+  const char* env = std::getenv("YAWLAB_DATA_DIR");
+  return env != nullptr && *env != '\0' ? env : YAWLAB_DATA_DIR;
+}
+
+}  // namespace yawlab::cli
+
+namespace {
+const char kUsage[] =
+    "yawlab " YAWLAB_VERSION
+    ": a workbench for vehicle lateral-stability controllers (AFS + DYC, MIMO sliding mode)\n"
+    "usage: yawlab <verb> [options]   (yawlab <verb> --help for each)\n"
+    "  simulate   run one scenario, write trace.csv and metrics.json\n";
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    std::cout << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << "yawlab " << YAWLAB_VERSION << "\n";
+    return 0;
+  }
+  const std::string verb = args[0];
+  args.erase(args.begin());
+  try {
+    if (verb == "simulate") return yawlab::cli::Simulate(args);
+    std::cerr << "yawlab: unknown verb '" << verb << "'\n" << kUsage;
+    return 2;
+  } catch (const yawlab::cli::UsageError& e) {
+    std::cerr << "yawlab " << verb << ": " << e.what() << "\n";
+    return 2;
+  } catch (const yawlab::InputError& e) {
+    std::cerr << "yawlab " << verb << ": " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "yawlab " << verb << ": error: " << e.what() << "\n";
+    return 2;
+  }
+}

@@ -1,0 +1,229 @@
+#include "control/simulator.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "model/dynamics.h"
+#include "model/integrator.h"
+#include "model/reference_model.h"
+
+namespace yawlab {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kStopSpeed_mps = 1.0;
+
+long StepsPer(double interval_s, double dt_s) {
+  const long n = std::lround(interval_s / dt_s);
+  return n < 1 ? 1 : n;
+}
+
+int FirstNonFinite(const Stated& x) {
+  for (int i = 0; i < kStateSize; ++i) {
+    if (!std::isfinite(x[i])) return i;
+  }
+  return -1;
+}
+
+// Ground X of each wheel centre, for friction zones along the road.
+std::array<double, kNumWheels> WheelGroundX(const Stated& x, const VehicleParamsd& p) {
+  const double c = std::cos(x[kPsi]), s = std::sin(x[kPsi]);
+  std::array<double, kNumWheels> out;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double xi = IsFront(i) ? p.cg_to_front_axle_m : -p.cg_to_rear_axle_m;
+    const double yi = (IsLeft(i) ? -0.5 : 0.5) * p.track_width_m;
+    out[i] = x[kX] + c * xi - s * yi;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* RunStatusName(RunStatus status) {
+  switch (status) {
+    case RunStatus::kCompleted:
+      return "completed";
+    case RunStatus::kStopped:
+      return "stopped";
+    case RunStatus::kDiverged:
+      return "diverged";
+    case RunStatus::kSpun:
+      return "spun";
+  }
+  return "?";
+}
+
+SimulationResult Simulate(const Scenario& scenario, Controller* controller,
+                          const SimulationOptions& options) {
+  NoController uncontrolled;
+  if (controller == nullptr) controller = &uncontrolled;
+  controller->Reset(scenario);
+
+  const VehicleParamsd plant = scenario.Plant();
+  const double dt = scenario.dt_s;
+  const long n_steps = std::lround(scenario.duration_s / dt);
+  const long control_every = StepsPer(scenario.controller_dt_s, dt);
+  const long log_every = StepsPer(scenario.log_dt_s, dt);
+  const double control_dt = control_every * dt;
+  const double spin_beta = scenario.spin_beta_deg * kPi / 180.0;
+  const double terminate_beta = scenario.terminate_beta_deg * kPi / 180.0;
+
+  SimulationResult result;
+  result.scenario_name = scenario.name;
+  result.controller_name = controller->Name();
+  if (options.record_trace) result.trace.reserve(static_cast<size_t>(n_steps / log_every + 2));
+
+  ReferenceModel reference(scenario.vehicle, options.reference_time_constant_s);
+  ActuatorModel actuators(options.actuator_limits);
+  MetricsAccumulator metrics(scenario.score_from_s, spin_beta, scenario.initial_speed_mps);
+
+  Stated x = InitialState(plant, scenario.initial_speed_mps);
+  Stated k1{};
+  Inputd u;
+  for (int i = 0; i < kNumWheels; ++i) u.drive_torque_Nm[i] = scenario.drive_torque_Nm;
+  VehicleOutputs<double> out;
+  ControllerDiagnostics diagnostics;
+  ActuatorCommand command;
+  const auto rhs = [&](const Stated& s, Stated* d) { Derivative(s, u, plant, d); };
+
+  long k = 0;
+  for (;; ++k) {
+    const double t = k * dt;
+    const double steer_sw_deg = scenario.steering.SteerSwDeg(t);
+    const double delta_driver = steer_sw_deg * kPi / 180.0 / plant.steering_ratio;
+    const std::array<double, kNumWheels> wheel_x = WheelGroundX(x, plant);
+    for (int i = 0; i < kNumWheels; ++i) u.mu[i] = scenario.friction.At(t, wheel_x[i], IsLeft(i));
+    const double mu_nominal = scenario.friction.Nominal(t, x[kX]);
+
+    // Derivative at the step start, before the controller moves the actuators: it yields what the
+    // sensors read now (accelerations, wheel forces for the truth record).
+    u.delta_rw_rad = delta_driver + actuators.applied().afs_rad;
+    u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
+    Derivative(x, u, plant, &k1, &out);
+
+    const double vx = x[kVx], vy = x[kVy];
+    const double beta = std::atan2(vy, vx);
+    const double speed_sq = vx * vx + vy * vy;
+    const double beta_dot =
+        speed_sq > 0 ? (vx * k1[kVy] - vy * k1[kVx]) / speed_sq : 0.0;
+    std::array<double, kNumWheels> slip{};
+    for (int i = 0; i < kNumWheels; ++i) slip[i] = out.wheel[i].slip_ratio;
+
+    if (k % control_every == 0) {
+      Measurement meas;
+      meas.t_s = t;
+      meas.vx_mps = vx;
+      meas.yaw_rate_radps = x[kR];
+      meas.ax_mps2 = out.ax_mps2;
+      meas.ay_mps2 = out.ay_mps2;
+      for (int i = 0; i < kNumWheels; ++i) meas.omega_radps[i] = x[kOmega + i];
+      meas.steer_sw_deg = steer_sw_deg;
+      meas.delta_driver_rad = delta_driver;
+      PlantTruth& truth = meas.truth;
+      truth.beta_rad = beta;
+      truth.beta_dot_radps = beta_dot;
+      truth.vy_mps = vy;
+      for (int i = 0; i < kNumWheels; ++i) {
+        truth.mu[i] = u.mu[i];
+        truth.normal_load_N[i] = out.wheel[i].normal_load_N;
+        truth.slip_ratio[i] = out.wheel[i].slip_ratio;
+        truth.tan_slip_angle[i] = out.wheel[i].tan_slip_angle;
+        truth.lateral_force_N[i] = x[kFs + i];
+        truth.longitudinal_force_N[i] = out.wheel[i].longitudinal_force_N;
+      }
+      diagnostics = ControllerDiagnostics();
+      command = controller->Step(meas, control_dt, &diagnostics);
+      controller->Applied(actuators.Apply(command, control_dt));
+      metrics.AddControllerSample(command, diagnostics, control_dt, slip);
+      // If the actuators moved, the derivative for this step uses what they now apply.
+      const double new_delta = delta_driver + actuators.applied().afs_rad;
+      if (new_delta != u.delta_rw_rad || actuators.applied().brake_torque_Nm != u.brake_torque_Nm) {
+        u.delta_rw_rad = new_delta;
+        u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
+        Derivative(x, u, plant, &k1, &out);
+      }
+    }
+
+    const ReferenceOutput ref = reference.Step(delta_driver, vx, mu_nominal, dt);
+
+    // Guards, before anything of this state is recorded.
+    const int bad = FirstNonFinite(x) >= 0 ? FirstNonFinite(x) : FirstNonFinite(k1);
+    if (bad >= 0) {
+      result.status = RunStatus::kDiverged;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "diverged at t = %.4f s: %s of %s is not finite", t,
+                    FirstNonFinite(x) >= 0 ? "state" : "derivative", kStateNames[bad]);
+      result.message = buf;
+      break;
+    }
+
+    if (options.record_trace && k % log_every == 0) {
+      TraceRow row;
+      row.t_s = t;
+      row.steer_sw_deg = steer_sw_deg;
+      row.delta_rw_rad = u.delta_rw_rad;
+      row.vx_mps = vx;
+      row.vy_mps = vy;
+      row.yaw_rate_radps = x[kR];
+      row.ax_mps2 = out.ax_mps2;
+      row.ay_mps2 = out.ay_mps2;
+      row.beta_rad = beta;
+      row.beta_dot_radps = beta_dot;
+      row.roll_rad = x[kPhi];
+      for (int i = 0; i < kNumWheels; ++i) {
+        row.omega_radps[i] = x[kOmega + i];
+        row.brake_Nm[i] = u.brake_torque_Nm[i];
+        row.slip_ratio[i] = slip[i];
+        row.normal_load_N[i] = out.wheel[i].normal_load_N;
+      }
+      row.afs_rad = actuators.applied().afs_rad;
+      row.mz_cmd_Nm = diagnostics.mz_cmd_Nm;
+      row.yaw_rate_ref_radps = ref.yaw_rate_radps;
+      row.beta_ref_rad = ref.beta_rad;
+      row.beta_bound_rad = ref.beta_bound_rad;
+      row.chi = diagnostics.chi;
+      row.rho = diagnostics.rho;
+      row.mu = mu_nominal;
+      row.x_m = x[kX];
+      row.y_m = x[kY];
+      row.psi_rad = x[kPsi];
+      row.diagnostics = diagnostics;
+      result.trace.push_back(row);
+    }
+
+    MetricsSample sample{t,        dt,    beta,     ref.beta_bound_rad, x[kR],
+                         ref.yaw_rate_radps, out.ay_mps2, x[kPhi], vx, &actuators.applied(),
+                         slip};
+    if (k < n_steps) metrics.AddPlantStep(sample);
+
+    if (vx < kStopSpeed_mps) {
+      result.status = RunStatus::kStopped;
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "stopped at t = %.4f s: vx = %.3f m/s < %.1f m/s", t, vx,
+                    kStopSpeed_mps);
+      result.message = buf;
+      break;
+    }
+    if (std::abs(beta) > terminate_beta) {
+      result.status = RunStatus::kSpun;
+      char buf[128];
+      std::snprintf(buf, sizeof buf, "spun at t = %.4f s: |beta| = %.1f deg > %.1f deg", t,
+                    std::abs(beta) * 180.0 / kPi, scenario.terminate_beta_deg);
+      result.message = buf;
+      break;
+    }
+    if (k >= n_steps) break;
+
+    Rk4StepFromK1(rhs, dt, k1, &x);
+    for (int i = 0; i < kNumWheels; ++i) {
+      if (x[kOmega + i] < 0.0) x[kOmega + i] = 0.0;  // a wheel does not spin backwards
+    }
+  }
+
+  result.end_time_s = k * dt;
+  result.final_state = x;
+  result.metrics = metrics.Finish(x[kVx], result.end_time_s);
+  return result;
+}
+
+}  // namespace yawlab

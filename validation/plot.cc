@@ -1,0 +1,153 @@
+#include "validation/plot.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+
+#include "model/io/atomic_file.h"
+
+namespace yawlab {
+namespace {
+constexpr double kRadToDeg = 57.29577951308232;
+
+std::string Quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "''";  // gnuplot's escape inside single quotes
+    else out += c;
+  }
+  return out + "'";
+}
+}  // namespace
+
+bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* error) {
+  const std::string tmp_png = png_path + ".tmp." + std::to_string(getpid()) + ".png";
+  std::string script;
+  script += "set terminal pngcairo size 1000,600 noenhanced font ',11'\n";
+  script += "set output " + Quote(tmp_png) + "\n";
+  script += "set datafile separator ','\n";
+  script += "set datafile missing ''\n";
+  script += "set title " + Quote(spec.title) + "\n";
+  script += "set xlabel " + Quote(spec.x_label) + "\n";
+  script += "set ylabel " + Quote(spec.y_label) + "\n";
+  script += "set grid\nset key outside right top\n";
+  for (const std::string& c : spec.extra_commands) script += c + "\n";
+  script += "plot ";
+  for (size_t i = 0; i < spec.series.size(); ++i) {
+    const PlotSeries& s = spec.series[i];
+    if (i > 0) script += ", \\\n     ";
+    char scale[32];
+    std::snprintf(scale, sizeof scale, "%.12g", s.y_scale);
+    script += Quote(s.csv_file) + " using (column(" + Quote(s.x_column) + ")):(column(" +
+              Quote(s.y_column) + ")*" + scale + ") with " + s.style + " title " +
+              Quote(s.label);
+  }
+  script += "\n";
+  const std::string script_path = png_path + ".tmp." + std::to_string(getpid()) + ".gp";
+  try {
+    WriteFileAtomic(script_path, script);
+  } catch (const std::exception& e) {
+    if (error) *error = e.what();
+    return false;
+  }
+  const std::string cmd = "gnuplot " + Quote(script_path) + " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::remove(script_path.c_str());
+  if (rc != 0) {
+    std::remove(tmp_png.c_str());
+    if (error) *error = "gnuplot failed (is gnuplot-nox installed?) for " + png_path;
+    return false;
+  }
+  if (std::rename(tmp_png.c_str(), png_path.c_str()) != 0) {
+    std::remove(tmp_png.c_str());
+    if (error) *error = "cannot rename plot into " + png_path;
+    return false;
+  }
+  return true;
+}
+
+std::vector<std::string> RenderStandardPlots(
+    const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
+    const std::string& title_prefix, std::vector<std::string>* errors) {
+  struct Figure {
+    const char* file;
+    const char* title;
+    const char* y_label;
+    std::vector<std::pair<const char*, const char*>> columns;  // (column, suffix of the label)
+    double scale;
+    bool reference_once;  // reference columns drawn from the first trace only
+  };
+  const std::vector<Figure> figures = {
+      {"yaw_rate.png", "yaw rate vs reference", "yaw rate (deg/s)",
+       {{"yaw_rate_radps", ""}}, kRadToDeg, false},
+      {"sideslip.png", "sideslip with its bounds", "beta (deg)", {{"beta_rad", ""}}, kRadToDeg,
+       false},
+      {"lateral_acceleration.png", "lateral acceleration", "ay (m/s^2)", {{"ay_mps2", ""}}, 1.0,
+       false},
+      {"brake_torque.png", "rear brake torques", "brake torque (N*m)",
+       {{"brake_rl_Nm", " rl"}, {"brake_rr_Nm", " rr"}}, 1.0, false},
+      {"afs.png", "AFS correction (road wheel)", "AFS (deg)", {{"afs_rad", ""}}, kRadToDeg, false},
+      {"chi_rho.png", "stability index chi and coordination weight rho", "chi, rho (-)",
+       {{"chi", " chi"}, {"rho", " rho"}}, 1.0, false},
+  };
+  std::vector<std::string> written;
+  for (const Figure& f : figures) {
+    PlotSpec spec;
+    spec.title = title_prefix + f.title;
+    spec.x_label = "t (s)";
+    spec.y_label = f.y_label;
+    for (const auto& [label, csv] : traces) {
+      for (const auto& [column, suffix] : f.columns) {
+        spec.series.push_back({csv, "t_s", column, label + suffix, f.scale});
+      }
+    }
+    if (!traces.empty()) {
+      const std::string& csv = traces.front().second;
+      if (std::string(f.file) == "yaw_rate.png") {
+        spec.series.push_back({csv, "t_s", "yaw_rate_ref_radps", "reference r_d", kRadToDeg,
+                               "lines dt 2 lc rgb 'black'"});
+      }
+      if (std::string(f.file) == "sideslip.png") {
+        spec.series.push_back({csv, "t_s", "beta_bound_rad", "bound", kRadToDeg,
+                               "lines dt 2 lc rgb 'black'"});
+        spec.series.push_back({csv, "t_s", "beta_bound_rad", "-bound", -kRadToDeg,
+                               "lines dt 2 lc rgb 'black'"});
+      }
+    }
+    const std::string path = out_dir + "/" + f.file;
+    std::string error;
+    if (RenderPlot(spec, path, &error)) {
+      written.push_back(path);
+    } else if (errors) {
+      errors->push_back(error);
+    }
+  }
+  // The beta - beta_dot phase plane with the stability region of eq. 50: |2.4979*bd + 9.549*b| < 1.
+  PlotSpec phase;
+  phase.title = title_prefix + "phase plane (eq. 50 stability region between the dashed lines)";
+  phase.x_label = "beta (rad)";
+  phase.y_label = "beta_dot (rad/s)";
+  phase.extra_commands = {"set key outside right top", "set xrange [-0.3:0.3]",
+                          "set yrange [-1.5:1.5]"};
+  for (const auto& [label, csv] : traces) {
+    phase.series.push_back({csv, "beta_rad", "beta_dot_radps", label, 1.0});
+  }
+  // The two boundary lines beta_dot = (+-1 - 9.549*beta)/2.4979, drawn as arrows over the range.
+  phase.extra_commands.push_back("f1(x) = (1 - 9.549*x)/2.4979");
+  phase.extra_commands.push_back("f2(x) = (-1 - 9.549*x)/2.4979");
+  phase.extra_commands.push_back(
+      "set arrow from -0.3,f1(-0.3) to 0.3,f1(0.3) nohead dt 2 lc rgb 'black'");
+  phase.extra_commands.push_back(
+      "set arrow from -0.3,f2(-0.3) to 0.3,f2(0.3) nohead dt 2 lc rgb 'black'");
+  const std::string path = out_dir + "/phase_plane.png";
+  std::string error;
+  if (RenderPlot(phase, path, &error)) {
+    written.push_back(path);
+  } else if (errors) {
+    errors->push_back(error);
+  }
+  return written;
+}
+
+}  // namespace yawlab

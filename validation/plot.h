@@ -1,0 +1,40 @@
+// Plots through gnuplot (Debian's gnuplot-nox): one PNG per quantity, any number of series, each
+// read by column name from a CSV trace. Written atomically (gnuplot renders to a temporary file that
+// is renamed on success).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace yawlab {
+
+struct PlotSeries {
+  std::string csv_file;
+  std::string x_column;
+  std::string y_column;
+  std::string label;
+  double y_scale = 1.0;  // e.g. 180/pi to plot radians in degrees
+  std::string style = "lines";
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::vector<PlotSeries> series;
+  // Extra gnuplot commands placed before `plot` (e.g. the phase-plane stability boundary).
+  std::vector<std::string> extra_commands;
+};
+
+// Renders `spec` to `png_path`. Returns false (and fills *error) when gnuplot is missing or fails;
+// plots are an optional extra and never abort a run whose results are already written.
+bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* error);
+
+// The standard figures of one or more runs overlaid (yaw rate vs reference, sideslip with its
+// bounds, lateral acceleration, brake torques, AFS angle, chi/rho, the beta-beta_dot phase plane).
+// `traces` are (label, csv path) pairs. Returns the PNG paths written.
+std::vector<std::string> RenderStandardPlots(
+    const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
+    const std::string& title_prefix, std::vector<std::string>* errors);
+
+}  // namespace yawlab

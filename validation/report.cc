@@ -1,0 +1,94 @@
+#include "validation/report.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "model/io/atomic_file.h"
+#include "model/io/csv.h"
+
+namespace yawlab {
+namespace {
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+nlohmann::json NumberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+}  // namespace
+
+std::string TraceCsv(const SimulationResult& result) {
+  std::string out;
+  if (result.trace.empty()) return out;
+  bool first = true;
+  result.trace.front().VisitColumns([&](const char* name, double) {
+    if (!first) out += ',';
+    out += name;
+    first = false;
+  });
+  out += '\n';
+  for (const TraceRow& row : result.trace) {
+    first = true;
+    row.VisitColumns([&](const char*, double value) {
+      if (!first) out += ',';
+      out += FormatCsvNumber(value);
+      first = false;
+    });
+    out += '\n';
+  }
+  return out;
+}
+
+nlohmann::json MetricsJson(const SimulationResult& result, const Scenario& scenario) {
+  nlohmann::json j;
+  j["scenario"] = scenario.name;
+  j["controller"] = result.controller_name;
+  j["status"] = RunStatusName(result.status);
+  j["message"] = result.message;
+  j["end_time_s"] = result.end_time_s;
+  j["verdict"] = result.metrics.spun ? "spun" : "stable";
+  nlohmann::json m = nlohmann::json::object();
+  result.metrics.VisitNumbers([&](const char* name, double v) { m[name] = NumberOrNull(v); });
+  m["spun"] = result.metrics.spun;
+  j["metrics"] = m;
+  return j;
+}
+
+std::string SummaryText(const SimulationResult& result, const Scenario& scenario) {
+  const Metrics& m = result.metrics;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "scenario   %s (%s)\n"
+                "controller %s\n"
+                "status     %s%s%s\n"
+                "verdict    %s%s\n"
+                "peak |beta|            %.4f rad (%.2f deg)\n"
+                "yaw-rate RMS error     %.4f rad/s (t >= %.2f s, vs the saturated reference)\n"
+                "peak |ay|              %.3f m/s^2\n"
+                "peak |yaw rate|        %.4f rad/s\n"
+                "peak |roll|            %.4f rad\n"
+                "sideslip violation     %.4f rad*s\n"
+                "brake effort           %.1f N*m*s\n"
+                "AFS effort             %.4f rad*s\n"
+                "speed loss             %.3f m/s\n",
+                scenario.name.c_str(), scenario.source_file.c_str(),
+                result.controller_name.c_str(), RunStatusName(result.status),
+                result.message.empty() ? "" : ": ", result.message.c_str(),
+                m.spun ? "spun" : "stable",
+                m.spun ? (" (|beta| > " + std::to_string(scenario.spin_beta_deg).substr(0, 4) +
+                          " deg at t = " + std::to_string(m.spin_time_s).substr(0, 5) + " s)")
+                             .c_str()
+                       : "",
+                m.peak_abs_beta_rad, m.peak_abs_beta_rad * kRadToDeg, m.yaw_rate_rms_error_radps,
+                scenario.score_from_s, m.peak_abs_ay_mps2, m.peak_abs_yaw_rate_radps,
+                m.peak_abs_roll_rad, m.beta_bound_violation_rad_s, m.brake_effort_Nms,
+                m.afs_effort_rad_s, m.speed_loss_mps);
+  return buf;
+}
+
+void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
+                     const Scenario& scenario) {
+  EnsureDirectory(dir);
+  WriteFileAtomic(dir + "/trace.csv", TraceCsv(result));
+  WriteFileAtomic(dir + "/metrics.json", MetricsJson(result, scenario).dump(2) + "\n");
+}
+
+}  // namespace yawlab

@@ -1,0 +1,23 @@
+// Writers of a run's outputs: the trace CSV (INTERFACES.md columns), metrics.json and the short
+// summary the commands print. Non-finite values (a diagnostic a controller does not have) are
+// written as empty CSV cells and JSON nulls, never as "nan".
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "control/simulator.h"
+#include "model/scenario.h"
+
+namespace yawlab {
+
+std::string TraceCsv(const SimulationResult& result);
+nlohmann::json MetricsJson(const SimulationResult& result, const Scenario& scenario);
+std::string SummaryText(const SimulationResult& result, const Scenario& scenario);
+
+// Writes DIR/trace.csv and DIR/metrics.json, each atomically; creates DIR.
+void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
+                     const Scenario& scenario);
+
+}  // namespace yawlab
