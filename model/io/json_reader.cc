@@ -202,7 +202,8 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
     // e.byte counts the characters read, the offending one included.
     const size_t offset = e.byte > 0 ? e.byte - 1 : 0;
     std::string detail = ParseErrorDetail(e.what());
-    if (detail.find("unexpected end of input") != std::string::npos) {
+    // The parser ran off the end of the text (in a string, a number or between tokens).
+    if (detail.find("unexpected end of input") != std::string::npos || e.byte >= text.size()) {
       detail += " (is the file truncated?)";
     }
     throw InputError(Position(file, text, offset) + ": invalid JSON: " + detail);
@@ -468,12 +469,13 @@ void JsonObjectReader::Finish() const {
     if (consumed_.count(item.key()) == 0) unknown.push_back(item.key());
   }
   if (unknown.empty()) return;
-  // Suggest among the valid keys the file does not use: the typo presumably stands for one.
+  // Suggest among the valid keys the file does not use first: the typo presumably stands for one.
   std::vector<std::string> unused;
   for (const std::string& key : known_) {
     if (!object_->contains(key)) unused.push_back(key);
   }
-  const std::string nearest = NearestName(unknown.front(), unused);
+  std::string nearest = NearestName(unknown.front(), unused);
+  if (nearest.empty()) nearest = NearestName(unknown.front(), known_);
   std::string message = file_ + ": unknown key '" + KeyPath(unknown.front()) + "'";
   if (!nearest.empty()) {
     message += " (did you mean '" + nearest + "'?)";
