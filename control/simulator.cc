@@ -84,15 +84,27 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   VehicleOutputs<double> out;
   ControllerDiagnostics diagnostics;
   ActuatorCommand command;
-  const auto rhs = [&](const Stated& s, Stated* d) { Derivative(s, u, plant, d); };
+  // The driver's steering is a known function of time: RK4 evaluates it at its stage times, so
+  // the input adds no first-order error. AFS, brakes and friction are held over the step.
+  double afs_applied = 0.0;
+  const double ratio = plant.steering_ratio;
+  const auto rhs = [&](double t_stage, const Stated& s, Stated* d) {
+    u.delta_rw_rad = scenario.steering.SteerSwDeg(t_stage) * kPi / 180.0 / ratio + afs_applied;
+    Derivative(s, u, plant, d);
+  };
 
+  const bool position_dependent_friction = scenario.friction.kind == FrictionMap::Kind::kZones;
   long k = 0;
   for (;; ++k) {
     const double t = k * dt;
     const double steer_sw_deg = scenario.steering.SteerSwDeg(t);
-    const double delta_driver = steer_sw_deg * kPi / 180.0 / plant.steering_ratio;
-    const std::array<double, kNumWheels> wheel_x = WheelGroundX(x, plant);
-    for (int i = 0; i < kNumWheels; ++i) u.mu[i] = scenario.friction.At(t, wheel_x[i], IsLeft(i));
+    const double delta_driver = steer_sw_deg * kPi / 180.0 / ratio;
+    if (position_dependent_friction) {
+      const std::array<double, kNumWheels> wheel_x = WheelGroundX(x, plant);
+      for (int i = 0; i < kNumWheels; ++i) u.mu[i] = scenario.friction.At(t, wheel_x[i], IsLeft(i));
+    } else {
+      for (int i = 0; i < kNumWheels; ++i) u.mu[i] = scenario.friction.At(t, x[kX], IsLeft(i));
+    }
     const double mu_nominal = scenario.friction.Nominal(t, x[kX]);
 
     // Derivative at the step start, before the controller moves the actuators: it yields what the
@@ -214,7 +226,8 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     }
     if (k >= n_steps) break;
 
-    Rk4StepFromK1(rhs, dt, k1, &x);
+    afs_applied = actuators.applied().afs_rad;
+    Rk4StepFromK1(rhs, t, dt, k1, &x);
     for (int i = 0; i < kNumWheels; ++i) {
       if (x[kOmega + i] < 0.0) x[kOmega + i] = 0.0;  // a wheel does not spin backwards
     }

@@ -106,9 +106,10 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   // Normal loads (eq. 18, rear sign corrected), from the filtered accelerations.
   const T lateral_transfer =
       (m * x[kAyF] * p.cg_height_m - ms_hs * g * sin_phi) / p.track_width_m;
-  const T longitudinal_transfer = m * x[kAxF] * p.cg_height_m / (T(2.0) * l);
-  const T front_static = m * g * b / (T(2.0) * l);
-  const T rear_static = m * g * a / (T(2.0) * l);
+  const T m_over_2l = m / (T(2.0) * l);
+  const T longitudinal_transfer = m_over_2l * x[kAxF] * p.cg_height_m;
+  const T front_static = m_over_2l * g * b;
+  const T rear_static = m_over_2l * g * a;
   const T front_share = p.front_roll_stiffness_ratio;
   T load[kNumWheels] = {
       front_static - longitudinal_transfer + front_share * lateral_transfer,
@@ -125,6 +126,8 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
 
   const DugoffParams<T> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
                              p.road_adhesion_reduction_s_per_m};
+  const T inv_relaxation_length = T(1.0) / p.relaxation_length_m;
+  const T inv_wheel_inertia = T(1.0) / p.wheel_inertia_kgm2;
   T sum_fx = T(0.0), sum_fy = T(0.0);
   T fy_front = T(0.0), fy_rear = T(0.0), fx_left = T(0.0), fx_right = T(0.0);
   for (int i = 0; i < kNumWheels; ++i) {
@@ -138,11 +141,12 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
     const T v_xw = u_i * cd + v_i * sd;  // eq. 17
     const T v_yw = -u_i * sd + v_i * cd;
     const T speed = MaxOf(abs(v_xw), v_min);
-    const T tan_alpha = -v_yw / speed;  // tan of eq. 16
+    const T inv_speed = T(1.0) / speed;
+    const T tan_alpha = -v_yw * inv_speed;  // tan of eq. 16
 
     // Slip ratio, eq. 15.
     const T rim_speed = p.wheel_radius_m * x[kOmega + i];
-    const T lambda = rim_speed < speed ? rim_speed / speed - T(1.0)
+    const T lambda = rim_speed < speed ? rim_speed * inv_speed - T(1.0)
                                        : T(1.0) - speed / MaxOf(rim_speed, v_min);
 
     if (load[i] < T(0.0)) load[i] = T(0.0);
@@ -155,13 +159,13 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
     (front ? fy_front : fy_rear) += fy_i;
     (IsLeft(i) ? fx_left : fx_right) += fx_i;
 
-    (*xdot)[kFs + i] = (f.lateral_N - fs) * speed / p.relaxation_length_m;
+    (*xdot)[kFs + i] = (f.lateral_N - fs) * speed * inv_relaxation_length;
 
     const T net_torque =
         u.drive_torque_Nm[i] - u.brake_torque_Nm[i] - p.wheel_radius_m * f.longitudinal_N;
     (*xdot)[kOmega + i] = (x[kOmega + i] <= T(0.0) && net_torque < T(0.0))
                               ? T(0.0)
-                              : net_torque / p.wheel_inertia_kgm2;
+                              : net_torque * inv_wheel_inertia;
     if (outputs != nullptr) {
       WheelForces<T>& w = outputs->wheel[i];
       w.normal_load_N = load[i];
@@ -185,9 +189,9 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   const T rhs_lateral = -m * vx * r + sum_fy;
   const T rhs_roll = -ms_hs * vx * r + ms_hs * g * sin_phi - p.roll_stiffness_Nm_per_rad * phi -
                      p.roll_damping_Nms_per_rad * roll_rate;
-  const T det = m * p.roll_inertia_kgm2 - ms_hs * ms_hs;
-  const T vy_dot = (p.roll_inertia_kgm2 * rhs_lateral - ms_hs * rhs_roll) / det;
-  const T p_dot = (m * rhs_roll - ms_hs * rhs_lateral) / det;
+  const T inv_det = T(1.0) / (m * p.roll_inertia_kgm2 - ms_hs * ms_hs);
+  const T vy_dot = (p.roll_inertia_kgm2 * rhs_lateral - ms_hs * rhs_roll) * inv_det;
+  const T p_dot = (m * rhs_roll - ms_hs * rhs_lateral) * inv_det;
   const T ay = vy_dot + vx * r;
 
   const T sin_psi = sin(x[kPsi]), cos_psi = cos(x[kPsi]);
@@ -199,8 +203,9 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   (*xdot)[kR] = (a * fy_front - b * fy_rear + mz_x) / p.yaw_inertia_kgm2;
   (*xdot)[kPhi] = roll_rate;
   (*xdot)[kP] = p_dot;
-  (*xdot)[kAxF] = (ax - x[kAxF]) / p.accel_filter_time_constant_s;
-  (*xdot)[kAyF] = (ay - x[kAyF]) / p.accel_filter_time_constant_s;
+  const T inv_filter_tau = T(1.0) / p.accel_filter_time_constant_s;
+  (*xdot)[kAxF] = (ax - x[kAxF]) * inv_filter_tau;
+  (*xdot)[kAyF] = (ay - x[kAyF]) * inv_filter_tau;
 
   if (outputs != nullptr) {
     outputs->ax_mps2 = ax;

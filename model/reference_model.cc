@@ -30,7 +30,11 @@ ReferenceOutput ReferenceModel::Targets(double delta_rw_rad, double vx_mps, doub
   out.yaw_rate_ss_radps = vx / denom * delta_rw_rad;
   out.beta_ss_rad = (b - a / l * m / (2.0 * c) * vx * vx) / denom * delta_rw_rad;
   const double g = p.gravity_mps2;
-  out.beta_bound_rad = std::atan(0.02 * mu * g);
+  if (mu != cached_mu_) {  // atan only when the friction belief changes
+    cached_mu_ = mu;
+    cached_beta_bound_rad_ = std::atan(0.02 * mu * g);
+  }
+  out.beta_bound_rad = cached_beta_bound_rad_;
   out.yaw_rate_target_radps = SignedMin(out.yaw_rate_ss_radps, 0.85 * mu * g / vx);
   out.beta_target_rad = SignedMin(out.beta_ss_rad, out.beta_bound_rad);
   return out;

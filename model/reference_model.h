@@ -49,6 +49,8 @@ class ReferenceModel {
   double beta_state_ = 0.0;
   double cached_dt_s_ = -1.0;
   double cached_blend_ = 0.0;
+  mutable double cached_mu_ = -1.0;
+  mutable double cached_beta_bound_rad_ = 0.0;
 };
 
 }  // namespace yawlab

@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+# Ceres for its Jet type: the model is tested on the scalar the fitter runs it on.
+find_package(Ceres REQUIRED)
 include(GoogleTest)
 
 # One test executable per *_test.cc, mirroring the source tree (tests/model/dynamics_test.cc tests
@@ -10,7 +12,7 @@ foreach(src ${YAWLAB_TEST_SOURCES})
   string(REPLACE ".cc" "" name "${name}")
   add_executable(${name} ${src})
   yawlab_warnings(${name})
-  target_link_libraries(${name} PRIVATE ${YAWLAB_TEST_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${YAWLAB_TEST_LIBS} Ceres::ceres GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
                                              YAWLAB_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -1,0 +1,58 @@
+// The 2-DOF reference (model/reference_model.h): eqs. 20-24, saturation, filter, derivatives.
+#include "model/reference_model.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace yawlab {
+namespace {
+
+TEST(ReferenceModel, UnsaturatedTargetsFollowEquations20To22) {
+  const VehicleParamsd p;
+  const ReferenceModel ref(p, 0.05);
+  const double vx = 20.0, delta = 0.01;
+  const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m, l = a + b, m = p.mass_kg;
+  const double c = p.cornering_stiffness_N_per_rad;
+  const double k_us = m * (b * c - a * c) / (2 * l * c * c);
+  const ReferenceOutput o = ref.Targets(delta, vx, 1.0);
+  EXPECT_DOUBLE_EQ(o.yaw_rate_ss_radps, vx / (l + k_us * vx * vx) * delta);
+  EXPECT_DOUBLE_EQ(o.beta_ss_rad, (b - a / l * m / (2 * c) * vx * vx) / (l + k_us * vx * vx) * delta);
+  // Table 1's car is nearly neutral (b > a by 14 mm): K_US is small and positive.
+  EXPECT_GT(k_us, 0.0);
+  EXPECT_LT(k_us, 2e-4);
+}
+
+TEST(ReferenceModel, TargetsSaturateAtTheAdhesionLimitsWithTheirSign) {
+  const ReferenceModel ref(VehicleParamsd(), 0.05);
+  const double vx = 22.2222, mu = 0.4, g = 9.81;
+  const ReferenceOutput right = ref.Targets(0.1, vx, mu);
+  EXPECT_DOUBLE_EQ(right.yaw_rate_target_radps, 0.85 * mu * g / vx);
+  EXPECT_DOUBLE_EQ(right.beta_bound_rad, std::atan(0.02 * mu * g));
+  EXPECT_LT(right.beta_ss_rad, 0.0);  // at 80 km/h the steady-state sideslip points left
+  EXPECT_DOUBLE_EQ(right.beta_target_rad, -right.beta_bound_rad);
+  const ReferenceOutput left = ref.Targets(-0.1, vx, mu);
+  EXPECT_DOUBLE_EQ(left.yaw_rate_target_radps, -right.yaw_rate_target_radps);
+}
+
+TEST(ReferenceModel, FilterReachesSixtyThreePercentAfterOneTimeConstant) {
+  ReferenceModel ref(VehicleParamsd(), 0.05);
+  const double dt = 1e-3;
+  ReferenceOutput o;
+  for (int k = 0; k < 50; ++k) o = ref.Step(0.005, 20.0, 1.0, dt);
+  o = ref.Step(0.005, 20.0, 1.0, dt);  // reports the state after 50 samples = one tau
+  EXPECT_NEAR(o.yaw_rate_radps / o.yaw_rate_target_radps, 1.0 - std::exp(-1.0), 1e-9);
+}
+
+TEST(ReferenceModel, DerivativeIsAnalyticAndMatchesTheFilteredSignal) {
+  ReferenceModel ref(VehicleParamsd(), 0.05);
+  const double dt = 1e-4;
+  ReferenceOutput prev = ref.Step(0.004, 20.0, 1.0, dt);
+  ReferenceOutput next = ref.Step(0.004, 20.0, 1.0, dt);
+  EXPECT_NEAR((next.yaw_rate_radps - prev.yaw_rate_radps) / dt,
+              0.5 * (prev.yaw_rate_dot_radps2 + next.yaw_rate_dot_radps2),
+              1e-6 * std::abs(prev.yaw_rate_dot_radps2));
+}
+
+}  // namespace
+}  // namespace yawlab
