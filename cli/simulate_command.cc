@@ -48,7 +48,8 @@ int Simulate(const std::vector<std::string>& argv) {
   if (args.Flag("plot")) {
     std::vector<std::string> errors;
     const auto written = RenderStandardPlots({{result.controller_name, out_dir + "/trace.csv"}},
-                                             out_dir, scenario.name + ": ", &errors);
+                                             out_dir, scenario.name + ": ",
+                                             /*with_coordination=*/false, &errors);
     std::cout << "plots: " << written.size() << " PNG files in " << out_dir << "\n";
     for (const auto& e : errors) std::cerr << "yawlab: warning: " << e << "\n";
   }

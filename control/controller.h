@@ -52,16 +52,16 @@ struct ActuatorCommand {
 // What the simulator logs at every controller sample. kNotApplicable (NaN) marks a value the
 // controller does not have; writers print it as an empty cell, never as "nan".
 struct ControllerDiagnostics {
-  double s1 = kNotApplicable;  // sideslip sliding surface, rad
-  double s2 = kNotApplicable;  // yaw-rate sliding surface, rad/s
-  double chi = kNotApplicable;  // phase-plane stability index (eq. 50)
-  double rho = kNotApplicable;  // AFS/DYC coordination weight (eq. 51)
-  double u1_N = kNotApplicable;    // corrective front lateral force
-  double u2_Nm = kNotApplicable;   // corrective yaw moment
+  double s1 = kNotApplicable;         // sideslip sliding surface, rad
+  double s2 = kNotApplicable;         // yaw-rate sliding surface, rad/s
+  double chi = kNotApplicable;        // phase-plane stability index (eq. 50)
+  double rho = kNotApplicable;        // AFS/DYC coordination weight (eq. 51)
+  double u1_N = kNotApplicable;       // corrective front lateral force
+  double u2_Nm = kNotApplicable;      // corrective yaw moment
   double mz_cmd_Nm = kNotApplicable;  // yaw moment sent to the lower layer
   std::array<double, kNumWheels> lambda_d{kNotApplicable, kNotApplicable, kNotApplicable,
                                           kNotApplicable};  // desired slip per braked wheel
-  double beta_est_rad = kNotApplicable;      // observer's sideslip
+  double beta_est_rad = kNotApplicable;                     // observer's sideslip
   double beta_dot_est_radps = kNotApplicable;
 };
 

@@ -17,20 +17,20 @@ struct Metrics {
   double peak_abs_ay_mps2 = 0;
   double peak_abs_yaw_rate_radps = 0;
   double peak_abs_roll_rad = 0;
-  double brake_effort_Nms = 0;  // integral of the sum of the four applied brake torques
-  double afs_effort_rad_s = 0;  // integral of |applied AFS correction|
-  double afs_chattering_radps = 0;     // total variation of the AFS command per second
-  double brake_chattering_Nmps = 0;    // total variation of the brake commands (summed) per second
-  double mz_chattering_Nmps = 0;       // total variation of the yaw-moment command per second
-  double speed_loss_mps = 0;           // initial minus final vx
+  double brake_effort_Nms = 0;       // integral of the sum of the four applied brake torques
+  double afs_effort_rad_s = 0;       // integral of |applied AFS correction|
+  double afs_chattering_radps = 0;   // total variation of the AFS command per second
+  double brake_chattering_Nmps = 0;  // total variation of the brake commands (summed) per second
+  double mz_chattering_Nmps = 0;     // total variation of the yaw-moment command per second
+  double speed_loss_mps = 0;         // initial minus final vx
   double time_rho_zero_s = kNotApplicable;  // time with rho = 0 (AFS only); NaN without rho
   double time_rho_between_s = kNotApplicable;
   double time_rho_one_s = kNotApplicable;
   double slip_hold_share = kNotApplicable;  // share of braked time with |lambda - lambda_d| <= 0.01
-  double longest_wheel_lock_s = 0;     // longest time any wheel spent at lambda <= -0.95
-  double duration_s = 0;               // simulated time
-  bool spun = false;                   // |beta| exceeded spin_beta_deg at some point
-  double spin_time_s = kNotApplicable;  // first time |beta| exceeded spin_beta_deg
+  double longest_wheel_lock_s = 0;          // longest time any wheel spent at lambda <= -0.95
+  double duration_s = 0;                    // simulated time
+  bool spun = false;                        // |beta| exceeded spin_beta_deg at some point
+  double spin_time_s = kNotApplicable;      // first time |beta| exceeded spin_beta_deg
 
   // Every numeric metric by its file name (units in the name), for writers and tables.
   template <class V>

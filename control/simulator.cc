@@ -116,8 +116,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     const double vx = x[kVx], vy = x[kVy];
     const double beta = std::atan2(vy, vx);
     const double speed_sq = vx * vx + vy * vy;
-    const double beta_dot =
-        speed_sq > 0 ? (vx * k1[kVy] - vy * k1[kVx]) / speed_sq : 0.0;
+    const double beta_dot = speed_sq > 0 ? (vx * k1[kVy] - vy * k1[kVx]) / speed_sq : 0.0;
     std::array<double, kNumWheels> slip{};
     for (int i = 0; i < kNumWheels; ++i) slip[i] = out.wheel[i].slip_ratio;
 
@@ -203,9 +202,9 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       result.trace.push_back(row);
     }
 
-    MetricsSample sample{t,        dt,    beta,     ref.beta_bound_rad, x[kR],
-                         ref.yaw_rate_radps, out.ay_mps2, x[kPhi], vx, &actuators.applied(),
-                         slip};
+    MetricsSample sample{
+        t,           dt,      beta, ref.beta_bound_rad,   x[kR], ref.yaw_rate_radps,
+        out.ay_mps2, x[kPhi], vx,   &actuators.applied(), slip};
     if (k < n_steps) metrics.AddPlantStep(sample);
 
     if (vx < kStopSpeed_mps) {

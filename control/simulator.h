@@ -4,9 +4,9 @@
 //
 // Every step, in order: the driver's steer and the friction under each wheel are sampled; on a
 // controller sample the controller sees the measurements at the step start and the actuators move
-// toward its command (range and rate limits); the derivative at the step start (RK4's k1, which also
-// yields the measured accelerations) is evaluated once; metrics and the trace are recorded; guards
-// end the run; then the plant advances one RK4 step.
+// toward its command (range and rate limits); the derivative at the step start (RK4's k1, which
+// also yields the measured accelerations) is evaluated once; metrics and the trace are recorded;
+// guards end the run; then the plant advances one RK4 step.
 //
 // Run status [decision] (MODEL.md): `completed`; `stopped` when vx < 1 m/s; `diverged` on any
 // NaN/Inf in the state, with the time and the offending state named (nothing non-finite is ever
@@ -103,9 +103,8 @@ void TraceRow::VisitColumns(V&& v) const {
   v("u1_N", diagnostics.u1_N);
   v("u2_Nm", diagnostics.u2_Nm);
   v("beta_est_rad", diagnostics.beta_est_rad);
-  v("beta_est_error_rad", std::isfinite(diagnostics.beta_est_rad)
-                              ? diagnostics.beta_est_rad - beta_rad
-                              : kNotApplicable);
+  v("beta_est_error_rad",
+    std::isfinite(diagnostics.beta_est_rad) ? diagnostics.beta_est_rad - beta_rad : kNotApplicable);
   v("beta_dot_est_radps", diagnostics.beta_dot_est_radps);
 }
 

@@ -1,15 +1,15 @@
 // The nonlinear 8-DOF vehicle model of the paper (section 2.1, eqs. 1-19), written once and
 // templated on the scalar: the simulator runs it on double, the Ceres fitter on ceres::Jet.
 //
-// Axes (MODEL.md): SAE body axes, x forward, y right, z down. Positive yaw rate r and positive steer
-// turn right. The left wheels sit at y = -T/2, the right ones at +T/2; front at x = a, rear at -b.
-// Positive roll phi is right side down: a right turn (ay > 0) rolls the body left (phi < 0).
+// Axes (MODEL.md): SAE body axes, x forward, y right, z down. Positive yaw rate r and positive
+// steer turn right. The left wheels sit at y = -T/2, the right ones at +T/2; front at x = a, rear
+// at -b. Positive roll phi is right side down: a right turn (ay > 0) rolls the body left (phi < 0).
 //
 // Body (I_xz = 0, Assumption 1):
 //   m*vx_dot  = m*vy*r + sum(F_x) - F_aero                                          (1)
 //   [m, ms*hs; ms*hs, Ixx] [vy_dot; p_dot] =
 //       [-m*vx*r + sum(F_y); -ms*hs*vx*r + ms*g*hs*sin(phi) - K_theta*phi - C_theta*p]  (2), (4)
-//   Izz*r_dot = a*(F_yfl + F_yfr) - b*(F_yrl + F_yrr) + T/2*((F_xfl + F_xrl) - (F_xfr + F_xrr))  (3)
+//   Izz*r_dot = a*(F_yfl + F_yfr) - b*(F_yrl + F_yrr) + T/2*((F_xfl + F_xrl) - (F_xfr + F_xrr)) (3)
 //   phi_dot   = p                                                                    (6)
 //   F_aero    = 0.5*rho_a*C_d*A_f*vx*|vx|                                            (7)
 //   X_dot = vx*cos(psi) - vy*sin(psi), Y_dot = vx*sin(psi) + vy*cos(psi), psi_dot = r
@@ -22,7 +22,8 @@
 //   Dugoff forces (eqs. 12-14, model/tire.h); tire frame to body frame (eqs. 8-9):
 //   F_x = F_t*cos(delta) - F_s*sin(delta), F_y = F_t*sin(delta) + F_s*cos(delta)
 //   lateral lag (eq. 19): F_s_dot = (F_ss - F_s) / tau, tau = RL_y / max(|v_xw|, v_min)
-//   loads (eq. 18), from the filtered ax_f, ay_f; lateral transfer dF = m*ay*h/T - ms*g*hs*sin(phi)/T
+//   loads (eq. 18), from the filtered ax_f, ay_f; lateral transfer dF = m*ay*h/T -
+//   ms*g*hs*sin(phi)/T
 //     F_zf{l,r} = m*g*b/(2l) - m*ax*h/(2l) +/- K_RSF*dF
 //     F_zr{l,r} = m*g*a/(2l) + m*ax*h/(2l) +/- (1 - K_RSF)*dF,  each clamped at >= 0
 // Wheels:
@@ -64,11 +65,20 @@ inline void SinCosSmall(const T& x, T* sin_x, T* cos_x) {
   using std::abs;
   if (abs(x) < T(kSmallAngle_rad)) {
     const T x2 = x * x;
-    *sin_x = x * (T(1.0) + x2 * (T(-1.0 / 6) + x2 * (T(1.0 / 120) + x2 * (T(-1.0 / 5040) +
-             x2 * (T(1.0 / 362880) + x2 * (T(-1.0 / 39916800) + x2 * T(1.0 / 6227020800)))))));
-    *cos_x = T(1.0) + x2 * (T(-0.5) + x2 * (T(1.0 / 24) + x2 * (T(-1.0 / 720) +
-             x2 * (T(1.0 / 40320) + x2 * (T(-1.0 / 3628800) + x2 * (T(1.0 / 479001600) +
-             x2 * T(-1.0 / 87178291200)))))));
+    *sin_x = x * (T(1.0) +
+                  x2 * (T(-1.0 / 6) +
+                        x2 * (T(1.0 / 120) +
+                              x2 * (T(-1.0 / 5040) +
+                                    x2 * (T(1.0 / 362880) +
+                                          x2 * (T(-1.0 / 39916800) + x2 * T(1.0 / 6227020800)))))));
+    *cos_x =
+        T(1.0) +
+        x2 * (T(-0.5) +
+              x2 * (T(1.0 / 24) +
+                    x2 * (T(-1.0 / 720) +
+                          x2 * (T(1.0 / 40320) +
+                                x2 * (T(-1.0 / 3628800) +
+                                      x2 * (T(1.0 / 479001600) + x2 * T(-1.0 / 87178291200)))))));
   } else {
     using std::cos;
     using std::sin;
@@ -104,8 +114,7 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   SinCosSmall(phi, &sin_phi, &cos_phi);
 
   // Normal loads (eq. 18, rear sign corrected), from the filtered accelerations.
-  const T lateral_transfer =
-      (m * x[kAyF] * p.cg_height_m - ms_hs * g * sin_phi) / p.track_width_m;
+  const T lateral_transfer = (m * x[kAyF] * p.cg_height_m - ms_hs * g * sin_phi) / p.track_width_m;
   const T m_over_2l = m / (T(2.0) * l);
   const T longitudinal_transfer = m_over_2l * x[kAxF] * p.cg_height_m;
   const T front_static = m_over_2l * g * b;
@@ -151,7 +160,7 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
 
     if (load[i] < T(0.0)) load[i] = T(0.0);
     const TireForces<T> f = DugoffForces(tire, lambda, tan_alpha, load[i], u.mu[i], vx);
-    const T& fs = x[kFs + i];  // lagged lateral force (eq. 19)
+    const T& fs = x[kFs + i];                        // lagged lateral force (eq. 19)
     const T fx_i = f.longitudinal_N * cd - fs * sd;  // eq. 8
     const T fy_i = f.longitudinal_N * sd + fs * cd;  // eq. 9
     sum_fx += fx_i;
@@ -163,9 +172,8 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
 
     const T net_torque =
         u.drive_torque_Nm[i] - u.brake_torque_Nm[i] - p.wheel_radius_m * f.longitudinal_N;
-    (*xdot)[kOmega + i] = (x[kOmega + i] <= T(0.0) && net_torque < T(0.0))
-                              ? T(0.0)
-                              : net_torque * inv_wheel_inertia;
+    (*xdot)[kOmega + i] =
+        (x[kOmega + i] <= T(0.0) && net_torque < T(0.0)) ? T(0.0) : net_torque * inv_wheel_inertia;
     if (outputs != nullptr) {
       WheelForces<T>& w = outputs->wheel[i];
       w.normal_load_N = load[i];

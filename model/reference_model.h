@@ -17,15 +17,15 @@
 namespace yawlab {
 
 struct ReferenceOutput {
-  double yaw_rate_ss_radps = 0;   // eq. 20, unsaturated
-  double beta_ss_rad = 0;         // eq. 21, unsaturated
+  double yaw_rate_ss_radps = 0;      // eq. 20, unsaturated
+  double beta_ss_rad = 0;            // eq. 21, unsaturated
   double yaw_rate_target_radps = 0;  // eq. 23 applied (before the filter)
   double beta_target_rad = 0;        // eq. 24 applied (before the filter)
-  double yaw_rate_radps = 0;      // r_d: filtered, what controllers track
-  double beta_rad = 0;            // beta_d: filtered
-  double yaw_rate_dot_radps2 = 0;  // analytic derivative of r_d
-  double beta_dot_radps = 0;       // analytic derivative of beta_d
-  double beta_bound_rad = 0;       // atan(0.02*mu*g): the sideslip bound itself
+  double yaw_rate_radps = 0;         // r_d: filtered, what controllers track
+  double beta_rad = 0;               // beta_d: filtered
+  double yaw_rate_dot_radps2 = 0;    // analytic derivative of r_d
+  double beta_dot_radps = 0;         // analytic derivative of beta_d
+  double beta_bound_rad = 0;         // atan(0.02*mu*g): the sideslip bound itself
 };
 
 class ReferenceModel {

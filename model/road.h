@@ -22,11 +22,11 @@ struct FrictionZone {
 struct FrictionMap {
   enum class Kind { kUniform, kTimeStep, kZones };
   Kind kind = Kind::kUniform;
-  double mu = 1.0;                // uniform: friction_coefficient; time_step: before the switch
-  double mu_after = 1.0;          // time_step: from switch_time_s on
-  double switch_time_s = 0.0;     // time_step
+  double mu = 1.0;                  // uniform: friction_coefficient; time_step: before the switch
+  double mu_after = 1.0;            // time_step: from switch_time_s on
+  double switch_time_s = 0.0;       // time_step
   std::vector<FrictionZone> zones;  // zones, sorted by start_x_m
-  double right_factor = 1.0;      // split-mu: right wheels see right_factor * mu
+  double right_factor = 1.0;        // split-mu: right wheels see right_factor * mu
 
   // Friction under a wheel at time t_s and ground position x_m (left or right side).
   double At(double t_s, double x_m, bool left_wheel) const;

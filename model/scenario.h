@@ -19,20 +19,20 @@ namespace yawlab {
 struct Scenario {
   std::string name;
   std::string description;
-  std::string source_file;          // where it was loaded from (for messages and reports)
-  VehicleParamsd vehicle;           // nominal: what controllers and the reference model believe
+  std::string source_file;  // where it was loaded from (for messages and reports)
+  VehicleParamsd vehicle;   // nominal: what controllers and the reference model believe
   std::map<std::string, double> plant_factors;  // vehicle field name -> factor for the plant
   double initial_speed_mps = 22.0;
   FrictionMap friction;
   SteeringProfile steering;
   double duration_s = 8.0;
-  double dt_s = 0.001;              // plant integration step (RK4)
-  double controller_dt_s = 0.001;   // controller sample time (zero-order hold); multiple of dt_s
-  double log_dt_s = 0.01;           // trace row spacing; multiple of dt_s
-  double score_from_s = 1.0;        // metrics such as the yaw-rate RMS error start here
-  double spin_beta_deg = 15.0;      // verdict `spun` when |beta| exceeds this
+  double dt_s = 0.001;               // plant integration step (RK4)
+  double controller_dt_s = 0.001;    // controller sample time (zero-order hold); multiple of dt_s
+  double log_dt_s = 0.01;            // trace row spacing; multiple of dt_s
+  double score_from_s = 1.0;         // metrics such as the yaw-rate RMS error start here
+  double spin_beta_deg = 15.0;       // verdict `spun` when |beta| exceeds this
   double terminate_beta_deg = 90.0;  // the run ends (status `spun`) beyond this sideslip
-  double drive_torque_Nm = 0.0;     // per driven wheel; 0 = coasting, as in the paper
+  double drive_torque_Nm = 0.0;      // per driven wheel; 0 = coasting, as in the paper
 
   // The plant: the nominal vehicle with plant_factors applied.
   VehicleParamsd Plant() const;

@@ -24,26 +24,39 @@ inline constexpr bool IsFront(int wheel) { return wheel == kFl || wheel == kFr; 
 // positive steer turn right; positive roll is right side down (a right turn rolls the body left,
 // phi < 0).
 enum StateIndex : int {
-  kX = 0,       // ground position, m
-  kY = 1,       // ground position, m (to the right of the initial heading)
-  kPsi = 2,     // heading, rad
-  kVx = 3,      // body longitudinal speed, m/s
-  kVy = 4,      // body lateral speed, m/s
-  kR = 5,       // yaw rate, rad/s
-  kPhi = 6,     // roll angle, rad
-  kP = 7,       // roll rate, rad/s
-  kOmega = 8,   // kOmega + wheel: wheel spin, rad/s
-  kFs = 12,     // kFs + wheel: lagged lateral tire force in the wheel frame, N (eq. 19)
-  kAxF = 16,    // filtered longitudinal acceleration for load transfer, m/s^2
-  kAyF = 17,    // filtered lateral acceleration for load transfer, m/s^2
+  kX = 0,      // ground position, m
+  kY = 1,      // ground position, m (to the right of the initial heading)
+  kPsi = 2,    // heading, rad
+  kVx = 3,     // body longitudinal speed, m/s
+  kVy = 4,     // body lateral speed, m/s
+  kR = 5,      // yaw rate, rad/s
+  kPhi = 6,    // roll angle, rad
+  kP = 7,      // roll rate, rad/s
+  kOmega = 8,  // kOmega + wheel: wheel spin, rad/s
+  kFs = 12,    // kFs + wheel: lagged lateral tire force in the wheel frame, N (eq. 19)
+  kAxF = 16,   // filtered longitudinal acceleration for load transfer, m/s^2
+  kAyF = 17,   // filtered lateral acceleration for load transfer, m/s^2
   kStateSize = 18
 };
 
-inline constexpr const char* kStateNames[kStateSize] = {
-    "x_m",        "y_m",        "psi_rad",    "vx_mps",     "vy_mps",     "yaw_rate_radps",
-    "roll_rad",   "roll_rate_radps", "omega_fl_radps", "omega_fr_radps", "omega_rl_radps",
-    "omega_rr_radps", "fs_fl_N", "fs_fr_N",  "fs_rl_N",    "fs_rr_N",    "ax_filtered_mps2",
-    "ay_filtered_mps2"};
+inline constexpr const char* kStateNames[kStateSize] = {"x_m",
+                                                        "y_m",
+                                                        "psi_rad",
+                                                        "vx_mps",
+                                                        "vy_mps",
+                                                        "yaw_rate_radps",
+                                                        "roll_rad",
+                                                        "roll_rate_radps",
+                                                        "omega_fl_radps",
+                                                        "omega_fr_radps",
+                                                        "omega_rl_radps",
+                                                        "omega_rr_radps",
+                                                        "fs_fl_N",
+                                                        "fs_fr_N",
+                                                        "fs_rl_N",
+                                                        "fs_rr_N",
+                                                        "ax_filtered_mps2",
+                                                        "ay_filtered_mps2"};
 
 template <class T>
 using State = std::array<T, kStateSize>;
@@ -64,22 +77,22 @@ using Inputd = Input<double>;
 // truth-mode ablations and tests). Filled only when asked for.
 template <class T>
 struct WheelForces {
-  T normal_load_N;          // F_z (eq. 18), clamped at >= 0
-  T slip_ratio;             // lambda (eq. 15): < 0 braking, > 0 driving
-  T tan_slip_angle;         // tan(alpha) (eq. 16), computed without atan
-  T steer_rad;              // delta_i (eqs. 10-11)
-  T wheel_speed_mps;        // v_xw (eq. 17): wheel-frame longitudinal speed of the wheel centre
-  T longitudinal_force_N;   // F_t (eq. 12), wheel frame
-  T lateral_force_ss_N;     // F_ss: steady-state Dugoff lateral force, before the lag of eq. 19
-  T force_x_N;              // F_x (eq. 8), body frame
-  T force_y_N;              // F_y (eq. 9), body frame
+  T normal_load_N;         // F_z (eq. 18), clamped at >= 0
+  T slip_ratio;            // lambda (eq. 15): < 0 braking, > 0 driving
+  T tan_slip_angle;        // tan(alpha) (eq. 16), computed without atan
+  T steer_rad;             // delta_i (eqs. 10-11)
+  T wheel_speed_mps;       // v_xw (eq. 17): wheel-frame longitudinal speed of the wheel centre
+  T longitudinal_force_N;  // F_t (eq. 12), wheel frame
+  T lateral_force_ss_N;    // F_ss: steady-state Dugoff lateral force, before the lag of eq. 19
+  T force_x_N;             // F_x (eq. 8), body frame
+  T force_y_N;             // F_y (eq. 9), body frame
 };
 
 template <class T>
 struct VehicleOutputs {
   std::array<WheelForces<T>, kNumWheels> wheel;
-  T ax_mps2;  // instantaneous body-frame acceleration at the CG: vx_dot - vy*r
-  T ay_mps2;  // vy_dot + vx*r
+  T ax_mps2;                      // instantaneous body-frame acceleration at the CG: vx_dot - vy*r
+  T ay_mps2;                      // vy_dot + vx*r
   T yaw_moment_from_x_forces_Nm;  // the T/2 * (...) term of eq. 3 (eq. 27)
 };
 

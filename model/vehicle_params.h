@@ -1,6 +1,7 @@
 // Vehicle parameters of the 8-DOF model: Table 1 of the paper (Muhammad et al., "Coordination of
 // Active Front Steering and Direct Yaw Control Systems Using MIMO Sliding Mode Control"), plus the
-// few numerical constants our [decision]s add (see model/dynamics.h and the README's Model section).
+// few numerical constants our [decision]s add (see model/dynamics.h and the README's Model
+// section).
 //
 // One struct, templated on the scalar so the same parameters drive the simulator (double) and the
 // Ceres fitter (ceres::Jet). SI units throughout, the unit in every name. One field list, Visit(),
@@ -28,37 +29,37 @@ struct FieldInfo {
 template <class T>
 struct VehicleParams {
   // Mass and geometry (Table 1).
-  T mass_kg = T(1280.0);                // m: total mass
-  T sprung_mass_kg = T(1160.0);         // m_s: sprung mass
-  T cg_to_front_axle_m = T(1.203);      // a
-  T cg_to_rear_axle_m = T(1.217);       // b
-  T track_width_m = T(1.33);            // T (front and rear)
-  T cg_height_m = T(0.5);               // h: CG height, used in load transfer (eq. 18)
-  T roll_arm_m = T(0.2);                // h_c (= h_s in eqs. 2, 4): sprung CG to roll axis
-  T yaw_inertia_kgm2 = T(2500.0);       // I_zz
-  T roll_inertia_kgm2 = T(750.0);       // I_xx_s (I_xz_s = 0, Assumption 1)
-  T wheel_radius_m = T(0.3);            // R_w
-  T wheel_inertia_kgm2 = T(2.1);        // I_w
+  T mass_kg = T(1280.0);            // m: total mass
+  T sprung_mass_kg = T(1160.0);     // m_s: sprung mass
+  T cg_to_front_axle_m = T(1.203);  // a
+  T cg_to_rear_axle_m = T(1.217);   // b
+  T track_width_m = T(1.33);        // T (front and rear)
+  T cg_height_m = T(0.5);           // h: CG height, used in load transfer (eq. 18)
+  T roll_arm_m = T(0.2);            // h_c (= h_s in eqs. 2, 4): sprung CG to roll axis
+  T yaw_inertia_kgm2 = T(2500.0);   // I_zz
+  T roll_inertia_kgm2 = T(750.0);   // I_xx_s (I_xz_s = 0, Assumption 1)
+  T wheel_radius_m = T(0.3);        // R_w
+  T wheel_inertia_kgm2 = T(2.1);    // I_w
   // Tire (Dugoff, eqs. 12-14) and tire lag (eq. 19).
   T cornering_stiffness_N_per_rad = T(40000.0);  // C_alpha, per tire
   T longitudinal_stiffness_N = T(50000.0);       // C_lambda, per tire (N per unit slip)
   T road_adhesion_reduction_s_per_m = T(0.015);  // epsilon_r
   T relaxation_length_m = T(0.3);                // RL_y
   // Roll (eqs. 4, 10, 11, 18).
-  T front_roll_stiffness_ratio = T(0.444);       // K_RSF
-  T front_roll_steer_rad_per_rad = T(-0.2);      // K_rsf
-  T rear_roll_steer_rad_per_rad = T(0.2);        // K_rsr
-  T roll_stiffness_Nm_per_rad = T(45000.0);      // K_theta
-  T roll_damping_Nms_per_rad = T(2600.0);        // C_theta
+  T front_roll_stiffness_ratio = T(0.444);   // K_RSF
+  T front_roll_steer_rad_per_rad = T(-0.2);  // K_rsf
+  T rear_roll_steer_rad_per_rad = T(0.2);    // K_rsr
+  T roll_stiffness_Nm_per_rad = T(45000.0);  // K_theta
+  T roll_damping_Nms_per_rad = T(2600.0);    // C_theta
   // Aero (eq. 7) and environment.
-  T drag_coefficient = T(0.3);                   // C_d
-  T air_density_kg_per_m3 = T(1.206);            // rho_a
-  T frontal_area_m2 = T(2.51);                   // A_f
-  T gravity_mps2 = T(9.81);                      // g
+  T drag_coefficient = T(0.3);         // C_d
+  T air_density_kg_per_m3 = T(1.206);  // rho_a
+  T frontal_area_m2 = T(2.51);         // A_f
+  T gravity_mps2 = T(9.81);            // g
   // Driver interface (section 4): road-wheel angle = steering-wheel angle / ratio.
   T steering_ratio = T(20.0);
   // [decision] numerical constants of MODEL.md.
-  T min_speed_mps = T(0.5);                 // v_min in every division by a speed
+  T min_speed_mps = T(0.5);                  // v_min in every division by a speed
   T accel_filter_time_constant_s = T(0.02);  // first-order filter of ax, ay for load transfer
 
   T wheelbase_m() const { return cg_to_front_axle_m + cg_to_rear_axle_m; }
@@ -73,7 +74,8 @@ struct VehicleParams {
     VisitImpl(*this, v);
   }
 
-  // The same parameters on another scalar (Pinocchio's model.cast<AD>()): a Jet copy for the fitter.
+  // The same parameters on another scalar (Pinocchio's model.cast<AD>()): a Jet copy for the
+  // fitter.
   template <class U>
   VehicleParams<U> cast() const {
     // Both visits walk the same list in the same order, so the i-th field maps to the i-th field.

@@ -14,8 +14,10 @@ constexpr double kRadToDeg = 57.29577951308232;
 std::string Quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";  // gnuplot's escape inside single quotes
-    else out += c;
+    if (c == '\'')
+      out += "''";  // gnuplot's escape inside single quotes
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -40,8 +42,7 @@ bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* 
     char scale[32];
     std::snprintf(scale, sizeof scale, "%.12g", s.y_scale);
     script += Quote(s.csv_file) + " using (column(" + Quote(s.x_column) + ")):(column(" +
-              Quote(s.y_column) + ")*" + scale + ") with " + s.style + " title " +
-              Quote(s.label);
+              Quote(s.y_column) + ")*" + scale + ") with " + s.style + " title " + Quote(s.label);
   }
   script += "\n";
   const std::string script_path = png_path + ".tmp." + std::to_string(getpid()) + ".gp";
@@ -69,30 +70,37 @@ bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* 
 
 std::vector<std::string> RenderStandardPlots(
     const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
-    const std::string& title_prefix, std::vector<std::string>* errors) {
+    const std::string& title_prefix, bool with_coordination, std::vector<std::string>* errors) {
   struct Figure {
     const char* file;
     const char* title;
     const char* y_label;
     std::vector<std::pair<const char*, const char*>> columns;  // (column, suffix of the label)
     double scale;
-    bool reference_once;  // reference columns drawn from the first trace only
   };
   const std::vector<Figure> figures = {
-      {"yaw_rate.png", "yaw rate vs reference", "yaw rate (deg/s)",
-       {{"yaw_rate_radps", ""}}, kRadToDeg, false},
-      {"sideslip.png", "sideslip with its bounds", "beta (deg)", {{"beta_rad", ""}}, kRadToDeg,
-       false},
-      {"lateral_acceleration.png", "lateral acceleration", "ay (m/s^2)", {{"ay_mps2", ""}}, 1.0,
-       false},
-      {"brake_torque.png", "rear brake torques", "brake torque (N*m)",
-       {{"brake_rl_Nm", " rl"}, {"brake_rr_Nm", " rr"}}, 1.0, false},
-      {"afs.png", "AFS correction (road wheel)", "AFS (deg)", {{"afs_rad", ""}}, kRadToDeg, false},
-      {"chi_rho.png", "stability index chi and coordination weight rho", "chi, rho (-)",
-       {{"chi", " chi"}, {"rho", " rho"}}, 1.0, false},
+      {"yaw_rate.png",
+       "yaw rate vs reference",
+       "yaw rate (deg/s)",
+       {{"yaw_rate_radps", ""}},
+       kRadToDeg},
+      {"sideslip.png", "sideslip with its bounds", "beta (deg)", {{"beta_rad", ""}}, kRadToDeg},
+      {"lateral_acceleration.png", "lateral acceleration", "ay (m/s^2)", {{"ay_mps2", ""}}, 1.0},
+      {"brake_torque.png",
+       "rear brake torques",
+       "brake torque (N*m)",
+       {{"brake_rl_Nm", " rl"}, {"brake_rr_Nm", " rr"}},
+       1.0},
+      {"afs.png", "AFS correction (road wheel)", "AFS (deg)", {{"afs_rad", ""}}, kRadToDeg},
+      {"chi_rho.png",
+       "stability index chi and coordination weight rho",
+       "chi, rho (-)",
+       {{"chi", " chi"}, {"rho", " rho"}},
+       1.0},
   };
   std::vector<std::string> written;
   for (const Figure& f : figures) {
+    if (!with_coordination && std::string(f.file) == "chi_rho.png") continue;
     PlotSpec spec;
     spec.title = title_prefix + f.title;
     spec.x_label = "t (s)";
@@ -109,10 +117,10 @@ std::vector<std::string> RenderStandardPlots(
                                "lines dt 2 lc rgb 'black'"});
       }
       if (std::string(f.file) == "sideslip.png") {
-        spec.series.push_back({csv, "t_s", "beta_bound_rad", "bound", kRadToDeg,
-                               "lines dt 2 lc rgb 'black'"});
-        spec.series.push_back({csv, "t_s", "beta_bound_rad", "-bound", -kRadToDeg,
-                               "lines dt 2 lc rgb 'black'"});
+        spec.series.push_back(
+            {csv, "t_s", "beta_bound_rad", "bound", kRadToDeg, "lines dt 2 lc rgb 'black'"});
+        spec.series.push_back(
+            {csv, "t_s", "beta_bound_rad", "-bound", -kRadToDeg, "lines dt 2 lc rgb 'black'"});
       }
     }
     const std::string path = out_dir + "/" + f.file;

@@ -1,6 +1,6 @@
 // Plots through gnuplot (Debian's gnuplot-nox): one PNG per quantity, any number of series, each
-// read by column name from a CSV trace. Written atomically (gnuplot renders to a temporary file that
-// is renamed on success).
+// read by column name from a CSV trace. Written atomically (gnuplot renders to a temporary file
+// that is renamed on success).
 #pragma once
 
 #include <string>
@@ -32,9 +32,10 @@ bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* 
 
 // The standard figures of one or more runs overlaid (yaw rate vs reference, sideslip with its
 // bounds, lateral acceleration, brake torques, AFS angle, chi/rho, the beta-beta_dot phase plane).
-// `traces` are (label, csv path) pairs. Returns the PNG paths written.
+// `traces` are (label, csv path) pairs; `with_coordination` adds the chi/rho figure (no trace of an
+// uncontrolled run has those columns). Returns the PNG paths written.
 std::vector<std::string> RenderStandardPlots(
     const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
-    const std::string& title_prefix, std::vector<std::string>* errors);
+    const std::string& title_prefix, bool with_coordination, std::vector<std::string>* errors);
 
 }  // namespace yawlab

@@ -69,10 +69,9 @@ std::string SummaryText(const SimulationResult& result, const Scenario& scenario
                 "brake effort           %.1f N*m*s\n"
                 "AFS effort             %.4f rad*s\n"
                 "speed loss             %.3f m/s\n",
-                scenario.name.c_str(), scenario.source_file.c_str(),
-                result.controller_name.c_str(), RunStatusName(result.status),
-                result.message.empty() ? "" : ": ", result.message.c_str(),
-                m.spun ? "spun" : "stable",
+                scenario.name.c_str(), scenario.source_file.c_str(), result.controller_name.c_str(),
+                RunStatusName(result.status), result.message.empty() ? "" : ": ",
+                result.message.c_str(), m.spun ? "spun" : "stable",
                 m.spun ? (" (|beta| > " + std::to_string(scenario.spin_beta_deg).substr(0, 4) +
                           " deg at t = " + std::to_string(m.spin_time_s).substr(0, 5) + " s)")
                              .c_str()

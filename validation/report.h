@@ -3,9 +3,8 @@
 // written as empty CSV cells and JSON nulls, never as "nan".
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "control/simulator.h"
 #include "model/scenario.h"

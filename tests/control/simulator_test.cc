@@ -145,12 +145,35 @@ TEST(Simulator, TraceHasTheInterfaceColumnsAndRunsAreBitReproducible) {
   const std::string b = TraceCsv(Simulate(s, nullptr));
   EXPECT_EQ(a, b);
   const std::string header = a.substr(0, a.find('\n'));
-  for (const char* column :
-       {"t_s", "steer_sw_deg", "delta_rw_rad", "vx_mps", "vy_mps", "yaw_rate_radps", "ax_mps2",
-        "ay_mps2", "beta_rad", "roll_rad", "omega_fl_radps", "omega_fr_radps", "omega_rl_radps",
-        "omega_rr_radps", "brake_fl_Nm", "brake_fr_Nm", "brake_rl_Nm", "brake_rr_Nm", "afs_rad",
-        "mz_cmd_Nm", "yaw_rate_ref_radps", "beta_ref_rad", "beta_bound_rad", "chi", "rho", "mu",
-        "x_m", "y_m", "psi_rad"}) {
+  for (const char* column : {"t_s",
+                             "steer_sw_deg",
+                             "delta_rw_rad",
+                             "vx_mps",
+                             "vy_mps",
+                             "yaw_rate_radps",
+                             "ax_mps2",
+                             "ay_mps2",
+                             "beta_rad",
+                             "roll_rad",
+                             "omega_fl_radps",
+                             "omega_fr_radps",
+                             "omega_rl_radps",
+                             "omega_rr_radps",
+                             "brake_fl_Nm",
+                             "brake_fr_Nm",
+                             "brake_rl_Nm",
+                             "brake_rr_Nm",
+                             "afs_rad",
+                             "mz_cmd_Nm",
+                             "yaw_rate_ref_radps",
+                             "beta_ref_rad",
+                             "beta_bound_rad",
+                             "chi",
+                             "rho",
+                             "mu",
+                             "x_m",
+                             "y_m",
+                             "psi_rad"}) {
     EXPECT_NE(("," + header + ",").find("," + std::string(column) + ","), std::string::npos)
         << column;
   }

@@ -75,7 +75,7 @@ TEST(Dynamics, LowLateralAccelerationSteadyStateMatchesTwoDofModel) {
   VehicleParamsd p;
   p.front_roll_steer_rad_per_rad = 0.0;
   p.rear_roll_steer_rad_per_rad = 0.0;
-  p.air_density_kg_per_m3 = 0.0;  // hold the speed
+  p.air_density_kg_per_m3 = 0.0;                             // hold the speed
   const double delta = 10.0 * kDegToRad / p.steering_ratio;  // 10 deg at the steering wheel
   const Stated x = Integrate(p, InitialState(p, 20.0), UniformInput(0.9, delta), 6.0);
   ReferenceModel ref(p, 0.05);
@@ -99,8 +99,8 @@ TEST(Dynamics, RollSteerActsAsTheSteadyStateRollTimesItsCoefficients) {
   // Roll balance: phi = -ms*hs*ay / (K_theta - ms*g*hs) in the steady state.
   const double ms_hs = p.sprung_mass_kg * p.roll_arm_m;
   const double ay = x[kVx] * x[kR];
-  EXPECT_NEAR(x[kPhi] / (-ms_hs * ay / (p.roll_stiffness_Nm_per_rad - ms_hs * p.gravity_mps2)),
-              1.0, 0.03);
+  EXPECT_NEAR(x[kPhi] / (-ms_hs * ay / (p.roll_stiffness_Nm_per_rad - ms_hs * p.gravity_mps2)), 1.0,
+              0.03);
   // And it adds oversteer: more yaw rate than without it.
   EXPECT_GT(effective, delta);
 }

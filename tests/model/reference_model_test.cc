@@ -17,7 +17,8 @@ TEST(ReferenceModel, UnsaturatedTargetsFollowEquations20To22) {
   const double k_us = m * (b * c - a * c) / (2 * l * c * c);
   const ReferenceOutput o = ref.Targets(delta, vx, 1.0);
   EXPECT_DOUBLE_EQ(o.yaw_rate_ss_radps, vx / (l + k_us * vx * vx) * delta);
-  EXPECT_DOUBLE_EQ(o.beta_ss_rad, (b - a / l * m / (2 * c) * vx * vx) / (l + k_us * vx * vx) * delta);
+  EXPECT_DOUBLE_EQ(o.beta_ss_rad,
+                   (b - a / l * m / (2 * c) * vx * vx) / (l + k_us * vx * vx) * delta);
   // Table 1's car is nearly neutral (b > a by 14 mm): K_US is small and positive.
   EXPECT_GT(k_us, 0.0);
   EXPECT_LT(k_us, 2e-4);

@@ -21,8 +21,7 @@ TEST(Dugoff, SmallSlipIsLinearInTheStiffnesses) {
 TEST(Dugoff, CombinedForceNeverExceedsTheFrictionCircle) {
   for (double lambda = -1.0; lambda <= 0.5; lambda += 0.01) {
     for (double alpha = -1.2; alpha <= 1.2; alpha += 0.01) {
-      const TireForces<double> f =
-          DugoffForces(kTire, lambda, std::tan(alpha), 3500.0, 0.8, 25.0);
+      const TireForces<double> f = DugoffForces(kTire, lambda, std::tan(alpha), 3500.0, 0.8, 25.0);
       ASSERT_TRUE(std::isfinite(f.lateral_N) && std::isfinite(f.longitudinal_N));
       ASSERT_LE(std::hypot(f.lateral_N, f.longitudinal_N), 0.8 * 3500.0 * (1 + 1e-12))
           << "lambda " << lambda << " alpha " << alpha;
