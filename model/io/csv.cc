@@ -135,8 +135,11 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 
   const int time_index = time_column.empty() ? -1 : table.ColumnIndex(time_column);
   if (!time_column.empty() && time_index < 0) {
+    const bool other_separator =
+        table.columns.size() == 1 && table.columns[0].find_first_of(";\t") != std::string::npos;
     throw InputError(Where(file, 1) + ": no time column '" + time_column +
-                     "' in the header (the columns are: " + ColumnList(table.columns) + ")");
+                     "' in the header (the columns are: " + ColumnList(table.columns) + ")" +
+                     (other_separator ? "; the fields must be separated by commas" : ""));
   }
 
   const size_t width = table.columns.size();

@@ -189,6 +189,27 @@ std::string Quoted(const std::vector<std::string>& names, const char* quote) {
   return out;
 }
 
+// A hint for the hand-edit mistakes behind most parse errors, from the text at the error.
+std::string HintFor(const std::string& text, size_t offset, size_t bytes_read) {
+  const char c = offset < text.size() ? text[offset] : '\0';
+  if (c == '/' || c == '#') return " (JSON has no comments)";
+  if (c == '\'') return " (JSON strings take double quotes)";
+  if (text.compare(offset, 3, "NaN") == 0 || text.compare(offset, 3, "nan") == 0 ||
+      text.compare(offset, 8, "Infinity") == 0 || text.compare(offset, 3, "inf") == 0) {
+    return " (JSON has no NaN or Infinity; give a finite number)";
+  }
+  if (c == '}' || c == ']') {
+    const size_t before =
+        offset == 0 ? std::string::npos : text.find_last_not_of(" \t\r\n", offset - 1);
+    if (before != std::string::npos && text[before] == ',') {
+      return " (a comma before the closing bracket?)";
+    }
+  }
+  // The parser ran off the end of the text (in a string, a number or between tokens).
+  if (bytes_read >= text.size()) return " (is the file truncated?)";
+  return "";
+}
+
 }  // namespace
 
 nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
@@ -202,10 +223,7 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
     // e.byte counts the characters read, the offending one included.
     const size_t offset = e.byte > 0 ? e.byte - 1 : 0;
     std::string detail = ParseErrorDetail(e.what());
-    // The parser ran off the end of the text (in a string, a number or between tokens).
-    if (detail.find("unexpected end of input") != std::string::npos || e.byte >= text.size()) {
-      detail += " (is the file truncated?)";
-    }
+    detail += HintFor(text, offset, e.byte);
     throw InputError(Position(file, text, offset) + ": invalid JSON: " + detail);
   } catch (const json::out_of_range& e) {
     // 406 "number overflow parsing '1e999'": a number beyond the range of a double.

@@ -110,6 +110,7 @@ TEST(ReadCsvTest, MissingTimeColumn) {
       Contains(CsvError("time,a\n0,1\n"),
                "trace.csv:1: no time column 't_s' in the header (the columns are: time, a)"));
   EXPECT_TRUE(Contains(CsvError("time,a\n0,1\n", "time_s"), "no time column 'time_s'"));
+  EXPECT_TRUE(Contains(CsvError("t_s;a\n0;1\n"), "the fields must be separated by commas"));
   // Without a time column to check, any numeric table reads.
   EXPECT_EQ(ParseCsvText("a,b\n2,1\n1,2\n", "table.csv", "").rows.size(), 2u);
 }

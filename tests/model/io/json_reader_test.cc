@@ -98,6 +98,21 @@ TEST(ParseJsonTextTest, NanLiteralIsAParseError) {
   EXPECT_TRUE(Contains(message, "f.json:1:7: invalid JSON"));
 }
 
+TEST(ParseJsonTextTest, HintsForCommonHandEdits) {
+  EXPECT_TRUE(Contains(ErrorOf([] { ParseJsonText("{\"a\": 1,\n}", "f.json"); }),
+                       "f.json:2:1: invalid JSON"));
+  EXPECT_TRUE(Contains(ErrorOf([] { ParseJsonText("{\"a\": 1,\n}", "f.json"); }),
+                       "(a comma before the closing bracket?)"));
+  EXPECT_TRUE(Contains(ErrorOf([] { ParseJsonText("{\"a\": [1, 2, ]}", "f.json"); }),
+                       "(a comma before the closing bracket?)"));
+  EXPECT_TRUE(Contains(ErrorOf([] { ParseJsonText("{\"a\": 1 // one\n}", "f.json"); }),
+                       "(JSON has no comments)"));
+  EXPECT_TRUE(Contains(ErrorOf([] { ParseJsonText("{'a': 1}", "f.json"); }),
+                       "(JSON strings take double quotes)"));
+  EXPECT_TRUE(Contains(ErrorOf([] { ParseJsonText("{\"a\": Infinity}", "f.json"); }),
+                       "(JSON has no NaN or Infinity; give a finite number)"));
+}
+
 TEST(ParseJsonTextTest, HugeNumberIsNotFinite) {
   const std::string message = ErrorOf([] { ParseJsonText("{\n\"a\": 1e999}", "f.json"); });
   EXPECT_TRUE(Contains(message, "f.json:2:6"));

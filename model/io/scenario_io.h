@@ -1,0 +1,56 @@
+// Scenario files (data/scenarios/*.json): which vehicle, which plant, which road, which steering,
+// how long and at which steps. Every key is checked strictly (json_reader.h); units are in the key
+// names. The format:
+//
+//   name               string, required
+//   description        string, optional
+//   vehicle            path of a vehicle file relative to the scenario file's folder (or an
+//                      embedded vehicle object, vehicle_io.h), required
+//   plant_factors      optional object {vehicle field name: factor in [0.1, 10]}; the plant
+//   (factors
+//                      applied) must pass the same range and physics checks as a vehicle file
+//   initial_speed_mps  (0.5, 80]
+//   friction           {"type": "uniform", "friction_coefficient"}
+//                      {"type": "time_step", "friction_coefficient", "friction_after",
+//                       "switch_time_s"}
+//                      {"type": "zones", "zones": [{"start_x_m", "friction_coefficient"}, ...]}
+//                      (start_x_m strictly increasing); each with an optional "right_side_factor"
+//                      (split-mu, default 1, [0.05, 20]); every mu in [0.05, 1.5]
+//   steering           {"type": ..., amplitudes "amplitude_sw_deg" in [-720, 720]}:
+//                      ramp: start_s, end_s (> start_s), amplitude_sw_deg
+//                      step: start_s, amplitude_sw_deg, rate_deg_per_s (default 0 = instant)
+//                      sine: start_s, amplitude_sw_deg, period_s, cycles (default 1)
+//                      paper_dlc: start_s, amplitude_sw_deg, period_s, pause_s
+//                      sine_with_dwell: start_s, amplitude_sw_deg, frequency_hz (default 0.7),
+//                        dwell_s (default 0.5)
+//                      increasing: start_s, rate_deg_per_s (non-zero), amplitude_sw_deg (cap,
+//                        default 0 = none)
+//                      table: csv (relative to the scenario file; columns t_s, steer_sw_deg)
+//   duration_s         [0.01, 600]
+//   dt_s               default 0.001, [1e-5, 0.01]
+//   controller_dt_s    default dt_s; an integer multiple of dt_s
+//   log_dt_s           default 0.01; an integer multiple of dt_s
+//   score_from_s       default 1, [0, duration_s)
+//   spin_beta_deg      default 15, [0.1, 90]
+//   terminate_beta_deg default 90, [spin_beta_deg, 180]
+//   drive_torque_Nm    default 0, [-5000, 5000] per driven wheel
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "model/io/errors.h"
+#include "model/scenario.h"
+
+namespace yawlab {
+
+// Loads a scenario file (and the vehicle file and steering table it refers to). Throws InputError
+// naming the file at fault (the scenario, or the vehicle or CSV file it refers to) and the key
+// path or line. Scenario::source_file is `path`.
+Scenario LoadScenario(const std::string& path);
+
+// Reads a scenario object as if it were the content of `file` (relative paths resolve against
+// `file`'s folder).
+Scenario ReadScenario(const nlohmann::json& value, const std::string& file);
+
+}  // namespace yawlab
