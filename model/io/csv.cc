@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -183,6 +184,10 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 }
 
 CsvTable ReadCsv(const std::string& path, const std::string& time_column) {
+  std::error_code error_code;
+  if (std::filesystem::is_directory(path, error_code)) {
+    throw InputError(path + ": cannot read file (it is a directory)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int error = errno;

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -244,6 +245,10 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
 }
 
 nlohmann::json ParseJsonFile(const std::string& path) {
+  std::error_code error_code;
+  if (std::filesystem::is_directory(path, error_code)) {
+    throw InputError(path + ": cannot read file (it is a directory)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int error = errno;

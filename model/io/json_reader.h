@@ -6,7 +6,8 @@
 // was expected and found. Finish() then rejects every key nobody asked for, suggesting the nearest
 // valid one, so a typo never silently falls back to a default:
 //
-//   JsonObjectReader r(ParseJsonFile(path), path);
+//   const nlohmann::json root = ParseJsonFile(path);  // must outlive the readers
+//   JsonObjectReader r(root, path);
 //   const double duration_s = r.Number("duration_s", 0.01, 600, "s");
 //   JsonObjectReader friction = r.Object("friction");
 //   ...
@@ -47,6 +48,9 @@ class JsonObjectReader {
   // `value` must be a JSON object (else InputError) and must outlive the reader and every reader
   // made from it. `key_prefix` is the dotted path of `value` in its file ("" for the top level).
   JsonObjectReader(const nlohmann::json& value, std::string file, std::string key_prefix = "");
+  // A reader keeps a pointer to its object: a temporary would dangle.
+  JsonObjectReader(const nlohmann::json&& value, std::string file,
+                   std::string key_prefix = "") = delete;
 
   // A required finite number in [min, max] (JSON integers are accepted; booleans, strings, null,
   // NaN and infinities are not). `unit` ("s", "deg", ...) is only for the messages.

@@ -56,6 +56,11 @@ TEST(ReadCsvTest, MissingFile) {
   EXPECT_TRUE(Contains(message, "/nonexistent/trace.csv: cannot open file"));
 }
 
+TEST(ReadCsvTest, DirectoryIsNotAFile) {
+  EXPECT_TRUE(
+      Contains(ErrorOf([] { ReadCsv("/tmp"); }), "/tmp: cannot read file (it is a directory)"));
+}
+
 TEST(ReadCsvTest, ColumnWithAnEmptyCellNamesTheLine) {
   const CsvTable table = ParseCsvText("t_s,rho\n0,1\n1,\n2,3\n", "trace.csv");
   EXPECT_TRUE(

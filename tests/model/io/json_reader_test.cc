@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 namespace yawlab {
 namespace {
@@ -59,6 +60,12 @@ TEST(ParseJsonFileTest, MissingFileNamesTheFile) {
   EXPECT_TRUE(Contains(message, "/nonexistent/dir/x.json"));
   EXPECT_TRUE(Contains(message, "cannot open"));
   EXPECT_TRUE(Contains(message, "No such file"));
+}
+
+TEST(ParseJsonFileTest, DirectoryIsNotAFile) {
+  const std::string dir = ::testing::TempDir();
+  EXPECT_TRUE(Contains(ErrorOf([&] { ParseJsonFile(dir); }),
+                       dir + ": cannot read file (it is a directory)"));
 }
 
 TEST(ParseJsonFileTest, EmptyFile) {
@@ -148,6 +155,10 @@ TEST(FormatNumberForMessageTest, ShortestForm) {
   EXPECT_EQ(FormatNumberForMessage(1e-5), "1e-05");
   EXPECT_EQ(FormatNumberForMessage(22.2222222222), "22.2222222222");
 }
+
+// A reader keeps a pointer to its object, so it cannot be built from a temporary.
+static_assert(!std::is_constructible_v<JsonObjectReader, json&&, std::string>);
+static_assert(std::is_constructible_v<JsonObjectReader, const json&, std::string>);
 
 TEST(JsonObjectReaderTest, ReadsEveryKind) {
   const json j = json::parse(R"({
