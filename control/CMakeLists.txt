@@ -1,8 +1,15 @@
-# control: the controller interface, actuators, metrics and the closed-loop simulation.
+# control: the controller interface, actuators, metrics and the closed-loop simulation; the
+# nominal model the controllers believe, the sideslip observer, the MSMC upper layer with its
+# coordination, the slip-controller lower layer, and the MAC baseline.
 add_library(yawlab_control
   actuators.cc
+  mac.cc
   metrics.cc
+  msmc.cc
+  nominal_model.cc
+  observer.cc
   simulator.cc
+  slip_controller.cc
 )
 target_include_directories(yawlab_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(yawlab_control PUBLIC yawlab_model)

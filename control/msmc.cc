@@ -1,0 +1,166 @@
+#include "control/msmc.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "control/nominal_model.h"
+#include "model/scenario.h"
+
+namespace yawlab {
+
+const char* CoordinationModeName(CoordinationMode mode) {
+  switch (mode) {
+    case CoordinationMode::kPaper:
+      return "paper";
+    case CoordinationMode::kBoundedBeta:
+      return "bounded_beta";
+    case CoordinationMode::kFull:
+      return "full";
+  }
+  return "?";
+}
+
+const char* GainPlacementName(GainPlacement placement) {
+  return placement == GainPlacement::kInside ? "inside" : "outside";
+}
+
+void SolveAllocation(const AllocationProblem& q, double* u1, double* u2) {
+  // Normal equations of the stacked problem.
+  const double a11 = q.ws1 * q.g11, a21 = q.ws2 * q.g21, a22 = q.ws2 * q.g22;
+  const double c1 = q.ws1 * q.v1, c2 = q.ws2 * q.v2;
+  const double h11 = a11 * a11 + a21 * a21 + q.wu1 * q.wu1;
+  const double h12 = a21 * a22;
+  const double h22 = a22 * a22 + q.wu2 * q.wu2;
+  const double b1 = a11 * c1 + a21 * c2, b2 = a22 * c2;
+  const auto cost = [&](double x1, double x2) {
+    const double e1 = a11 * x1 - c1, e2 = a21 * x1 + a22 * x2 - c2;
+    return e1 * e1 + e2 * e2 + q.wu1 * q.wu1 * x1 * x1 + q.wu2 * q.wu2 * x2 * x2;
+  };
+  const auto clamp1 = [&](double x) { return std::clamp(x, -q.u1_max, q.u1_max); };
+  const auto clamp2 = [&](double x) { return std::clamp(x, -q.u2_max, q.u2_max); };
+  const double det = h11 * h22 - h12 * h12;
+  double best1 = 0, best2 = 0, best = cost(0, 0);
+  const auto consider = [&](double x1, double x2) {
+    const double c = cost(x1, x2);
+    if (c < best) {
+      best = c;
+      best1 = x1;
+      best2 = x2;
+    }
+  };
+  if (det > 0) {
+    const double x1 = (h22 * b1 - h12 * b2) / det, x2 = (h11 * b2 - h12 * b1) / det;
+    if (std::abs(x1) <= q.u1_max && std::abs(x2) <= q.u2_max) {
+      *u1 = x1;
+      *u2 = x2;
+      return;
+    }
+  }
+  // The optimum lies on the box's boundary: each edge's 1-D optimum (clamped: corners included).
+  for (double s : {-1.0, 1.0}) {
+    const double x1 = s * q.u1_max;
+    consider(x1, h22 > 0 ? clamp2((b2 - h12 * x1) / h22) : 0.0);
+    const double x2 = s * q.u2_max;
+    consider(h11 > 0 ? clamp1((b1 - h12 * x2) / h11) : 0.0, x2);
+  }
+  *u1 = best1;
+  *u2 = best2;
+}
+
+MsmcController::MsmcController(const MsmcConfig& config, std::string name)
+    : config_(config), name_(std::move(name)) {}
+
+void MsmcController::Reset(const Scenario& scenario) {
+  p_ = scenario.vehicle;
+  reference_ = std::make_unique<ReferenceModel>(p_, config_.reference_time_constant_s);
+  observer_ = std::make_unique<SideslipObserver>(p_, config_.observer);
+  slip_ = std::make_unique<SlipController>(p_, config_.slip);
+  applied_ = ActuatorCommand();
+}
+
+ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) {
+  const double mu = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
+  const ObserverOutput est = observer_->Update(m, YawMomentOfBrakes(p_, applied_), mu, dt_s);
+  const double beta = config_.use_true_beta ? m.truth.beta_rad : est.beta_rad;
+  const double beta_dot = config_.use_true_beta ? m.truth.beta_dot_radps : est.beta_dot_radps;
+  const double vx = std::max(m.vx_mps, p_.min_speed_mps);
+  const double r = m.yaw_rate_radps;
+  const ReferenceOutput ref = reference_->Step(m.delta_driver_rad, vx, mu, dt_s);
+  const BicycleForces f = NominalBicycleForces(p_, beta, r, vx, m.delta_driver_rad, m.ax_mps2, mu);
+
+  const bool bounded = config_.mode == CoordinationMode::kBoundedBeta;
+  const double bound = ref.beta_bound_rad;
+  const double s1 = bounded ? beta - std::clamp(beta, -bound, bound) : beta - ref.beta_rad;
+  const double zeta1 = bounded ? 0.0 : ref.beta_dot_radps;
+  const double s2 = r - ref.yaw_rate_radps;
+  const double zeta2 = ref.yaw_rate_dot_radps2;
+  const double t1 = std::tanh(s1 / config_.phi1_rad), t2 = std::tanh(s2 / config_.phi2_radps);
+  const double v1 = zeta1 - f.f1_radps - config_.k1_radps * t1;
+  const double v2 = zeta2 - f.f2_radps2 - config_.k2_radps2 * t2;
+
+  const double m_vx = p_.mass_kg * vx, izz = p_.yaw_inertia_kgm2, a = p_.cg_to_front_axle_m;
+  const double chi = config_.coordination.Chi(beta, beta_dot);
+  const double rho = config_.coordination.Rho(chi);
+  const bool afs_only = config_.coordination.rho_fixed && rho <= 0.0;
+  const bool dyc_only = config_.coordination.rho_fixed && rho >= 1.0;
+  const double c_axle = 2.0 * p_.cornering_stiffness_N_per_rad;
+  const double u1_max = dyc_only ? 0.0 : c_axle * config_.limits.afs_max_rad;
+  const double u2_max =
+      afs_only ? 0.0 : 0.5 * p_.track_width_m * config_.limits.brake_max_Nm / p_.wheel_radius_m;
+
+  double u1 = 0, u2 = 0;         // the upper layer's U
+  double afs_force = 0, mz = 0;  // what goes to the actuators
+  if (bounded) {
+    AllocationProblem q;
+    q.ws1 = (std::abs(beta) > bound ? config_.beta_weight : 0.0) * m_vx;
+    q.ws2 = izz;
+    q.g11 = 1.0 / m_vx;
+    q.g21 = a / izz;
+    q.g22 = 1.0 / izz;
+    q.v1 = v1;
+    q.v2 = v2;
+    q.wu1 = (rho + config_.allocation_epsilon) / c_axle;
+    q.wu2 = (1.0 - rho + config_.allocation_epsilon) /
+            (0.5 * p_.track_width_m * config_.dyc_reference_force_N);
+    q.u1_max = u1_max;
+    q.u2_max = u2_max;
+    SolveAllocation(q, &u1, &u2);
+    afs_force = u1;
+    mz = u2;
+  } else {
+    if (config_.gain_placement == GainPlacement::kInside) {
+      u1 = m_vx * v1;
+      u2 = -a * m_vx * v1 + izz * v2;
+    } else {  // eq. 49 as printed, with the gains scaled by G_hat^-1's diagonal
+      const double w1 = zeta1 - f.f1_radps, w2 = zeta2 - f.f2_radps2;
+      u1 = m_vx * w1 - m_vx * config_.k1_radps * t1;
+      u2 = -a * m_vx * w1 + izz * w2 - izz * config_.k2_radps2 * t2;
+    }
+    const bool paper = config_.mode == CoordinationMode::kPaper;
+    afs_force = std::clamp(paper ? (1.0 - rho) * u1 : u1, -u1_max, u1_max);
+    mz = std::clamp(paper ? rho * u2 : u2, -u2_max, u2_max);
+  }
+
+  ActuatorCommand command;
+  command.afs_rad = afs_force / c_axle;
+  LowerLayerContext context;
+  context.beta_rad = beta;
+  context.delta_front_rad = m.delta_driver_rad + applied_.afs_rad;
+  context.mu = mu;
+  command.brake_torque_Nm = slip_->Step(mz, m, context, dt_s, d);
+
+  if (d != nullptr) {
+    d->s1 = s1;
+    d->s2 = s2;
+    d->chi = chi;
+    d->rho = rho;
+    d->u1_N = u1;
+    d->u2_Nm = u2;
+    d->mz_cmd_Nm = mz;
+    d->beta_est_rad = est.beta_rad;
+    d->beta_dot_est_radps = est.beta_dot_radps;
+  }
+  return command;
+}
+
+}  // namespace yawlab

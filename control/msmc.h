@@ -1,0 +1,98 @@
+// The paper's controller: the MIMO sliding-mode upper layer (eqs. 25-49) with the phase-plane
+// coordination of AFS and DYC (eqs. 50-51), on top of the wheel-slip lower layer (eqs. 52-62,
+// slip_controller.h) and the sideslip observer (observer.h).
+//
+// Upper layer. Outputs y = [beta, r], inputs U = [U1 = Delta_y_c (front corrective lateral force,
+// N), U2 = M_z (yaw moment, N*m)]:
+//   [beta_dot; r_dot] = f(x) + G U,  G = [1/(m vx), 0; a/Izz, 1/Izz]          (30)
+//   S = [beta - beta_d; r - r_d]                                                 (31)
+//   U = G_hat^-1 (zeta_d - f_hat - K tanh(S/phi)),  G_hat^-1 = [m vx, 0; -a m vx, Izz]   (36, 49)
+// [decision] (CONTROL.md) the eq. 36 form with K inside G^-1, as the stability proof (eqs. 40-44)
+// uses; K1 is in rad/s, K2 in rad/s^2. gain_placement "outside" gives eq. 49 as printed,
+// U = G_hat^-1 (zeta_d - f_hat) - diag(m vx, Izz) K tanh(S/phi), with the same gain units.
+// f_hat from eqs. 28-29 (nominal_model.h) with the driver's road-wheel angle, so U1 is the whole
+// AFS correction: ddelta = U1 / (2*C_alpha_hat).
+//
+// Coordination (config `coordination`), chi and rho from the observer's beta, beta_dot:
+//   paper         AFS gets (1 - rho)*U1, DYC rho*U2, exactly as the paper describes;
+//   bounded_beta  [decision] the paper's stated goal taken literally: S1 = beta - clamp(beta,
+//                 -beta_max, beta_max) (a dead zone: the sideslip channel acts only outside the
+//                 bound, beta_max = atan(0.02 mu g)), and U from the weighted least-squares
+//                 allocation min |W_s (G U - v)|^2 + |W_u(rho) U|^2 within the actuator limits,
+//                 v = zeta_d - f_hat - K tanh(S/phi), W_s = diag(w_beta*m*vx, Izz) with w_beta = 0
+//                 inside the bound, W_u = diag((rho + eps)/(2 C_alpha), (1 - rho + eps)/(T/2 *
+//                 F_ref)) so AFS is cheap at rho = 0 and DYC cheap at rho = 1;
+//   full          both inputs, always, no coordination (ablation).
+// Ablations "AFS only" / "DYC only" fix rho at 0 / 1 and also remove the other actuator.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "control/actuators.h"
+#include "control/controller.h"
+#include "control/coordination.h"
+#include "control/observer.h"
+#include "control/slip_controller.h"
+#include "model/reference_model.h"
+#include "model/vehicle_params.h"
+
+namespace yawlab {
+
+enum class CoordinationMode { kPaper, kBoundedBeta, kFull };
+enum class GainPlacement { kInside, kOutside };
+const char* CoordinationModeName(CoordinationMode mode);
+const char* GainPlacementName(GainPlacement placement);
+
+struct MsmcConfig {
+  CoordinationMode mode = CoordinationMode::kBoundedBeta;
+  GainPlacement gain_placement = GainPlacement::kInside;
+  double k1_radps = 0.25;   // sideslip surface gain
+  double k2_radps2 = 5.8;   // yaw-rate surface gain
+  double phi1_rad = 0.005;  // boundary layers
+  double phi2_radps = 0.004;
+  CoordinationConfig coordination;
+  // bounded_beta allocation
+  double beta_weight = 1.0;               // w_beta outside the bound
+  double allocation_epsilon = 1e-4;       // eps in W_u
+  double dyc_reference_force_N = 3000.0;  // F_ref in W_u
+  SlipControllerConfig slip;
+  ObserverConfig observer;
+  bool use_true_beta = false;     // ablation: the plant's beta instead of the observer's
+  double friction_belief = -1.0;  // < 0: the true mu (as in the paper), else a fixed value
+  double reference_time_constant_s = 0.05;
+  ActuatorLimits limits;  // for the allocation's bounds (the plant applies its own)
+};
+
+class MsmcController final : public Controller {
+ public:
+  explicit MsmcController(const MsmcConfig& config, std::string name = "msmc");
+  std::string Name() const override { return name_; }
+  void Reset(const Scenario& scenario) override;
+  ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override;
+  void Applied(const ActuatorCommand& applied) override { applied_ = applied; }
+  const MsmcConfig& config() const { return config_; }
+
+ private:
+  MsmcConfig config_;
+  std::string name_;
+  VehicleParamsd p_;
+  std::unique_ptr<ReferenceModel> reference_;
+  std::unique_ptr<SideslipObserver> observer_;
+  std::unique_ptr<SlipController> slip_;
+  ActuatorCommand applied_;
+};
+
+// The bounded-beta allocation on its own (for tests): minimises |A U - c|^2 with
+// A = [W_s G; W_u], c = [W_s v; 0], subject to |U1| <= u1_max, |U2| <= u2_max (exact for two
+// variables: the best of the unconstrained point and the box's edges and corners).
+struct AllocationProblem {
+  double ws1, ws2;       // W_s diagonal
+  double g11, g21, g22;  // G (g12 = 0)
+  double v1, v2;
+  double wu1, wu2;  // W_u diagonal
+  double u1_max, u2_max;
+};
+void SolveAllocation(const AllocationProblem& problem, double* u1, double* u2);
+
+}  // namespace yawlab
