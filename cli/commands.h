@@ -11,5 +11,6 @@ namespace yawlab::cli {
 std::string DataDir();
 
 int Simulate(const std::vector<std::string>& args);
+int Compare(const std::vector<std::string>& args);
 
 }  // namespace yawlab::cli

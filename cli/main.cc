@@ -22,7 +22,8 @@ const char kUsage[] =
     "yawlab " YAWLAB_VERSION
     ": a workbench for vehicle lateral-stability controllers (AFS + DYC, MIMO sliding mode)\n"
     "usage: yawlab <verb> [options]   (yawlab <verb> --help for each)\n"
-    "  simulate   run one scenario, write trace.csv and metrics.json\n";
+    "  simulate   run one scenario, write trace.csv and metrics.json\n"
+    "  compare    every controller on every scenario: table, plots, report\n";
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
   args.erase(args.begin());
   try {
     if (verb == "simulate") return yawlab::cli::Simulate(args);
+    if (verb == "compare") return yawlab::cli::Compare(args);
     std::cerr << "yawlab: unknown verb '" << verb << "'\n" << kUsage;
     return 2;
   } catch (const yawlab::cli::UsageError& e) {

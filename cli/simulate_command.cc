@@ -3,6 +3,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "control/io/controller_io.h"
 #include "control/simulator.h"
 #include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
@@ -13,11 +14,11 @@ namespace yawlab::cli {
 
 namespace {
 const char kSimulateHelp[] =
-    "usage: yawlab simulate [--scenario FILE] [--controller none] [--vehicle FILE] [--out DIR]\n"
-    "                       [--plot]\n"
+    "usage: yawlab simulate [--scenario FILE] [--controller none|FILE] [--vehicle FILE]\n"
+    "                       [--out DIR] [--plot]\n"
     "Runs one scenario and writes DIR/trace.csv and DIR/metrics.json (and PNG plots with --plot).\n"
     "  --scenario FILE   scenario JSON (default: DATA/scenarios/jturn_slippery.json)\n"
-    "  --controller      'none' (the uncontrolled car)\n"
+    "  --controller      'none' (the uncontrolled car, default) or a controller file\n"
     "  --vehicle FILE    replace the scenario's nominal vehicle (plant factors still apply)\n"
     "  --out DIR         output folder (default: results/<scenario name>)\n"
     "  --plot            also render PNG plots with gnuplot\n"
@@ -34,14 +35,14 @@ int Simulate(const std::vector<std::string>& argv) {
   Scenario scenario =
       LoadScenario(args.Get("scenario", DataDir() + "/scenarios/jturn_slippery.json"));
   if (args.Has("vehicle")) scenario.vehicle = LoadVehicle(args.Get("vehicle", ""));
-  const std::string controller = args.Get("controller", "none");
-  if (controller != "none") {
-    throw UsageError("--controller '" + controller +
-                     "': only 'none' is available until the control stack lands");
-  }
+  const ControllerSpec spec = LoadControllerSpec(args.Get("controller", "none"));
   const std::string out_dir = args.Get("out", "results/" + scenario.name);
 
-  const SimulationResult result = Simulate(scenario, nullptr);
+  SimulationOptions options;
+  options.actuator_limits = spec.limits;
+  const std::unique_ptr<Controller> controller = MakeController(spec);
+  SimulationResult result = Simulate(scenario, controller.get(), options);
+  result.controller_name = spec.name;
   WriteRunOutputs(out_dir, result, scenario);
   std::cout << SummaryText(result, scenario);
   std::cout << "wrote " << out_dir << "/trace.csv, " << out_dir << "/metrics.json\n";
@@ -49,7 +50,7 @@ int Simulate(const std::vector<std::string>& argv) {
     std::vector<std::string> errors;
     const auto written = RenderStandardPlots({{result.controller_name, out_dir + "/trace.csv"}},
                                              out_dir, scenario.name + ": ",
-                                             /*with_coordination=*/false, &errors);
+                                             /*with_coordination=*/spec.type != "none", &errors);
     std::cout << "plots: " << written.size() << " PNG files in " << out_dir << "\n";
     for (const auto& e : errors) std::cerr << "yawlab: warning: " << e << "\n";
   }

@@ -14,3 +14,4 @@ add_library(yawlab_control
 target_include_directories(yawlab_control PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(yawlab_control PUBLIC yawlab_model)
 yawlab_warnings(yawlab_control)
+add_subdirectory(io)

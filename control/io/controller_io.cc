@@ -1,0 +1,243 @@
+#include "control/io/controller_io.h"
+
+#include <cmath>
+
+#include "model/io/errors.h"
+#include "model/io/json_reader.h"
+
+namespace yawlab {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// The optional sections of a controller file. Their numeric keys come from NumericFields; the
+// booleans, enums and degree-valued limits are read by hand below.
+const std::vector<std::string> kSections = {"phase_plane", "slip_controller", "observer",
+                                            "upper_layer", "allocation",      "adaptation",
+                                            "actuators"};
+
+void AddCommonFields(ControllerSpec* s, CoordinationConfig* c, SlipControllerConfig* slip,
+                     ObserverConfig* o, double* reference_tau, std::vector<SpecField>* f) {
+  f->push_back({"reference_time_constant_s", reference_tau, 0.001, 2.0, "s"});
+  f->push_back({"phase_plane.beta_dot_coefficient_s", &c->beta_dot_coefficient_s, 0.0, 100.0, "s"});
+  f->push_back({"phase_plane.beta_coefficient", &c->beta_coefficient, 0.0, 1000.0, ""});
+  f->push_back({"phase_plane.chi_low", &c->chi_low, 0.0, 100.0, ""});
+  f->push_back({"phase_plane.chi_high", &c->chi_high, 0.0, 100.0, ""});
+  f->push_back({"slip_controller.k3_per_s", &slip->k3_per_s, 0.0, 10000.0, "1/s"});
+  f->push_back({"slip_controller.phi3", &slip->phi3, 1e-5, 1.0, ""});
+  f->push_back({"slip_controller.max_brake_slip", &slip->max_brake_slip, 0.005, 0.9, ""});
+  f->push_back({"slip_controller.slip_filter_time_constant_s", &slip->slip_filter_time_constant_s,
+                1e-4, 1.0, "s"});
+  f->push_back(
+      {"slip_controller.min_yaw_moment_Nm", &slip->min_yaw_moment_Nm, 0.0, 10000.0, "N*m"});
+  f->push_back({"observer.blend_time_constant_s", &o->blend_time_constant_s, 0.001, 100.0, "s"});
+  f->push_back(
+      {"observer.yaw_accel_time_constant_s", &o->yaw_accel_time_constant_s, 1e-4, 1.0, "s"});
+  f->push_back({"observer.min_speed_mps", &o->min_speed_mps, 0.0, 30.0, "m/s"});
+  f->push_back({"actuators.brake_max_Nm", &s->limits.brake_max_Nm, 0.0, 20000.0, "N*m"});
+  f->push_back(
+      {"actuators.brake_rate_max_Nm_per_s", &s->limits.brake_rate_max_Nm_per_s, 1.0, 1e7, "N*m/s"});
+}
+
+}  // namespace
+
+std::vector<SpecField> NumericFields(ControllerSpec* s) {
+  std::vector<SpecField> f;
+  if (s->type == "msmc") {
+    MsmcConfig& m = s->msmc;
+    f.push_back({"upper_layer.k1_radps", &m.k1_radps, 0.0, 1000.0, "rad/s"});
+    f.push_back({"upper_layer.k2_radps2", &m.k2_radps2, 0.0, 10000.0, "rad/s^2"});
+    f.push_back({"upper_layer.phi1_rad", &m.phi1_rad, 1e-6, 10.0, "rad"});
+    f.push_back({"upper_layer.phi2_radps", &m.phi2_radps, 1e-6, 10.0, "rad/s"});
+    f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
+    f.push_back({"allocation.epsilon", &m.allocation_epsilon, 1e-12, 1.0, ""});
+    f.push_back({"allocation.dyc_reference_force_N", &m.dyc_reference_force_N, 1.0, 1e6, "N"});
+    AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.reference_time_constant_s, &f);
+  } else if (s->type == "mac") {
+    MacConfig& m = s->mac;
+    f.push_back({"adaptation.gamma_front_per_rad2_s", &m.gamma_front_per_rad2_s, 0.0, 1e9, ""});
+    f.push_back({"adaptation.gamma_rear_per_rad2_s", &m.gamma_rear_per_rad2_s, 0.0, 1e9, ""});
+    f.push_back({"adaptation.normalisation_per_rad2", &m.normalisation_per_rad2, 0.0, 1e9, ""});
+    f.push_back({"adaptation.min_stiffness_factor", &m.min_stiffness_factor, 0.01, 1.0, ""});
+    f.push_back({"adaptation.max_stiffness_factor", &m.max_stiffness_factor, 1.0, 10.0, ""});
+    f.push_back({"adaptation.min_excitation_rad", &m.min_excitation_rad, 0.0, 1.0, "rad"});
+    f.push_back({"adaptation.k_beta_per_s", &m.k_beta_per_s, 0.0, 1000.0, "1/s"});
+    f.push_back({"adaptation.k_r_per_s", &m.k_r_per_s, 0.0, 1000.0, "1/s"});
+    AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.reference_time_constant_s, &f);
+  }
+  return f;
+}
+
+ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
+  ControllerSpec spec;
+  if (name_or_path == "none") return spec;
+  const nlohmann::json doc = ParseJsonFile(name_or_path);
+  JsonObjectReader r(doc, name_or_path);
+  spec.file = name_or_path;
+  spec.type = r.String("type", {"msmc", "mac"});
+  spec.name = r.StringOr("name", spec.type);
+  spec.description = r.StringOr("description", "");
+  if (r.Has("provenance")) {
+    spec.provenance = r.Get("provenance");
+    if (!spec.provenance.is_object()) {
+      throw InputError(name_or_path + ": key 'provenance': expected an object");
+    }
+  }
+  // friction_belief: "true" or a number.
+  double belief = -1.0;
+  if (r.Has("friction_belief")) {
+    const nlohmann::json& b = r.Get("friction_belief");
+    if (b.is_string() && b.get<std::string>() == "true") {
+      belief = -1.0;
+    } else {
+      belief = r.Number("friction_belief", 0.05, 1.5);
+    }
+  }
+  // Sections: each optional; its numeric keys come from the field list.
+  std::map<std::string, std::unique_ptr<JsonObjectReader>> sections;
+  for (const std::string& name : kSections) {
+    if (r.Has(name)) sections[name] = std::make_unique<JsonObjectReader>(r.Object(name));
+  }
+  const auto section = [&](const std::string& name) -> JsonObjectReader* {
+    const auto it = sections.find(name);
+    return it == sections.end() ? nullptr : it->second.get();
+  };
+  if (spec.type == "msmc") {
+    for (const char* only_mac : {"adaptation"}) {
+      if (section(only_mac))
+        throw InputError(name_or_path + ": key '" + only_mac +
+                         "' belongs to type \"mac\", not \"msmc\"");
+    }
+    const std::string mode = r.Has("coordination")
+                                 ? r.String("coordination", {"paper", "bounded_beta", "full"})
+                                 : std::string("bounded_beta");
+    spec.msmc.mode = mode == "paper"  ? CoordinationMode::kPaper
+                     : mode == "full" ? CoordinationMode::kFull
+                                      : CoordinationMode::kBoundedBeta;
+    const std::string placement = r.Has("gain_placement")
+                                      ? r.String("gain_placement", {"inside", "outside"})
+                                      : std::string("inside");
+    spec.msmc.gain_placement =
+        placement == "outside" ? GainPlacement::kOutside : GainPlacement::kInside;
+    spec.msmc.friction_belief = belief;
+  } else {
+    for (const char* only_msmc : {"upper_layer", "allocation"}) {
+      if (section(only_msmc))
+        throw InputError(name_or_path + ": key '" + only_msmc +
+                         "' belongs to type \"msmc\", not \"mac\"");
+    }
+    if (r.Has("allocation_mode")) {
+      spec.mac.allocation = r.String("allocation_mode", {"paper", "full"}) == "full"
+                                ? MacAllocation::kFull
+                                : MacAllocation::kPaper;
+    }
+    spec.mac.friction_belief = belief;
+  }
+  for (SpecField& f : NumericFields(&spec)) {
+    const std::string path = f.path;
+    const size_t dot = path.find('.');
+    if (dot == std::string::npos) {
+      *f.value = r.NumberOr(path, *f.value, f.min, f.max, f.unit);
+    } else if (JsonObjectReader* s = section(path.substr(0, dot))) {
+      *f.value = s->NumberOr(path.substr(dot + 1), *f.value, f.min, f.max, f.unit);
+    }
+  }
+  // The rest by hand: booleans, degrees, the rho ablation, the beta source.
+  CoordinationConfig& coordination =
+      spec.type == "msmc" ? spec.msmc.coordination : spec.mac.coordination;
+  SlipControllerConfig& slip = spec.type == "msmc" ? spec.msmc.slip : spec.mac.slip;
+  ObserverConfig& observer = spec.type == "msmc" ? spec.msmc.observer : spec.mac.observer;
+  bool& true_beta = spec.type == "msmc" ? spec.msmc.use_true_beta : spec.mac.use_true_beta;
+  if (JsonObjectReader* s = section("phase_plane")) {
+    if (s->Has("rho_fixed") && !s->Get("rho_fixed").is_null()) {
+      coordination.rho_fixed = true;
+      coordination.rho_fixed_value = s->Number("rho_fixed", 0.0, 1.0);
+      if (coordination.rho_fixed_value != 0.0 && coordination.rho_fixed_value != 1.0) {
+        throw InputError(name_or_path +
+                         ": key 'phase_plane.rho_fixed': expected 0 (AFS only) or "
+                         "1 (DYC only), got " +
+                         FormatNumberForMessage(coordination.rho_fixed_value));
+      }
+    }
+  }
+  if (!(coordination.chi_low < coordination.chi_high)) {
+    throw InputError(name_or_path + ": key 'phase_plane.chi_high': must be greater than chi_low (" +
+                     FormatNumberForMessage(coordination.chi_low) + "), got " +
+                     FormatNumberForMessage(coordination.chi_high));
+  }
+  if (JsonObjectReader* s = section("slip_controller")) {
+    slip.four_wheel = s->BoolOr("four_wheel", slip.four_wheel);
+  }
+  if (JsonObjectReader* s = section("observer")) {
+    observer.saturation_weighting =
+        s->BoolOr("saturation_weighting", observer.saturation_weighting);
+    if (s->Has("beta_source"))
+      true_beta = s->String("beta_source", {"observer", "truth"}) == "truth";
+  }
+  if (JsonObjectReader* s = section("actuators")) {
+    spec.limits.afs_max_rad =
+        s->NumberOr("afs_max_deg", spec.limits.afs_max_rad / kDeg, 0.0, 45.0, "deg") * kDeg;
+    spec.limits.afs_rate_max_radps =
+        s->NumberOr("afs_rate_max_deg_per_s", spec.limits.afs_rate_max_radps / kDeg, 0.1, 10000.0,
+                    "deg/s") *
+        kDeg;
+  }
+  spec.msmc.limits = spec.limits;
+  for (auto& [name, s] : sections) s->Finish();
+  r.Finish();
+  return spec;
+}
+
+nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
+  ControllerSpec spec = spec_in;  // NumericFields wants pointers
+  nlohmann::json j = nlohmann::json::object();
+  if (spec.type == "none") {
+    j["type"] = "none";
+    return j;
+  }
+  j["type"] = spec.type;
+  j["name"] = spec.name;
+  if (!spec.description.empty()) j["description"] = spec.description;
+  const bool msmc = spec.type == "msmc";
+  if (msmc) {
+    j["coordination"] = CoordinationModeName(spec.msmc.mode);
+    j["gain_placement"] = GainPlacementName(spec.msmc.gain_placement);
+  } else {
+    j["allocation_mode"] = MacAllocationName(spec.mac.allocation);
+  }
+  const double belief = msmc ? spec.msmc.friction_belief : spec.mac.friction_belief;
+  j["friction_belief"] = belief < 0 ? nlohmann::json("true") : nlohmann::json(belief);
+  for (const SpecField& f : NumericFields(&spec)) {
+    const std::string path = f.path;
+    const size_t dot = path.find('.');
+    if (dot == std::string::npos) {
+      j[path] = *f.value;
+    } else {
+      j[path.substr(0, dot)][path.substr(dot + 1)] = *f.value;
+    }
+  }
+  const CoordinationConfig& c = msmc ? spec.msmc.coordination : spec.mac.coordination;
+  j["phase_plane"]["rho_fixed"] =
+      c.rho_fixed ? nlohmann::json(c.rho_fixed_value) : nlohmann::json(nullptr);
+  j["slip_controller"]["four_wheel"] = msmc ? spec.msmc.slip.four_wheel : spec.mac.slip.four_wheel;
+  j["observer"]["saturation_weighting"] =
+      msmc ? spec.msmc.observer.saturation_weighting : spec.mac.observer.saturation_weighting;
+  j["observer"]["beta_source"] =
+      (msmc ? spec.msmc.use_true_beta : spec.mac.use_true_beta) ? "truth" : "observer";
+  j["actuators"]["afs_max_deg"] = spec.limits.afs_max_rad / kDeg;
+  j["actuators"]["afs_rate_max_deg_per_s"] = spec.limits.afs_rate_max_radps / kDeg;
+  if (!spec.provenance.is_null()) j["provenance"] = spec.provenance;
+  return j;
+}
+
+std::unique_ptr<Controller> MakeController(const ControllerSpec& spec) {
+  if (spec.type == "msmc") {
+    MsmcConfig config = spec.msmc;
+    config.limits = spec.limits;
+    return std::make_unique<MsmcController>(config, spec.name);
+  }
+  if (spec.type == "mac") return std::make_unique<MacController>(spec.mac, spec.name);
+  return std::make_unique<NoController>();
+}
+
+}  // namespace yawlab

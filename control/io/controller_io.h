@@ -1,0 +1,68 @@
+// Controller files (data/controllers/*.json): which controller, its gains, coordination, lower
+// layer, observer and actuator limits. Every key is optional except `type`, and takes the default
+// of the config structs (control/msmc.h, control/mac.h) when absent; unknown keys, wrong types and
+// out-of-range values are errors naming the file and the key path (json_reader.h). The format:
+//
+//   type                 "msmc" | "mac"
+//   name, description    strings
+//   friction_belief      "true" (the scenario's mu, as in the paper) or a number in [0.05, 1.5]
+//   reference_time_constant_s
+//   actuators            {afs_max_deg, afs_rate_max_deg_per_s, brake_max_Nm,
+//                         brake_rate_max_Nm_per_s}
+//   phase_plane          {beta_dot_coefficient_s, beta_coefficient, chi_low, chi_high,
+//                         rho_fixed (absent/null, 0 = AFS only, 1 = DYC only)}
+//   slip_controller      {k3_per_s, phi3, max_brake_slip, slip_filter_time_constant_s,
+//                         min_yaw_moment_Nm, four_wheel}
+//   observer             {beta_source ("observer" | "truth"), blend_time_constant_s,
+//                         yaw_accel_time_constant_s, min_speed_mps, saturation_weighting}
+//   msmc only:  coordination ("paper" | "bounded_beta" | "full"), gain_placement ("inside" |
+//               "outside"), upper_layer {k1_radps, k2_radps2, phi1_rad, phi2_radps},
+//               allocation {beta_weight, epsilon, dyc_reference_force_N}
+//   mac only:   adaptation {...} (control/mac.h)
+//   provenance           any object (written by `yawlab tune`; kept, not interpreted)
+//
+// The numeric fields are listed once (VisitNumbers) so that loading, saving and the tuner's
+// decision vector ("upper_layer.k1_radps", ...) share one list.
+#pragma once
+
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "control/actuators.h"
+#include "control/controller.h"
+#include "control/mac.h"
+#include "control/msmc.h"
+
+namespace yawlab {
+
+struct ControllerSpec {
+  std::string type = "none";  // "none", "msmc", "mac"
+  std::string name = "none";
+  std::string description;
+  std::string file;  // where it was loaded from ("" for built-in)
+  MsmcConfig msmc;
+  MacConfig mac;
+  ActuatorLimits limits;      // the plant's actuators for runs with this controller
+  nlohmann::json provenance;  // null unless the file had one
+};
+
+// Numeric field of a spec: dotted path in the file, its value, range and unit.
+struct SpecField {
+  const char* path;
+  double* value;
+  double min;
+  double max;
+  const char* unit;
+};
+
+// Every numeric field of `spec` that its type uses, in file order.
+std::vector<SpecField> NumericFields(ControllerSpec* spec);
+
+// "none" (the uncontrolled car) or a path to a controller file.
+ControllerSpec LoadControllerSpec(const std::string& name_or_path);
+nlohmann::json ControllerSpecToJson(const ControllerSpec& spec);
+// A fresh controller for one run (controllers keep state).
+std::unique_ptr<Controller> MakeController(const ControllerSpec& spec);
+
+}  // namespace yawlab
