@@ -50,7 +50,7 @@ struct MsmcConfig {
   double k1_radps = 0.25;   // sideslip surface gain
   double k2_radps2 = 5.8;   // yaw-rate surface gain
   double phi1_rad = 0.005;  // boundary layers
-  double phi2_radps = 0.004;
+  double phi2_radps = 0.03;
   CoordinationConfig coordination;
   // bounded_beta allocation
   double beta_weight = 1.0;               // w_beta outside the bound

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 
 #include "model/dynamics.h"
 #include "model/integrator.h"
@@ -93,6 +94,10 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     Derivative(s, u, plant, d);
   };
 
+  // Sensor noise: one seeded generator per run, drawn in a fixed order, so runs are reproducible.
+  const bool sensors_active = scenario.sensors.Active();
+  std::mt19937_64 rng(scenario.sensors.seed);
+  std::normal_distribution<double> noise(0.0, 1.0);
   const bool position_dependent_friction = scenario.friction.kind == FrictionMap::Kind::kZones;
   long k = 0;
   for (;; ++k) {
@@ -128,6 +133,15 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       meas.ax_mps2 = out.ax_mps2;
       meas.ay_mps2 = out.ay_mps2;
       for (int i = 0; i < kNumWheels; ++i) meas.omega_radps[i] = x[kOmega + i];
+      if (sensors_active) {
+        meas.vx_mps += scenario.sensors.speed_noise_mps * noise(rng);
+        meas.yaw_rate_radps += scenario.sensors.yaw_rate_bias_radps +
+                               scenario.sensors.yaw_rate_noise_radps * noise(rng);
+        meas.ax_mps2 += scenario.sensors.ax_bias_mps2 + scenario.sensors.ax_noise_mps2 * noise(rng);
+        meas.ay_mps2 += scenario.sensors.ay_bias_mps2 + scenario.sensors.ay_noise_mps2 * noise(rng);
+        for (double& w : meas.omega_radps)
+          w += scenario.sensors.wheel_speed_noise_radps * noise(rng);
+      }
       meas.steer_sw_deg = steer_sw_deg;
       meas.delta_driver_rad = delta_driver;
       PlantTruth& truth = meas.truth;

@@ -15,7 +15,8 @@ struct SteeringProfile {
     kSine,           // amplitude*sin(2*pi*(t - start_s)/period_s) for `cycles` periods, else 0
     kPaperDlc,       // one sine period from start_s, pause_s of zero, then the same sine negated
     kSineWithDwell,  // FMVSS 126: 0.7 Hz sine, dwell at the second peak (see maneuver.cc)
-    kIncreasing,     // 0 until start_s, then rate_deg_per_s*(t - start_s), capped at amplitude
+    kIncreasing,     // 0 until start_s, then rate_deg_per_s*(t - start_s), capped at |amplitude|
+                     // (the direction is the sign of the rate)
     kTable,          // piecewise-linear through (time_s, steer_sw_deg), held at the ends
   };
   Kind kind = Kind::kRamp;

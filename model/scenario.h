@@ -16,6 +16,25 @@
 
 namespace yawlab {
 
+// What the car's sensors add to the truth the controllers see (CONTROL.md): white Gaussian noise
+// (standard deviations) on each sample, and constant biases. Seeded, so runs are reproducible.
+struct SensorModel {
+  double yaw_rate_noise_radps = 0.0;
+  double yaw_rate_bias_radps = 0.0;
+  double ay_noise_mps2 = 0.0;
+  double ay_bias_mps2 = 0.0;
+  double ax_noise_mps2 = 0.0;
+  double ax_bias_mps2 = 0.0;
+  double speed_noise_mps = 0.0;
+  double wheel_speed_noise_radps = 0.0;
+  unsigned seed = 1;
+  bool Active() const {
+    return yaw_rate_noise_radps > 0 || yaw_rate_bias_radps != 0 || ay_noise_mps2 > 0 ||
+           ay_bias_mps2 != 0 || ax_noise_mps2 > 0 || ax_bias_mps2 != 0 || speed_noise_mps > 0 ||
+           wheel_speed_noise_radps > 0;
+  }
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -33,6 +52,7 @@ struct Scenario {
   double spin_beta_deg = 15.0;       // verdict `spun` when |beta| exceeds this
   double terminate_beta_deg = 90.0;  // the run ends (status `spun`) beyond this sideslip
   double drive_torque_Nm = 0.0;      // per driven wheel; 0 = coasting, as in the paper
+  SensorModel sensors;               // noise and bias on what the controllers measure
 
   // The plant: the nominal vehicle with plant_factors applied.
   VehicleParamsd Plant() const;

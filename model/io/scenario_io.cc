@@ -245,6 +245,21 @@ Scenario ReadScenario(const nlohmann::json& value, const std::string& file) {
   scenario.terminate_beta_deg =
       reader.NumberOr("terminate_beta_deg", 90.0, scenario.spin_beta_deg, 180.0, "deg");
   scenario.drive_torque_Nm = reader.NumberOr("drive_torque_Nm", 0.0, -5000.0, 5000.0, "N*m");
+  if (reader.Has("sensors")) {
+    JsonObjectReader sensors = reader.Object("sensors");
+    SensorModel& m = scenario.sensors;
+    m.yaw_rate_noise_radps = sensors.NumberOr("yaw_rate_noise_radps", 0.0, 0.0, 1.0, "rad/s");
+    m.yaw_rate_bias_radps = sensors.NumberOr("yaw_rate_bias_radps", 0.0, -1.0, 1.0, "rad/s");
+    m.ay_noise_mps2 = sensors.NumberOr("ay_noise_mps2", 0.0, 0.0, 10.0, "m/s^2");
+    m.ay_bias_mps2 = sensors.NumberOr("ay_bias_mps2", 0.0, -10.0, 10.0, "m/s^2");
+    m.ax_noise_mps2 = sensors.NumberOr("ax_noise_mps2", 0.0, 0.0, 10.0, "m/s^2");
+    m.ax_bias_mps2 = sensors.NumberOr("ax_bias_mps2", 0.0, -10.0, 10.0, "m/s^2");
+    m.speed_noise_mps = sensors.NumberOr("speed_noise_mps", 0.0, 0.0, 10.0, "m/s");
+    m.wheel_speed_noise_radps =
+        sensors.NumberOr("wheel_speed_noise_radps", 0.0, 0.0, 100.0, "rad/s");
+    m.seed = static_cast<unsigned>(sensors.IntegerOr("seed", 1, 0, 2147483647));
+    sensors.Finish();
+  }
   reader.Finish();
   return scenario;
 }

@@ -34,6 +34,10 @@
 //   spin_beta_deg      default 15, [0.1, 90]
 //   terminate_beta_deg default 90, [spin_beta_deg, 180]
 //   drive_torque_Nm    default 0, [-5000, 5000] per driven wheel
+//   sensors            optional {yaw_rate_noise_radps, yaw_rate_bias_radps, ay_noise_mps2,
+//                      ay_bias_mps2, ax_noise_mps2, ax_bias_mps2, speed_noise_mps,
+//                      wheel_speed_noise_radps, seed}: white noise (standard deviations) and
+//                      biases on what the controllers measure (model/scenario.h SensorModel)
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -105,14 +105,14 @@ TEST_F(AtomicFileTest, TargetIsADirectoryKeepsItAndRemovesTheTemporary) {
   EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"out"});
 }
 
+// A folder that cannot be written (here: "inside" a regular file, which fails for root too, where
+// permission bits would not).
 TEST_F(AtomicFileTest, UnwritableDirectory) {
-  if (::geteuid() == 0) GTEST_SKIP() << "root ignores directory permissions";
-  const std::string locked = dir_ + "/locked";
-  EnsureDirectory(locked);
-  ASSERT_EQ(::chmod(locked.c_str(), 0500), 0);
-  const std::string message = RuntimeErrorOf([&] { WriteFileAtomic(locked + "/a.csv", "x"); });
-  EXPECT_TRUE(Contains(message, locked + "/a.csv"));
-  EXPECT_TRUE(Contains(message, "Permission denied"));
+  const std::string file = dir_ + "/plain_file";
+  WriteFileAtomic(file, "x");
+  const std::string message = RuntimeErrorOf([&] { WriteFileAtomic(file + "/a.csv", "x"); });
+  EXPECT_TRUE(Contains(message, file + "/a.csv"));
+  EXPECT_TRUE(Contains(message, "Not a directory"));
 }
 
 // /proc takes no new files, not even from root: the temporary file cannot be created.

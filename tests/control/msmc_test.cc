@@ -1,0 +1,160 @@
+// The MSMC upper layer and its coordination (control/msmc.h): allocation, signs, sliding, and the
+// issue's acceptance figures on the paper's scenarios with the shipped default.
+#include "control/msmc.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/io/controller_io.h"
+#include "control/simulator.h"
+#include "model/io/scenario_io.h"
+
+namespace yawlab {
+namespace {
+
+Scenario Shipped(const std::string& name) {
+  return LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/" + name + ".json");
+}
+
+AllocationProblem YawRowOnly(double rho) {
+  const VehicleParamsd p;
+  const double m_vx = p.mass_kg * 20.0, izz = p.yaw_inertia_kgm2;
+  AllocationProblem q;
+  q.ws1 = 0.0;  // inside the sideslip bound
+  q.ws2 = izz;
+  q.g11 = 1 / m_vx;
+  q.g21 = p.cg_to_front_axle_m / izz;
+  q.g22 = 1 / izz;
+  q.v1 = 0.0;
+  q.v2 = -0.5;  // rad/s^2: less yaw wanted
+  q.wu1 = (rho + 1e-4) / (2 * p.cornering_stiffness_N_per_rad);
+  q.wu2 = (1 - rho + 1e-4) / (0.5 * p.track_width_m * 3000);
+  q.u1_max = 7000;
+  q.u2_max = 4400;
+  return q;
+}
+
+TEST(Allocation, RhoMovesTheYawMomentFromAfsToDyc) {
+  const VehicleParamsd p;
+  double u1, u2;
+  SolveAllocation(YawRowOnly(0.0), &u1, &u2);
+  const double wanted = p.yaw_inertia_kgm2 * -0.5;  // N*m
+  EXPECT_NEAR(p.cg_to_front_axle_m * u1 + u2, wanted, 1e-6 * std::abs(wanted));
+  EXPECT_LT(std::abs(u2), 0.01 * std::abs(wanted));  // rho = 0: AFS does it
+  SolveAllocation(YawRowOnly(1.0), &u1, &u2);
+  EXPECT_NEAR(p.cg_to_front_axle_m * u1 + u2, wanted, 1e-6 * std::abs(wanted));
+  EXPECT_LT(std::abs(p.cg_to_front_axle_m * u1), 0.01 * std::abs(wanted));  // rho = 1: DYC
+}
+
+TEST(Allocation, RespectsTheActuatorLimitsAndUsesTheOtherActuator) {
+  AllocationProblem q = YawRowOnly(0.0);
+  q.v2 = -8.0;  // more than AFS alone can give
+  double u1, u2;
+  SolveAllocation(q, &u1, &u2);
+  EXPECT_NEAR(u1, -q.u1_max, 1e-9);
+  EXPECT_LT(u2, -100.0);  // the rest goes to the brakes
+  EXPECT_GE(u2, -q.u2_max);
+  q.v2 = -100.0;  // beyond both
+  SolveAllocation(q, &u1, &u2);
+  EXPECT_NEAR(u1, -q.u1_max, 1e-9);
+  EXPECT_NEAR(u2, -q.u2_max, 1e-9);
+  q.u2_max = 0.0;  // AFS-only ablation
+  q.v2 = -8.0;
+  SolveAllocation(q, &u1, &u2);
+  EXPECT_EQ(u2, 0.0);
+}
+
+TEST(Allocation, OutsideTheBoundBothRowsAreMetExactly) {
+  AllocationProblem q = YawRowOnly(0.5);
+  q.ws1 = 1.0 * 1280 * 20;
+  q.v1 = 0.05;
+  double u1, u2;
+  SolveAllocation(q, &u1, &u2);
+  EXPECT_NEAR(q.g11 * u1, q.v1, 1e-6);
+  EXPECT_NEAR(q.g21 * u1 + q.g22 * u2, q.v2, 1e-6);
+}
+
+// An oversteering state of a right turn (yaw rate above the reference): less yaw is wanted, so
+// the yaw moment is negative (left rear brake) and AFS steers left.
+TEST(Msmc, OversteerInARightTurnBrakesTheLeftRearAndSteersLeft) {
+  const Scenario s = Shipped("jturn_slippery");
+  for (CoordinationMode mode : {CoordinationMode::kBoundedBeta, CoordinationMode::kFull}) {
+    MsmcConfig c;
+    c.mode = mode;
+    c.use_true_beta = true;
+    MsmcController ctl(c);
+    ctl.Reset(s);
+    Measurement m;
+    m.vx_mps = 22.0;
+    m.yaw_rate_radps = 0.3;  // the reference saturates near 0.15 rad/s on mu = 0.4
+    m.ay_mps2 = 3.5;
+    m.delta_driver_rad = 0.07;
+    m.truth.mu = {0.4, 0.4, 0.4, 0.4};
+    m.truth.beta_rad = -0.02;
+    for (double& w : m.omega_radps) w = 22.0 / 0.3;
+    ControllerDiagnostics d;
+    ActuatorCommand cmd;
+    for (int k = 0; k < 200; ++k) cmd = ctl.Step(m, 1e-3, &d);  // let the reference settle
+    EXPECT_GT(d.s2, 0.0);
+    EXPECT_LT(d.u2_Nm, 0.0);
+    EXPECT_LT(cmd.afs_rad, 0.0);
+    EXPECT_GT(cmd.brake_torque_Nm[kRl], 0.0);
+    EXPECT_EQ(cmd.brake_torque_Nm[kRr], 0.0);
+  }
+}
+
+// On the nominal plant (no mismatch), with the truth's beta and actuators that are not the
+// bottleneck, the upper layer drives the yaw-rate surface into its boundary layer |S2| < phi2 and
+// keeps it there while the J-turn holds; the sideslip stays inside its bound (S1 = 0).
+// (Mode `full` does not: its sideslip row is driven by U1 alone, which then steers against the
+// driver; CONTROL.md and the README's results.)
+TEST(Msmc, DrivesTheYawSurfaceIntoTheBoundaryLayerOnTheNominalModel) {
+  Scenario s = Shipped("dlc_gravel");
+  s.plant_factors.clear();
+  s.steering = Shipped("jturn_slippery").steering;
+  s.steering.amplitude_deg = 40.0;
+  s.duration_s = 5.0;
+  MsmcConfig c;
+  c.use_true_beta = true;
+  c.limits.afs_max_rad = 0.5;
+  c.limits.brake_max_Nm = 1e5;
+  c.slip.max_brake_slip = 0.3;
+  SimulationOptions o;
+  o.actuator_limits = c.limits;
+  o.actuator_limits.afs_rate_max_radps = 100.0;
+  o.actuator_limits.brake_rate_max_Nm_per_s = 1e7;
+  MsmcController ctl(c);
+  const SimulationResult r = Simulate(s, &ctl, o);
+  ASSERT_EQ(r.status, RunStatus::kCompleted);
+  int checked = 0;
+  for (const TraceRow& row : r.trace) {
+    if (row.t_s < 1.2) continue;  // reaching phase: the steering ramp
+    EXPECT_LT(std::abs(row.diagnostics.s2), c.phi2_radps) << "t " << row.t_s;
+    EXPECT_EQ(row.diagnostics.s1, 0.0) << "t " << row.t_s;
+    ++checked;
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_LT(r.metrics.yaw_rate_rms_error_radps, 0.01);
+}
+
+// Issue acceptance 1 and 2, with the shipped default and the observer's beta.
+TEST(MsmcDefault, KeepsTheJTurnOnTheSlipperyRoadWithinTheAcceptanceFigures) {
+  const ControllerSpec spec =
+      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json");
+  ASSERT_FALSE(spec.msmc.use_true_beta);
+  SimulationOptions o;
+  o.actuator_limits = spec.limits;
+  const auto ctl = MakeController(spec);
+  const SimulationResult r = Simulate(Shipped("jturn_slippery"), ctl.get(), o);
+  EXPECT_EQ(r.status, RunStatus::kCompleted);
+  EXPECT_FALSE(r.metrics.spun);
+  EXPECT_LE(r.metrics.peak_abs_beta_rad, 0.09);
+  EXPECT_LE(r.metrics.yaw_rate_rms_error_radps, 0.02);
+  const auto dlc = MakeController(spec);
+  const SimulationResult g = Simulate(Shipped("dlc_gravel"), dlc.get(), o);
+  EXPECT_LE(g.metrics.peak_abs_beta_rad, 0.10);
+}
+
+}  // namespace
+}  // namespace yawlab
