@@ -61,6 +61,10 @@ struct MsmcConfig {
   bool use_true_beta = false;     // ablation: the plant's beta instead of the observer's
   double friction_belief = -1.0;  // < 0: the true mu (as in the paper), else a fixed value
   double reference_time_constant_s = 0.05;
+  // First-order filter on the measured yaw rate before the upper layer's surface S2 (0 = none):
+  // the boundary layer turns K2/phi2 into a high-gain loop that amplifies gyro noise into AFS and
+  // brake chattering.
+  double yaw_rate_filter_time_constant_s = 0.0;
   ActuatorLimits limits;  // for the allocation's bounds (the plant applies its own)
 };
 
@@ -81,6 +85,7 @@ class MsmcController final : public Controller {
   std::unique_ptr<SideslipObserver> observer_;
   std::unique_ptr<SlipController> slip_;
   ActuatorCommand applied_;
+  double yaw_rate_filtered_ = 0.0;
 };
 
 // The bounded-beta allocation on its own (for tests): minimises |A U - c|^2 with

@@ -49,6 +49,8 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
     f.push_back({"upper_layer.k2_radps2", &m.k2_radps2, 0.0, 10000.0, "rad/s^2"});
     f.push_back({"upper_layer.phi1_rad", &m.phi1_rad, 1e-6, 10.0, "rad"});
     f.push_back({"upper_layer.phi2_radps", &m.phi2_radps, 1e-6, 10.0, "rad/s"});
+    f.push_back({"upper_layer.yaw_rate_filter_time_constant_s", &m.yaw_rate_filter_time_constant_s,
+                 0.0, 1.0, "s"});
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
     f.push_back({"allocation.epsilon", &m.allocation_epsilon, 1e-12, 1.0, ""});
     f.push_back({"allocation.dyc_reference_force_N", &m.dyc_reference_force_N, 1.0, 1e6, "N"});
