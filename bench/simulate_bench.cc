@@ -4,6 +4,7 @@
 // and quote medians; BM_Derivative is the baseline the others are ratios of.
 #include <benchmark/benchmark.h>
 
+#include "control/io/controller_io.h"
 #include "control/simulator.h"
 #include "model/dynamics.h"
 #include "model/integrator.h"
@@ -70,6 +71,57 @@ void BM_OpenLoopJTurnSlippery(benchmark::State& state) {
   state.counters["steps"] = s.duration_s / s.dt_s;
 }
 BENCHMARK(BM_OpenLoopJTurnSlippery)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// The same run closed loop with the shipped default MSMC (observer, slip controller) at 1 ms.
+void BM_ClosedLoopJTurnSlipperyMsmcDefault(benchmark::State& state) {
+  const Scenario& s = JTurnSlippery();
+  const ControllerSpec spec = LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_default.json");
+  SimulationOptions o;
+  o.record_trace = true;
+  o.actuator_limits = spec.limits;
+  for (auto _ : state) {
+    const std::unique_ptr<Controller> c = MakeController(spec);
+    SimulationResult r = Simulate(s, c.get(), o);
+    benchmark::DoNotOptimize(r.metrics.peak_abs_beta_rad);
+  }
+}
+BENCHMARK(BM_ClosedLoopJTurnSlipperyMsmcDefault)->Unit(benchmark::kMillisecond);
+
+// The controller alone: 8000 samples of the default MSMC on the measurements of the closed-loop
+// run (recorded once), so its share of the closed-loop time can be stated.
+void BM_MsmcDefaultControllerSteps(benchmark::State& state) {
+  const Scenario& s = JTurnSlippery();
+  const ControllerSpec spec = LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_default.json");
+  // Record the measurements the controller saw.
+  class Recorder final : public Controller {
+   public:
+    explicit Recorder(std::unique_ptr<Controller> inner) : inner_(std::move(inner)) {}
+    std::string Name() const override { return "recorder"; }
+    void Reset(const Scenario& sc) override { inner_->Reset(sc); }
+    ActuatorCommand Step(const Measurement& m, double dt, ControllerDiagnostics* d) override {
+      seen.push_back(m);
+      return inner_->Step(m, dt, d);
+    }
+    void Applied(const ActuatorCommand& a) override { inner_->Applied(a); }
+    std::vector<Measurement> seen;
+
+   private:
+    std::unique_ptr<Controller> inner_;
+  };
+  Recorder recorder(MakeController(spec));
+  SimulationOptions o;
+  o.actuator_limits = spec.limits;
+  Simulate(s, &recorder, o);
+  for (auto _ : state) {
+    const std::unique_ptr<Controller> c = MakeController(spec);
+    c->Reset(s);
+    ControllerDiagnostics d;
+    for (const Measurement& m : recorder.seen) {
+      benchmark::DoNotOptimize(c->Step(m, s.controller_dt_s, &d));
+    }
+  }
+}
+BENCHMARK(BM_MsmcDefaultControllerSteps)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace yawlab

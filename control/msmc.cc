@@ -86,10 +86,7 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   const double beta_dot = config_.use_true_beta ? m.truth.beta_dot_radps : est.beta_dot_radps;
   const double vx = std::max(m.vx_mps, p_.min_speed_mps);
   const double tau_r = config_.yaw_rate_filter_time_constant_s;
-  yaw_rate_filtered_ = tau_r > 0.0
-                           ? yaw_rate_filtered_ + (1.0 - std::exp(-dt_s / tau_r)) *
-                                                      (m.yaw_rate_radps - yaw_rate_filtered_)
-                           : m.yaw_rate_radps;
+  yaw_rate_filtered_ += yaw_rate_blend_(dt_s, tau_r) * (m.yaw_rate_radps - yaw_rate_filtered_);
   const double r = yaw_rate_filtered_;
   const ReferenceOutput ref = reference_->Step(m.delta_driver_rad, vx, mu, dt_s);
   const BicycleForces f = NominalBicycleForces(p_, beta, r, vx, m.delta_driver_rad, m.ax_mps2, mu);

@@ -34,6 +34,7 @@
 #include "control/coordination.h"
 #include "control/observer.h"
 #include "control/slip_controller.h"
+#include "model/first_order_filter.h"
 #include "model/reference_model.h"
 #include "model/vehicle_params.h"
 
@@ -86,6 +87,7 @@ class MsmcController final : public Controller {
   std::unique_ptr<SlipController> slip_;
   ActuatorCommand applied_;
   double yaw_rate_filtered_ = 0.0;
+  FirstOrderBlend yaw_rate_blend_;  // tau = 0 passes the measurement through
 };
 
 // The bounded-beta allocation on its own (for tests): minimises |A U - c|^2 with

@@ -25,7 +25,7 @@ ObserverOutput SideslipObserver::Update(const Measurement& m, double mz_brake_Nm
   const double r = m.yaw_rate_radps;
   if (started_) {
     const double raw = (r - last_r_) / dt_s;
-    yaw_accel_ += (1.0 - std::exp(-dt_s / config_.yaw_accel_time_constant_s)) * (raw - yaw_accel_);
+    yaw_accel_ += yaw_accel_blend_(dt_s, config_.yaw_accel_time_constant_s) * (raw - yaw_accel_);
   }
   started_ = true;
   last_r_ = r;
@@ -63,28 +63,25 @@ ObserverOutput SideslipObserver::Update(const Measurement& m, double mz_brake_Nm
   const double target = out.fy_rear_N;
   // Utilisation against what the axle can give at these slip ratios (a braked wheel gives less):
   // near 1 the inverse carries no information, and beyond it none at all.
-  const double t_max = std::tan(1.2);  // beyond 1.2 rad nothing is informative
-  const double available = 0.5 * (axle_force(t_max) - axle_force(-t_max));
+  const double t_max = std::tan(1.2);          // beyond 1.2 rad nothing is informative
+  const double available = axle_force(t_max);  // Dugoff is odd in tan(alpha)
   const double use = available > 0.0 ? std::min(std::abs(target) / available, 1.0) : 1.0;
   out.model_weight = config_.saturation_weighting ? 1.0 - use * use : (use < 1.0 ? 1.0 : 0.0);
+  // Newton steps from the last sample's answer, the slope by a forward difference, kept inside a
+  // bracket that shrinks with every evaluation (the force is monotone in tan(alpha)).
   double lo = -t_max, hi = t_max, t = std::clamp(last_tan_alpha_rear_, lo, hi);
-  double ft = axle_force(t) - target;
-  if (ft < 0)
-    lo = t;
-  else
-    hi = t;
-  double t_other = ft < 0 ? hi : lo, f_other = axle_force(t_other) - target;
-  for (int it = 0; it < 12 && std::abs(ft) > 1.0; ++it) {
-    double next = t - ft * (t - t_other) / (ft - f_other);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    t_other = t;
-    f_other = ft;
-    t = next;
-    ft = axle_force(t) - target;
+  constexpr double kStep = 1e-6;
+  for (int it = 0; it < 20; ++it) {
+    const double ft = axle_force(t) - target;
+    if (std::abs(ft) <= 1.0) break;  // 1 N
     if (ft < 0)
       lo = t;
     else
       hi = t;
+    const double slope = (axle_force(t + kStep) - target - ft) / kStep;
+    double next = slope > 0.0 ? t - ft / slope : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    t = next;
   }
   last_tan_alpha_rear_ = t;
   out.beta_model_rad = b * r / vx - std::atan(t);

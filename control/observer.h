@@ -16,6 +16,7 @@
 #pragma once
 
 #include "control/controller.h"
+#include "model/first_order_filter.h"
 #include "model/vehicle_params.h"
 
 namespace yawlab {
@@ -54,6 +55,7 @@ class SideslipObserver {
   double last_r_ = 0.0;
   double yaw_accel_ = 0.0;
   double last_tan_alpha_rear_ = 0.0;  // warm start of the tire inverse
+  FirstOrderBlend yaw_accel_blend_;
 };
 
 // Yaw moment (N*m, > 0 toward a right turn) that brake torques produce through eq. 27 when the

@@ -40,7 +40,7 @@ std::array<double, kNumWheels> SlipController::Step(double mz_Nm, const Measurem
   const double lateral_transfer = p_.mass_kg * m.ay_mps2 * p_.cg_height_m / p_.track_width_m;
   const DugoffParams<double> tire{p_.cornering_stiffness_N_per_rad, p_.longitudinal_stiffness_N,
                                   p_.road_adhesion_reduction_s_per_m};
-  const double blend = 1.0 - std::exp(-dt_s / config_.slip_filter_time_constant_s);
+  const double blend = blend_(dt_s, config_.slip_filter_time_constant_s);
 
   for (int i = 0; i < kNumWheels; ++i) {
     if (share[i] <= 0.0) {

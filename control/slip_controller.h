@@ -23,6 +23,7 @@
 #include <array>
 
 #include "control/controller.h"
+#include "model/first_order_filter.h"
 #include "model/vehicle_params.h"
 
 namespace yawlab {
@@ -61,6 +62,7 @@ class SlipController {
   std::array<double, kNumWheels> lambda_d_filtered_{};
   std::array<double, kNumWheels> lambda_d_raw_{};
   std::array<bool, kNumWheels> active_{};
+  FirstOrderBlend blend_;
 };
 
 }  // namespace yawlab

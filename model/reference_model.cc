@@ -46,12 +46,9 @@ ReferenceOutput ReferenceModel::Step(double delta_rw_rad, double vx_mps, double 
   out.beta_rad = beta_state_;
   out.yaw_rate_dot_radps2 = (out.yaw_rate_target_radps - yaw_rate_state_) / time_constant_s_;
   out.beta_dot_radps = (out.beta_target_rad - beta_state_) / time_constant_s_;
-  if (dt_s != cached_dt_s_) {
-    cached_dt_s_ = dt_s;
-    cached_blend_ = 1.0 - std::exp(-dt_s / time_constant_s_);
-  }
-  yaw_rate_state_ += cached_blend_ * (out.yaw_rate_target_radps - yaw_rate_state_);
-  beta_state_ += cached_blend_ * (out.beta_target_rad - beta_state_);
+  const double blend = blend_(dt_s, time_constant_s_);
+  yaw_rate_state_ += blend * (out.yaw_rate_target_radps - yaw_rate_state_);
+  beta_state_ += blend * (out.beta_target_rad - beta_state_);
   return out;
 }
 

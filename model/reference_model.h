@@ -12,6 +12,7 @@
 // belief of whoever runs the model (the scenario's true mu for scoring, as in the paper).
 #pragma once
 
+#include "model/first_order_filter.h"
 #include "model/vehicle_params.h"
 
 namespace yawlab {
@@ -47,8 +48,7 @@ class ReferenceModel {
   double time_constant_s_;
   double yaw_rate_state_ = 0.0;
   double beta_state_ = 0.0;
-  double cached_dt_s_ = -1.0;
-  double cached_blend_ = 0.0;
+  FirstOrderBlend blend_;
   mutable double cached_mu_ = -1.0;
   mutable double cached_beta_bound_rad_ = 0.0;
 };
