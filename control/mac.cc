@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include "control/msmc.h"
+#include "control/nominal_model.h"
 #include "model/scenario.h"
 
 namespace yawlab {
@@ -18,6 +20,8 @@ const char* MacAllocationName(MacAllocation allocation) {
   switch (allocation) {
     case MacAllocation::kPaper:
       return "paper";
+    case MacAllocation::kWeighted:
+      return "weighted";
     case MacAllocation::kFull:
       return "full";
   }
@@ -36,22 +40,33 @@ LinearBicycleModel MakeLinearBicycleModel(const VehicleParamsd& p, double cf, do
   out.a22 = -(a * a * cf + b * b * cr) / (izz * vx);
   out.e1 = cf / (m * vx);
   out.e2 = a * cf / izz;
+  out.er1 = cr / (m * vx);
+  out.er2 = -b * cr / izz;
   out.b11 = cf / (m * vx);
   out.b21 = a * cf / izz;
   out.b22 = 1.0 / izz;
   return out;
 }
 
-ModelFollowingInput SolveModelFollowing(const LinearBicycleModel& s, double beta, double r,
-                                        double beta_m, double r_m, double beta_m_dot,
-                                        double r_m_dot, double delta, double k_beta, double k_r) {
-  const double v1 =
-      beta_m_dot - (s.a11 * beta + s.a12 * r) - s.e1 * delta - k_beta * (beta - beta_m);
-  const double v2 = r_m_dot - (s.a21 * beta + s.a22 * r) - s.e2 * delta - k_r * (r - r_m);
+ModelFollowingDemand MakeModelFollowingDemand(const LinearBicycleModel& s,
+                                              const ModelFollowingTarget& t, double k_beta,
+                                              double k_r) {
+  ModelFollowingDemand v;
+  v.v1_radps = t.beta_m_dot_radps - (s.a11 * t.beta_rad + s.a12 * t.r_radps) -
+               s.e1 * t.delta_front_rad - s.er1 * t.delta_rear_rad -
+               k_beta * (t.beta_rad - t.beta_m_rad);
+  v.v2_radps2 = t.r_m_dot_radps2 - (s.a21 * t.beta_rad + s.a22 * t.r_radps) -
+                s.e2 * t.delta_front_rad - s.er2 * t.delta_rear_rad -
+                k_r * (t.r_radps - t.r_m_radps);
+  return v;
+}
+
+ModelFollowingInput SolveModelFollowing(const LinearBicycleModel& s,
+                                        const ModelFollowingDemand& v) {
   // B is lower triangular: b11*ddelta = v1, b21*ddelta + b22*Mz = v2.
   ModelFollowingInput u;
-  u.ddelta_rad = v1 / s.b11;
-  u.mz_Nm = (v2 - s.b21 * u.ddelta_rad) / s.b22;
+  u.ddelta_rad = v.v1_radps / s.b11;
+  u.mz_Nm = (v.v2_radps2 - s.b21 * u.ddelta_rad) / s.b22;
   return u;
 }
 
@@ -96,6 +111,9 @@ void MacController::Reset(const Scenario& scenario) {
   saturated_ = false;
   filter_started_ = false;
   filtered_ = StiffnessRegression{};
+  roll_rad_ = roll_rate_radps_ = 0.0;
+  beta_correction_rad_ = 0.0;
+  yaw_rate_filtered_ = 0.0;
   adapted_samples_ = 0;
 }
 
@@ -113,24 +131,61 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
   const double mu = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
   const double mz_brake = YawMomentOfBrakes(p_, applied_);
   const ObserverOutput est = observer_->Update(m, mz_brake, mu, dt_s);
-  const double beta = config_.use_true_beta ? m.truth.beta_rad : est.beta_rad;
-  const double beta_dot = config_.use_true_beta ? m.truth.beta_dot_radps : est.beta_dot_radps;
   const double vx = m.vx_mps, r = m.yaw_rate_radps;
-  const ReferenceOutput ref = reference_->Step(m.delta_driver_rad, vx, mu, dt_s);
-  const double a = p_.cg_to_front_axle_m, b = p_.cg_to_rear_axle_m;
+  const double a = p_.cg_to_front_axle_m, b = p_.cg_to_rear_axle_m, l = a + b;
+  const double ms_hs = p_.sprung_mass_kg * p_.roll_arm_m;
+
+  // Nominal roll (eqs. 2, 4 driven by the measured ay), semi-implicit Euler:
+  //   Ixx*p_dot = -ms*hs*ay + ms*g*hs*sin(phi) - K_theta*phi - C_theta*p.
+  double roll_accel = 0.0;
+  const double roll = roll_rad_;
+  if (config_.roll_compensation) {
+    roll_accel = (-ms_hs * m.ay_mps2 + ms_hs * p_.gravity_mps2 * std::sin(roll_rad_) -
+                  p_.roll_stiffness_Nm_per_rad * roll_rad_ -
+                  p_.roll_damping_Nms_per_rad * roll_rate_radps_) /
+                 p_.roll_inertia_kgm2;
+    roll_rate_radps_ += dt_s * roll_accel;
+    roll_rad_ += dt_s * roll_rate_radps_;
+  }
+  // Sum of the axle forces and the rear one from the measured motion (with the roll inertia term
+  // that m*ay leaves out, eq. 2).
+  const double force_N = p_.mass_kg * m.ay_mps2 + ms_hs * roll_accel;
+  const double moment_Nm = p_.yaw_inertia_kgm2 * est.yaw_accel_radps2 - mz_brake;
+
+  // The observer's estimate, rebased on the estimated rear stiffness and the roll model (header,
+  // section 1): the correction c follows c_dot = w*(beta_model_mac - beta_model_obs - c)/tau.
+  double beta = est.beta_rad, beta_dot = est.beta_dot_radps;
+  if (config_.observer_correction && vx >= config_.observer.min_speed_mps) {
+    const double fy_rear = (a * force_N - moment_Nm) / l;
+    const double alpha_rear = ParabolicAxleSlipAngle(fy_rear, estimator_->rear_N_per_rad(),
+                                                     NominalAxleLoads(p_, m.ax_mps2).rear_N, mu);
+    const double beta_model = p_.rear_roll_steer_rad_per_rad * roll + b * r / vx - alpha_rear;
+    const double rate = est.model_weight *
+                        (beta_model - est.beta_model_rad - beta_correction_rad_) /
+                        config_.observer.blend_time_constant_s;
+    beta_correction_rad_ += dt_s * rate;
+    beta += beta_correction_rad_;
+    beta_dot += rate;
+  } else {
+    beta_correction_rad_ = 0.0;
+  }
+  const double beta_est = beta, beta_dot_est = beta_dot;
+  if (config_.use_true_beta) {
+    beta = m.truth.beta_rad;
+    beta_dot = m.truth.beta_dot_radps;
+  }
 
   // 1. Estimation. The slip angles of the motion just measured: the front wheels carried the
-  // driver's angle plus the AFS applied over the last sample.
+  // driver's angle plus the AFS applied over the last sample (and the roll steer).
   if (vx > config_.min_adaptation_speed_mps) {
     const double delta_f = m.delta_driver_rad + applied_.afs_rad;
     StiffnessRegression raw;
-    raw.force_N = p_.mass_kg * m.ay_mps2;
+    raw.force_N = force_N;
     raw.moment_Nm = -mz_brake;  // Izz*r_dot is added after the filter (it is filtered already)
-    raw.alpha_front_rad = delta_f - beta - a * r / vx;
-    raw.alpha_rear_rad = -beta + b * r / vx;
-    const double tau = config_.observer.yaw_accel_time_constant_s;
-    const double blend = config_.regressor_filter && filter_started_ && tau > 0.0
-                             ? 1.0 - std::exp(-dt_s / tau)
+    raw.alpha_front_rad = delta_f + p_.front_roll_steer_rad_per_rad * roll - beta - a * r / vx;
+    raw.alpha_rear_rad = p_.rear_roll_steer_rad_per_rad * roll - beta + b * r / vx;
+    const double blend = config_.regressor_filter && filter_started_
+                             ? regressor_blend_(dt_s, config_.observer.yaw_accel_time_constant_s)
                              : 1.0;
     filtered_.force_N += blend * (raw.force_N - filtered_.force_N);
     filtered_.moment_Nm += blend * (raw.moment_Nm - filtered_.moment_Nm);
@@ -150,27 +205,67 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
   }
   const double cf = estimator_->front_N_per_rad(), cr = estimator_->rear_N_per_rad();
 
-  // 2. Model following on the certainty-equivalence model.
+  // 2. Model following on the certainty-equivalence model (with the optionally filtered r).
+  yaw_rate_filtered_ +=
+      yaw_rate_blend_(dt_s, config_.yaw_rate_filter_time_constant_s) * (r - yaw_rate_filtered_);
+  const double r_c = yaw_rate_filtered_;
+  const ReferenceOutput ref = reference_->Step(m.delta_driver_rad, vx, mu, dt_s);
   const LinearBicycleModel model = MakeLinearBicycleModel(p_, cf, cr, vx);
-  const double delta = m.delta_driver_rad;
-  double beta_m = ref.beta_rad, beta_m_dot = ref.beta_dot_radps;
+  ModelFollowingTarget target;
+  target.beta_rad = beta;
+  target.r_radps = r_c;
+  target.beta_m_rad = ref.beta_rad;
+  target.beta_m_dot_radps = ref.beta_dot_radps;
+  target.r_m_radps = ref.yaw_rate_radps;
+  target.r_m_dot_radps2 = ref.yaw_rate_dot_radps2;
+  target.delta_front_rad = m.delta_driver_rad + p_.front_roll_steer_rad_per_rad * roll;
+  target.delta_rear_rad = p_.rear_roll_steer_rad_per_rad * roll;
+  const bool outside = std::abs(beta) > ref.beta_bound_rad;
   if (config_.bounded_beta) {
-    beta_m = std::clamp(beta, -ref.beta_bound_rad, ref.beta_bound_rad);
-    beta_m_dot = model.a11 * beta + model.a12 * r + model.e1 * delta;
+    target.beta_m_rad = std::clamp(beta, -ref.beta_bound_rad, ref.beta_bound_rad);
+    // Outside the bound: the clamp's derivative (the bound is held). Inside: the model's own
+    // sideslip rate, so that the row asks nothing of the inputs.
+    target.beta_m_dot_radps = outside ? 0.0
+                                      : model.a11 * beta + model.a12 * r_c +
+                                            model.e1 * target.delta_front_rad +
+                                            model.er1 * target.delta_rear_rad;
   }
-  ModelFollowingInput u =
-      SolveModelFollowing(model, beta, r, beta_m, ref.yaw_rate_radps, beta_m_dot,
-                          ref.yaw_rate_dot_radps2, delta, config_.k_beta_per_s, config_.k_r_per_s);
-  const bool active = vx > config_.min_control_speed_mps && !config_.adapt_only;
-  if (!active) u = ModelFollowingInput{0.0, 0.0};
+  const ModelFollowingDemand v =
+      MakeModelFollowingDemand(model, target, config_.k_beta_per_s, config_.k_r_per_s);
 
   // 3. Coordination.
   const double chi = config_.coordination.Chi(beta, beta_dot);
   const double rho = config_.coordination.Rho(chi);
-  double afs = u.ddelta_rad, mz = u.mz_Nm;
-  if (config_.allocation == MacAllocation::kPaper) {
-    afs *= 1.0 - rho;
-    mz *= rho;
+  ModelFollowingInput u{0.0, 0.0};  // the upper layer's input (before the paper split)
+  double afs = 0.0, mz = 0.0;       // what goes to the actuators
+  if (config_.allocation == MacAllocation::kWeighted) {
+    AllocationProblem q;
+    // Rows scaled to N and N*m as in MSMC: W_s = diag(w_beta*m*vx, Izz).
+    const double w_beta = !config_.bounded_beta || outside ? config_.beta_weight : 0.0;
+    q.ws1 = w_beta * p_.mass_kg * std::max(vx, p_.min_speed_mps);
+    q.ws2 = p_.yaw_inertia_kgm2;
+    q.g11 = model.b11;
+    q.g21 = model.b21;
+    q.g22 = model.b22;
+    q.v1 = v.v1_radps;
+    q.v2 = v.v2_radps2;
+    q.wu1 = rho + config_.allocation_epsilon;
+    q.wu2 = (1.0 - rho + config_.allocation_epsilon) /
+            (0.5 * p_.track_width_m * config_.dyc_reference_force_N);
+    q.u1_max = config_.limits.afs_max_rad;
+    q.u2_max = 0.5 * p_.track_width_m * config_.limits.brake_max_Nm / p_.wheel_radius_m;
+    SolveAllocation(q, &u.ddelta_rad, &u.mz_Nm);
+    afs = u.ddelta_rad;
+    mz = u.mz_Nm;
+  } else {
+    u = SolveModelFollowing(model, v);
+    const bool paper = config_.allocation == MacAllocation::kPaper;
+    afs = paper ? (1.0 - rho) * u.ddelta_rad : u.ddelta_rad;
+    mz = paper ? rho * u.mz_Nm : u.mz_Nm;
+  }
+  if (!(vx > config_.min_control_speed_mps) || config_.adapt_only) {
+    u = ModelFollowingInput{0.0, 0.0};
+    afs = mz = 0.0;
   }
 
   ActuatorCommand command;
@@ -183,15 +278,15 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
   commanded_ = command;
 
   if (d != nullptr) {
-    d->s1 = beta - beta_m;
-    d->s2 = r - ref.yaw_rate_radps;
+    d->s1 = beta - target.beta_m_rad;
+    d->s2 = r_c - ref.yaw_rate_radps;
     d->chi = chi;
     d->rho = rho;
     d->u1_N = cf * u.ddelta_rad;
     d->u2_Nm = u.mz_Nm;
     d->mz_cmd_Nm = mz;
-    d->beta_est_rad = beta;
-    d->beta_dot_est_radps = beta_dot;
+    d->beta_est_rad = beta_est;
+    d->beta_dot_est_radps = beta_dot_est;
   }
   return command;
 }
