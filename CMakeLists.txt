@@ -33,10 +33,11 @@ add_compile_definitions(YAWLAB_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(model)
 add_subdirectory(control)
+add_subdirectory(tuning)
 add_subdirectory(validation)
 add_subdirectory(cli)
 
-set(YAWLAB_TEST_LIBS yawlab_validation yawlab_control_io yawlab_control yawlab_model_io yawlab_model)
+set(YAWLAB_TEST_LIBS yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io yawlab_model)
 
 if(YAWLAB_BUILD_TESTS)
   enable_testing()

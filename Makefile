@@ -40,8 +40,11 @@ test-sanitize: deps
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS)
 
+# The paper's J-turn on the slippery road: uncontrolled, MAC, the paper's MSMC and the default MSMC.
 demo: build
-	./$(BUILD)/cli/yawlab simulate --scenario data/scenarios/jturn_slippery.json --out results/demo
+	./$(BUILD)/cli/yawlab compare --scenario data/scenarios/jturn_slippery.json \
+	  --controllers none,data/controllers/mac_default.json,data/controllers/msmc_paper.json,data/controllers/msmc_default.json \
+	  --out results/demo
 
 bench: build
 	./$(BUILD)/bench/yawlab_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true

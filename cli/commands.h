@@ -12,5 +12,9 @@ std::string DataDir();
 
 int Simulate(const std::vector<std::string>& args);
 int Compare(const std::vector<std::string>& args);
+int Fit(const std::vector<std::string>& args);
+int Tune(const std::vector<std::string>& args);
+int Verify(const std::vector<std::string>& args);
+int Suite(const std::vector<std::string>& args);
 
 }  // namespace yawlab::cli

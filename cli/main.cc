@@ -23,7 +23,11 @@ const char kUsage[] =
     ": a workbench for vehicle lateral-stability controllers (AFS + DYC, MIMO sliding mode)\n"
     "usage: yawlab <verb> [options]   (yawlab <verb> --help for each)\n"
     "  simulate   run one scenario, write trace.csv and metrics.json\n"
-    "  compare    every controller on every scenario: table, plots, report\n";
+    "  compare    every controller on every scenario: table, plots, report\n"
+    "  fit        fit vehicle/tire parameters to measured traces (Ceres)\n"
+    "  tune       search controller gains against the scenario set (NLopt)\n"
+    "  verify     check the gains against the sliding-condition bounds\n"
+    "  suite      the paper's scenarios and the standard tests, one report\n";
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -41,6 +45,10 @@ int main(int argc, char** argv) {
   try {
     if (verb == "simulate") return yawlab::cli::Simulate(args);
     if (verb == "compare") return yawlab::cli::Compare(args);
+    if (verb == "fit") return yawlab::cli::Fit(args);
+    if (verb == "tune") return yawlab::cli::Tune(args);
+    if (verb == "verify") return yawlab::cli::Verify(args);
+    if (verb == "suite") return yawlab::cli::Suite(args);
     std::cerr << "yawlab: unknown verb '" << verb << "'\n" << kUsage;
     return 2;
   } catch (const yawlab::cli::UsageError& e) {

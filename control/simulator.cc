@@ -89,8 +89,15 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   // the input adds no first-order error. AFS, brakes and friction are held over the step.
   double afs_applied = 0.0;
   const double ratio = plant.steering_ratio;
+  // With a closed-loop driver its command is sampled at the step start and held.
+  Driver* const driver = options.driver;
+  if (driver != nullptr) driver->Reset(scenario);
+  DriverCommand driver_command;
+  const auto steer_at = [&](double t_s) {
+    return driver != nullptr ? driver_command.steer_sw_deg : scenario.steering.SteerSwDeg(t_s);
+  };
   const auto rhs = [&](double t_stage, const Stated& s, Stated* d) {
-    u.delta_rw_rad = scenario.steering.SteerSwDeg(t_stage) * kPi / 180.0 / ratio + afs_applied;
+    u.delta_rw_rad = steer_at(t_stage) * kPi / 180.0 / ratio + afs_applied;
     Derivative(s, u, plant, d);
   };
 
@@ -102,7 +109,11 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   long k = 0;
   for (;; ++k) {
     const double t = k * dt;
-    const double steer_sw_deg = scenario.steering.SteerSwDeg(t);
+    if (driver != nullptr) {
+      driver_command = driver->Command(t, x);
+      for (int i = 0; i < kNumWheels; ++i) u.drive_torque_Nm[i] = driver_command.drive_torque_Nm;
+    }
+    const double steer_sw_deg = steer_at(t);
     const double delta_driver = steer_sw_deg * kPi / 180.0 / ratio;
     if (position_dependent_friction) {
       const std::array<double, kNumWheels> wheel_x = WheelGroundX(x, plant);

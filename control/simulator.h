@@ -42,8 +42,22 @@ struct TraceRow {
   void VisitColumns(V&& v) const;
 };
 
+// A closed-loop driver (path following, speed holding: validation/), sampled every plant step and
+// held over it. When a run has one, it replaces the scenario's steering profile and drive torque.
+struct DriverCommand {
+  double steer_sw_deg = 0.0;
+  double drive_torque_Nm = 0.0;  // per driven wheel (all four, as Scenario::drive_torque_Nm)
+};
+class Driver {
+ public:
+  virtual ~Driver() = default;
+  virtual void Reset(const Scenario& scenario) {}
+  virtual DriverCommand Command(double t_s, const Stated& x) = 0;
+};
+
 struct SimulationOptions {
   bool record_trace = true;
+  Driver* driver = nullptr;  // nullptr: the scenario's steering profile and drive torque
   ActuatorLimits actuator_limits;
   double reference_time_constant_s = 0.05;  // the scoring reference (MODEL.md)
 };

@@ -1,0 +1,46 @@
+// Uncertainty sets (data/uncertainty/*.json): the plants a controller must cope with, as corners
+// relative to the nominal vehicle. `yawlab tune` runs every scenario on every corner; `yawlab
+// verify` bounds the model error over the box the corners span.
+//
+//   {"name": ..., "description": ...,
+//    "corners": [{"name": "nominal", "plant_factors": {}, "friction_offset": 0.0},
+//                {"name": "mass+10%", "plant_factors": {"mass_kg": 1.1, "sprung_mass_kg": 1.1}},
+//                ...]}
+// A corner replaces the scenario's own plant_factors (it defines the plant relative to the
+// nominal vehicle) and adds friction_offset to every friction value of the road (floored at 0.05).
+// The shipped default (TUNING.md): the nominal plant and the corners +10 % mass, +15 % yaw inertia,
+// -15 % tire stiffness, each at the scenario's mu and at mu - 0.1: eight corners.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model/scenario.h"
+
+namespace yawlab {
+
+struct UncertaintyCorner {
+  std::string name;
+  std::map<std::string, double> plant_factors;
+  double friction_offset = 0.0;
+};
+
+struct UncertaintySet {
+  std::string name;
+  std::string description;
+  std::string file;
+  std::vector<UncertaintyCorner> corners;
+  // The box the corners span: per vehicle field the smallest and largest factor (1 where a corner
+  // leaves the field alone), and the friction offsets.
+  std::map<std::string, std::pair<double, double>> FactorRanges() const;
+  std::pair<double, double> FrictionOffsetRange() const;
+};
+
+UncertaintySet LoadUncertaintySet(const std::string& path);
+// Only the nominal plant (no corners beyond the scenario itself): what tune uses without a file.
+UncertaintySet NominalOnly();
+// The scenario as seen on `corner`.
+Scenario ApplyCorner(const Scenario& scenario, const UncertaintyCorner& corner);
+
+}  // namespace yawlab
