@@ -65,6 +65,11 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
     f.push_back({"adaptation.min_excitation_rad", &m.min_excitation_rad, 0.0, 1.0, "rad"});
     f.push_back({"adaptation.k_beta_per_s", &m.k_beta_per_s, 0.0, 1000.0, "1/s"});
     f.push_back({"adaptation.k_r_per_s", &m.k_r_per_s, 0.0, 1000.0, "1/s"});
+    f.push_back({"adaptation.yaw_rate_filter_time_constant_s", &m.yaw_rate_filter_time_constant_s,
+                 0.0, 1.0, "s"});
+    f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
+    f.push_back({"allocation.epsilon", &m.allocation_epsilon, 1e-12, 1.0, ""});
+    f.push_back({"allocation.dyc_reference_force_N", &m.dyc_reference_force_N, 1.0, 1e6, "N"});
     AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.reference_time_constant_s, &f);
   }
   return f;
@@ -123,15 +128,16 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
         placement == "outside" ? GainPlacement::kOutside : GainPlacement::kInside;
     spec.msmc.friction_belief = belief;
   } else {
-    for (const char* only_msmc : {"upper_layer", "allocation"}) {
+    for (const char* only_msmc : {"upper_layer"}) {
       if (section(only_msmc))
         throw InputError(name_or_path + ": key '" + only_msmc +
                          "' belongs to type \"msmc\", not \"mac\"");
     }
     if (r.Has("allocation_mode")) {
-      spec.mac.allocation = r.String("allocation_mode", {"paper", "full"}) == "full"
-                                ? MacAllocation::kFull
-                                : MacAllocation::kPaper;
+      const std::string mode = r.String("allocation_mode", {"paper", "weighted", "full"});
+      spec.mac.allocation = mode == "full"    ? MacAllocation::kFull
+                            : mode == "paper" ? MacAllocation::kPaper
+                                              : MacAllocation::kWeighted;
     }
     spec.mac.friction_belief = belief;
   }
@@ -185,6 +191,7 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
         kDeg;
   }
   spec.msmc.limits = spec.limits;
+  spec.mac.limits = spec.limits;
   for (auto& [name, s] : sections) s->Finish();
   r.Finish();
   return spec;
@@ -238,7 +245,11 @@ std::unique_ptr<Controller> MakeController(const ControllerSpec& spec) {
     config.limits = spec.limits;
     return std::make_unique<MsmcController>(config, spec.name);
   }
-  if (spec.type == "mac") return std::make_unique<MacController>(spec.mac, spec.name);
+  if (spec.type == "mac") {
+    MacConfig config = spec.mac;
+    config.limits = spec.limits;
+    return std::make_unique<MacController>(config, spec.name);
+  }
   return std::make_unique<NoController>();
 }
 

@@ -18,7 +18,11 @@
 //   msmc only:  coordination ("paper" | "bounded_beta" | "full"), gain_placement ("inside" |
 //               "outside"), upper_layer {k1_radps, k2_radps2, phi1_rad, phi2_radps},
 //               allocation {beta_weight, epsilon, dyc_reference_force_N}
-//   mac only:   adaptation {...} (control/mac.h)
+//   mac only:   allocation_mode ("weighted" | "paper" | "full"), adaptation
+//   {gamma_front_per_rad2_s,
+//               gamma_rear_per_rad2_s, normalisation_per_rad2, min/max_stiffness_factor,
+//               min_excitation_rad, k_beta_per_s, k_r_per_s, yaw_rate_filter_time_constant_s},
+//               allocation {beta_weight, epsilon, dyc_reference_force_N} (control/mac.h)
 //   provenance           any object (written by `yawlab tune`; kept, not interpreted)
 //
 // The numeric fields are listed once (VisitNumbers) so that loading, saving and the tuner's
