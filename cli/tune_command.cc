@@ -1,11 +1,116 @@
+#include <csignal>
+#include <iostream>
+#include <thread>
+
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "model/io/scenario_io.h"
+#include "tuning/tune.h"
 
 namespace yawlab::cli {
 
-// Placeholder until the verb lands: a clear usage error, never a silent success.
-int Tune(const std::vector<std::string>&) {
-  throw UsageError("'tune' is not available in this build yet");
+namespace {
+const char kTuneHelp[] =
+    "usage: yawlab tune --out FILE [--controller FILE] [--scenarios FILE,...]\n"
+    "                   [--uncertainty FILE|none] [--algorithm GLOBAL[+LOCAL]] [--max-evals N]\n"
+    "                   [--time-budget-s S] [--seed N] [--jobs N] [--quiet]\n"
+    "Searches the controller's gains (NLopt) against the scenario set on every corner of the\n"
+    "uncertainty set and writes the tuned controller file (same format, with a provenance block).\n"
+    "The file is rewritten atomically at every improvement: Ctrl-C or the time budget leave the\n"
+    "best point so far.\n"
+    "Defaults: controller DATA/controllers/msmc_default.json, the paper's three scenarios,\n"
+    "uncertainty DATA/uncertainty/paper_corners.json, GN_ISRES+LN_BOBYQA, 1000 evaluations,\n"
+    "seed 1, jobs = all cores.\n"
+    "Exit code: 0 finished with a feasible point, 1 interrupted, infeasible or an error inside\n"
+    "the objective (the best point so far is still written), 2 bad usage or input.\n";
+
+std::atomic<bool> g_stop{false};
+extern "C" void OnSigint(int) { g_stop.store(true); }
+}  // namespace
+
+int Tune(const std::vector<std::string>& argv) {
+  const Args args(argv,
+                  {"controller", "scenarios", "uncertainty", "algorithm", "max-evals",
+                   "time-budget-s", "seed", "jobs", "out"},
+                  {"quiet"});
+  if (args.help()) {
+    std::cout << kTuneHelp;
+    return 0;
+  }
+  if (!args.Has("out")) throw UsageError("--out FILE is required (the tuned controller file)");
+  const std::string data = DataDir();
+  const ControllerSpec start =
+      LoadControllerSpec(args.Get("controller", data + "/controllers/msmc_default.json"));
+  std::vector<Scenario> scenarios;
+  for (const std::string& f :
+       SplitList(args.Get("scenarios", data + "/scenarios/dlc_gravel.json," + data +
+                                           "/scenarios/jturn_slippery.json," + data +
+                                           "/scenarios/jturn_ice_entry.json"))) {
+    scenarios.push_back(LoadScenario(f));
+  }
+  const std::string uncertainty_file =
+      args.Get("uncertainty", data + "/uncertainty/paper_corners.json");
+  const UncertaintySet uncertainty =
+      uncertainty_file == "none" ? NominalOnly() : LoadUncertaintySet(uncertainty_file);
+
+  const auto integer = [&](const std::string& name, long fallback, long lo, long hi) {
+    if (!args.Has(name)) return fallback;
+    const std::string v = args.Get(name, "");
+    char* end = nullptr;
+    const long x = std::strtol(v.c_str(), &end, 10);
+    if (v.empty() || *end != '\0' || x < lo || x > hi) {
+      throw UsageError("--" + name + " expects a whole number in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "], got '" + v + "'");
+    }
+    return x;
+  };
+  TuneOptions options;
+  const std::string algorithm = args.Get("algorithm", "GN_ISRES+LN_BOBYQA");
+  const size_t plus = algorithm.find('+');
+  options.global_algorithm = algorithm.substr(0, plus);
+  options.local_algorithm = plus == std::string::npos ? "" : algorithm.substr(plus + 1);
+  options.max_evaluations = static_cast<int>(integer("max-evals", 1000, 1, 10000000));
+  options.seed = static_cast<unsigned>(integer("seed", 1, 0, 4294967295L));
+  const long cores = std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = static_cast<int>(integer("jobs", cores, 1, 256));
+  if (args.Has("time-budget-s")) {
+    const std::string v = args.Get("time-budget-s", "");
+    char* end = nullptr;
+    options.time_budget_s = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(options.time_budget_s > 0)) {
+      throw UsageError("--time-budget-s expects a positive number of seconds, got '" + v + "'");
+    }
+  }
+  options.out_file = args.Get("out", "");
+  options.progress = !args.Flag("quiet");
+  options.command_line = "yawlab tune";
+  for (const std::string& a : argv) options.command_line += " " + a;
+
+  const CostFunction cost(scenarios, uncertainty, CostWeights(), jobs);
+  std::signal(SIGINT, OnSigint);
+  std::cerr << "tune: " << cost.runs_per_evaluation() << " runs per evaluation on " << jobs
+            << " thread(s); Ctrl-C stops and keeps the best so far in " << options.out_file << "\n";
+  const TuneResult r = Tune(start, cost, options, &g_stop);
+  std::signal(SIGINT, SIG_DFL);
+
+  std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations, "
+            << r.provenance["wall_time_s"].get<double>() << " s\n";
+  std::cout << "cost before " << r.start_cost.total << "  after " << r.best_cost.total
+            << (r.best_feasible ? "" : "  (INFEASIBLE: a constraint is violated)") << "\n";
+  r.start_cost.VisitTerms([&](const char* name, double before) {
+    double after = 0;
+    r.best_cost.VisitTerms([&](const char* n2, double v) {
+      if (std::string(n2) == name) after = v;
+    });
+    std::cout << "  " << name << ": " << before << " -> " << after << "\n";
+  });
+  std::cout << "  max peak |beta| " << r.start_cost.max_peak_beta_rad << " -> "
+            << r.best_cost.max_peak_beta_rad << " rad, spun runs " << r.start_cost.spun_runs
+            << " -> " << r.best_cost.spun_runs << " of " << r.best_cost.runs << "\n";
+  std::cout << "wrote " << options.out_file << "\n";
+  for (const std::string& e : r.errors)
+    std::cerr << "tune: error inside the objective: " << e << "\n";
+  return (r.errors.empty() && r.best_feasible && r.stop_reason != "interrupted") ? 0 : 1;
 }
 
 }  // namespace yawlab::cli

@@ -1,1 +1,86 @@
-// Placeholder: being written (see the matching header).
+#include "tuning/cost.h"
+
+#include <algorithm>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace yawlab {
+
+CostFunction::CostFunction(std::vector<Scenario> scenarios, UncertaintySet uncertainty,
+                           CostWeights weights, int jobs)
+    : scenarios_(std::move(scenarios)),
+      uncertainty_(std::move(uncertainty)),
+      weights_(weights),
+      jobs_(std::max(1, jobs)) {
+  for (const Scenario& s : scenarios_) {
+    if (uncertainty_.corners.empty()) {
+      cases_.push_back(s);
+    } else {
+      for (const UncertaintyCorner& c : uncertainty_.corners) cases_.push_back(ApplyCorner(s, c));
+    }
+  }
+}
+
+CostTerms CostFunction::Evaluate(const ControllerSpec& spec) const {
+  const size_t n = cases_.size();
+  std::vector<Metrics> metrics(n);
+  std::vector<RunStatus> status(n);
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto run = [&](size_t worker) {
+    for (size_t i = worker; i < n; i += static_cast<size_t>(jobs_)) {
+      try {
+        SimulationOptions options;
+        options.record_trace = false;
+        options.actuator_limits = spec.limits;
+        const std::unique_ptr<Controller> controller = MakeController(spec);
+        const SimulationResult r = Simulate(cases_[i], controller.get(), options);
+        metrics[i] = r.metrics;
+        status[i] = r.status;
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+      }
+    }
+  };
+  if (jobs_ == 1 || n == 1) {
+    run(0);
+  } else {
+    std::vector<std::thread> workers;
+    for (int w = 0; w < jobs_ && static_cast<size_t>(w) < n; ++w) workers.emplace_back(run, w);
+    for (std::thread& t : workers) t.join();
+  }
+  if (failure) std::rethrow_exception(failure);
+
+  CostTerms c;
+  c.runs = static_cast<int>(n);
+  for (size_t i = 0; i < n; ++i) {  // fixed order: the sum does not depend on the threads
+    const Metrics& m = metrics[i];
+    c.yaw_rate_rms += m.yaw_rate_rms_error_radps / 0.02;
+    c.sideslip_violation += std::min(m.beta_bound_violation_rad_s, 0.2) / 0.01;
+    c.brake_effort += m.brake_effort_Nms / 2000.0;
+    c.afs_effort += m.afs_effort_rad_s / 0.2;
+    c.chattering += m.afs_chattering_radps / 1.0 + m.brake_chattering_Nmps / 1e5;
+    c.speed_loss += m.speed_loss_mps / 5.0;
+    c.max_peak_beta_rad = std::max(c.max_peak_beta_rad, m.peak_abs_beta_rad);
+    c.peak_beta_rad.push_back(m.peak_abs_beta_rad);
+    c.max_wheel_lock_s = std::max(c.max_wheel_lock_s, m.longest_wheel_lock_s);
+    if (m.spun) ++c.spun_runs;
+    if (status[i] == RunStatus::kDiverged) ++c.diverged_runs;
+  }
+  const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
+  c.yaw_rate_rms *= inv;
+  c.sideslip_violation *= inv;
+  c.brake_effort *= inv;
+  c.afs_effort *= inv;
+  c.chattering *= inv;
+  c.speed_loss *= inv;
+  const CostWeights& w = weights_;
+  c.total = w.yaw_rate_rms * c.yaw_rate_rms + w.sideslip_violation * c.sideslip_violation +
+            w.brake_effort * c.brake_effort + w.afs_effort * c.afs_effort +
+            w.chattering * c.chattering + w.speed_loss * c.speed_loss;
+  return c;
+}
+
+}  // namespace yawlab
