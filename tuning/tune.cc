@@ -1,5 +1,7 @@
 #include "tuning/tune.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,6 +46,14 @@ nlohmann::json TermsJson(const CostTerms& c) {
   j["diverged_runs"] = c.diverged_runs;
   j["runs"] = c.runs;
   return j;
+}
+
+// Provenance paths are kept relative to where tune ran, so a committed file names no machine.
+std::string RelativeToWorkingDirectory(const std::string& path) {
+  char buf[4096];
+  if (getcwd(buf, sizeof buf) == nullptr) return path;
+  const std::string cwd = std::string(buf) + "/";
+  return path.rfind(cwd, 0) == 0 ? path.substr(cwd.size()) : path;
 }
 
 bool TakesInequalityConstraints(nlopt::algorithm a) {
@@ -160,10 +170,11 @@ class Search {
                                                      : stop_reason_;
     p["best_feasible"] = result_->best_feasible;
     for (const Scenario& s : cost_.scenarios()) {
-      p["scenarios"].push_back({{"name", s.name}, {"file", s.source_file}});
+      p["scenarios"].push_back(
+          {{"name", s.name}, {"file", RelativeToWorkingDirectory(s.source_file)}});
     }
     p["uncertainty"]["name"] = cost_.uncertainty().name;
-    p["uncertainty"]["file"] = cost_.uncertainty().file;
+    p["uncertainty"]["file"] = RelativeToWorkingDirectory(cost_.uncertainty().file);
     for (const UncertaintyCorner& c : cost_.uncertainty().corners) {
       p["uncertainty"]["corners"].push_back(c.name);
     }
@@ -371,7 +382,7 @@ std::vector<TuneVariable> DefaultTuneVariables(const ControllerSpec& spec) {
             {"slip_controller.max_brake_slip", 0.02, 0.3, false},
             {"reference_time_constant_s", 0.01, 0.3, true}};
   }
-  return {{"upper_layer.k1_radps", 0.01, 3.0, true},
+  return {{"upper_layer.k1_radps", 0.01, 10.0, true},
           {"upper_layer.k2_radps2", 0.1, 50.0, true},
           {"slip_controller.k3_per_s", 1.0, 500.0, true},
           {"upper_layer.phi1_rad", 1e-4, 0.1, true},
