@@ -151,6 +151,13 @@ class Search {
   void WriteCheckpoint() {
     if (options_.out_file.empty() || !have_best_) return;
     ControllerSpec out = result_->best;
+    // The tuned file is named after itself and says where it came from.
+    std::string stem = options_.out_file.substr(options_.out_file.find_last_of('/') + 1);
+    if (stem.size() > 5 && stem.substr(stem.size() - 5) == ".json") stem.resize(stem.size() - 5);
+    out.name = stem;
+    out.description = "Tuned by yawlab tune from '" + start_.name + "' (" +
+                      (start_.file.empty() ? std::string("built-in") : start_.file) +
+                      "); the provenance block says how.";
     out.provenance = Provenance();
     WriteFileAtomic(options_.out_file, ControllerSpecToJson(out).dump(2) + "\n");
   }
