@@ -10,7 +10,10 @@ CMAKE_ARGS ?=
 DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libgtest-dev \
                libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox
 
-.PHONY: all deps configure build test test-sanitize demo bench format clean
+BUILD_FUZZ   ?= build-fuzz
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps configure build test test-sanitize demo bench fuzz format clean
 
 all: build
 
@@ -49,8 +52,16 @@ demo: build
 bench: build
 	./$(BUILD)/bench/yawlab_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 
+# libFuzzer targets for every input file kind (clang), each run for FUZZ_SECONDS.
+fuzz: deps
+	@command -v clang++ >/dev/null || { echo "yawlab: make fuzz needs clang (apt-get install clang libclang-rt-dev)"; exit 2; }
+	CC=clang CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_FUZZ=ON \
+	  -DYAWLAB_BUILD_TESTS=OFF -DYAWLAB_BUILD_BENCH=OFF $(CMAKE_ARGS)
+	cmake --build $(BUILD_FUZZ) -j $(JOBS)
+	cmake --build $(BUILD_FUZZ) --target fuzz-run -- FUZZ_SECONDS=$(FUZZ_SECONDS)
+
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')
 
 clean:
-	rm -rf $(BUILD) $(BUILD_SAN)
+	rm -rf $(BUILD) $(BUILD_SAN) $(BUILD_FUZZ)
