@@ -34,6 +34,13 @@ bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* 
   script += "set xlabel " + Quote(spec.x_label) + "\n";
   script += "set ylabel " + Quote(spec.y_label) + "\n";
   script += "set grid\nset key outside right top\n";
+  // A palette whose neighbours are easy to tell apart (Set1), drawn a little thicker.
+  const char* palette[] = {"#e41a1c", "#377eb8", "#4daf4a", "#984ea3",
+                           "#ff7f00", "#a65628", "#f781bf", "#999999"};
+  for (int i = 0; i < 8; ++i) {
+    script += "set linetype " + std::to_string(i + 1) + " lc rgb '" + palette[i] + "' lw 2\n";
+  }
+  script += "set linetype cycle 8\n";
   for (const std::string& c : spec.extra_commands) script += c + "\n";
   script += "plot ";
   for (size_t i = 0; i < spec.series.size(); ++i) {
