@@ -129,7 +129,9 @@ class Search {
 
   // Evaluates and records the start point (the "before" of the report).
   void EvaluateStart() {
+    quiet_ = true;  // the first look only learns which runs the start spins
     const Point& p = At(StartUnit(), /*count_against_budget=*/false);
+    quiet_ = false;
     result_->start_cost = p.terms;
     for (double peak : p.terms.peak_beta_rad) {
       spun_at_start_.push_back(peak > options_.max_beta_deg * kDegToRad);
@@ -263,7 +265,7 @@ class Search {
       result_->best_feasible = feasible;
       WriteCheckpoint();
     }
-    if (options_.progress && (better || Seconds() - last_print_s_ > 2.0)) {
+    if (options_.progress && !quiet_ && (better || Seconds() - last_print_s_ > 2.0)) {
       last_print_s_ = Seconds();
       const double per_eval = evaluations_ > 0 ? Seconds() / evaluations_ : 0.0;
       std::fprintf(stderr,
@@ -313,6 +315,7 @@ class Search {
   double last_print_s_ = -10.0;
   std::string stop_reason_;
   std::vector<bool> spun_at_start_;
+  bool quiet_ = false;
 };
 
 struct ConstraintData {
