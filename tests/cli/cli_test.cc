@@ -1,0 +1,167 @@
+// The yawlab command as a user meets it: the README's examples reproduce their printed output,
+// malformed inputs exit 2 with the message and leave no output behind, usage errors exit 2.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+const std::string kSourceDir = std::string(YAWLAB_TEST_DIR) + "/..";
+
+struct Outcome {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool Exists(const std::string& path) {
+  struct stat st;
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+// Runs `yawlab ARGS` in `cwd`, capturing stdout and stderr.
+Outcome Yawlab(const std::string& args, const std::string& cwd) {
+  const std::string out = cwd + "/.stdout", err = cwd + "/.stderr";
+  const std::string cmd =
+      "cd '" + cwd + "' && '" + YAWLAB_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  Outcome r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(out), ReadFile(err)};
+  std::remove(out.c_str());
+  std::remove(err.c_str());
+  return r;
+}
+
+// A scratch folder with `data` linked to the repository's, so README commands run as written
+// without writing into the source tree.
+std::string Scratch(const std::string& name) {
+  const std::string dir = testing::TempDir() + "/cli_" + name;
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "' && ln -s '" + kSourceDir +
+               "/data' '" + dir + "/data'")
+                  .c_str());
+  return dir;
+}
+
+// The README's example blocks: an indented "$ build/cli/yawlab VERB ..." line (with "\"
+// continuations) followed by the lines it printed, up to the next blank line.
+struct Example {
+  std::string args;
+  std::vector<std::string> output;
+};
+std::vector<Example> ReadmeExamples(const std::string& verb) {
+  std::istringstream in(ReadFile(kSourceDir + "/README.md"));
+  std::vector<Example> examples;
+  std::string line;
+  const std::string prefix = "    $ build/cli/yawlab " + verb;
+  while (std::getline(in, line)) {
+    if (line.rfind(prefix, 0) != 0) continue;
+    Example e;
+    std::string command = line.substr(std::string("    $ build/cli/yawlab ").size());
+    while (!command.empty() && command.back() == '\\') {
+      command.pop_back();
+      std::getline(in, line);
+      command += line.substr(line.find_first_not_of(' '));
+    }
+    e.args = command;
+    while (std::getline(in, line) && line.rfind("    ", 0) == 0) e.output.push_back(line.substr(4));
+    examples.push_back(e);
+  }
+  return examples;
+}
+
+void ExpectReadmeOutput(const std::string& verb) {
+  const std::vector<Example> examples = ReadmeExamples(verb);
+  ASSERT_FALSE(examples.empty()) << "no README example of yawlab " << verb;
+  for (const Example& e : examples) {
+    const Outcome r = Yawlab(e.args, Scratch(verb));
+    EXPECT_EQ(r.exit_code, 0) << e.args << "\n" << r.err;
+    std::vector<std::string> lines;
+    std::istringstream out(r.out);
+    for (std::string l; std::getline(out, l);) lines.push_back(l);
+    EXPECT_EQ(lines, e.output) << "README example 'yawlab " << e.args << "' no longer prints "
+                               << "what the README says";
+  }
+}
+
+TEST(Cli, ReadmeSimulateExampleReproducesItsOutput) { ExpectReadmeOutput("simulate"); }
+TEST(Cli, ReadmeCompareExampleReproducesItsOutput) { ExpectReadmeOutput("compare"); }
+
+// Every malformed scenario and vehicle file of the corpus, through the command: exit 2, the
+// message on stderr, and no output folder.
+TEST(Cli, MalformedInputsExitTwoWithTheMessageAndWriteNothing) {
+  std::istringstream expect(ReadFile(kSourceDir + "/tests/data/malformed/expect.txt"));
+  const std::string dir = Scratch("malformed");
+  int checked = 0;
+  for (std::string line; std::getline(expect, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string file, substring;
+    std::getline(fields, file, '\t');
+    std::getline(fields, substring, '\t');
+    const std::string path = kSourceDir + "/tests/data/malformed/" + file;
+    std::string args;
+    if (file.rfind("scenario_", 0) == 0) {
+      args = "simulate --scenario '" + path + "' --out out";
+    } else if (file.rfind("vehicle_", 0) == 0) {
+      args = "simulate --vehicle '" + path + "' --out out";
+    } else {
+      continue;  // traces: read by `yawlab fit` (tests/tuning/fit_test.cc)
+    }
+    const Outcome r = Yawlab(args, dir);
+    EXPECT_EQ(r.exit_code, 2) << file;
+    EXPECT_NE(r.err.find(file), std::string::npos) << file << ": " << r.err;
+    EXPECT_NE(r.err.find(substring), std::string::npos) << file << ": " << r.err;
+    EXPECT_FALSE(Exists(dir + "/out")) << file << " left an output folder";
+    ++checked;
+  }
+  EXPECT_GE(checked, 40);
+}
+
+TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
+  const std::string dir = Scratch("usage");
+  EXPECT_EQ(Yawlab("frobnicate", dir).exit_code, 2);
+  const Outcome bad = Yawlab("simulate --scenaro x.json", dir);
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("unknown option '--scenaro'"), std::string::npos) << bad.err;
+  EXPECT_EQ(Yawlab("simulate --help", dir).exit_code, 0);
+  EXPECT_EQ(Yawlab("compare --help", dir).exit_code, 0);
+  EXPECT_EQ(Yawlab("tune --help", dir).exit_code, 0);
+  EXPECT_EQ(Yawlab("--version", dir).exit_code, 0);
+  EXPECT_EQ(Yawlab("simulate --controller data/controllers/nope.json", dir).exit_code, 2);
+}
+
+TEST(Cli, AnUnwritableOutputFolderIsAClearErrorAndLeavesNoFile) {
+  const std::string dir = Scratch("unwritable");
+  std::ofstream(dir + "/blocker") << "a file where the output folder should go\n";
+  const Outcome r = Yawlab("simulate --out blocker/run", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("blocker/run"), std::string::npos) << r.err;
+  EXPECT_FALSE(Exists(dir + "/blocker/run"));
+}
+
+TEST(Cli, SimulateIsByteForByteReproducible) {
+  const std::string dir = Scratch("determinism");
+  const std::string args =
+      "simulate --scenario data/scenarios/dlc_gravel.json --controller "
+      "data/controllers/msmc_default.json --out ";
+  ASSERT_EQ(Yawlab(args + "a", dir).exit_code, 0);
+  ASSERT_EQ(Yawlab(args + "b", dir).exit_code, 0);
+  EXPECT_EQ(ReadFile(dir + "/a/trace.csv"), ReadFile(dir + "/b/trace.csv"));
+  EXPECT_EQ(ReadFile(dir + "/a/metrics.json"), ReadFile(dir + "/b/metrics.json"));
+  EXPECT_GT(ReadFile(dir + "/a/trace.csv").size(), 10000u);
+}
+
+}  // namespace
