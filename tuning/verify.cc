@@ -1,1 +1,1279 @@
-// Placeholder: being written (see the matching header).
+#include "tuning/verify.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <random>
+#include <set>
+
+#include "control/nominal_model.h"
+#include "control/simulator.h"
+#include "model/dynamics.h"
+#include "model/io/errors.h"
+#include "model/reference_model.h"
+#include "model/tire.h"
+
+namespace yawlab {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kS1 = 0, kS2 = 1, kS3 = 2;
+// The eq. 36 target counts as realised by the upper layer when G_hat U is within this share of it.
+constexpr double kRealisedTolerance = 0.05;
+
+double SafeRatio(double numerator, double denominator) {
+  return denominator > 0.0 ? numerator / denominator : kInf;
+}
+
+// beta = atan2(vy, vx) and its derivative, as the simulator's truth.
+void BetaAndRate(const Stated& x, const Stated& xd, double* beta, double* beta_dot) {
+  const double vx = x[kVx], vy = x[kVy];
+  const double speed_sq = vx * vx + vy * vy;
+  *beta = std::atan2(vy, vx);
+  *beta_dot = speed_sq > 0.0 ? (vx * xd[kVy] - vy * xd[kVx]) / speed_sq : 0.0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Upper layer at one state.
+struct UpperInputs {
+  double beta_dot_radps, yaw_accel_radps2;  // true plant
+  double vx_true_mps;
+  double u1_N, u2_Nm;  // applied, in the controller's units
+  BicycleForces fhat;  // the controller's nominal model
+  double vx_controller_mps;
+  double zeta1_radps, zeta2_radps2;
+};
+
+struct UpperResult {
+  double e[2], z[2];
+  double delta[2][2];
+  double requirement[2], requirement_no_eta[2], off_diagonal[2];
+};
+
+UpperResult EvaluateUpper(const VehicleParamsd& nominal, const VehicleParamsd& plant,
+                          const MsmcConfig& c, double margin, const UpperInputs& in) {
+  UpperResult r;
+  const double vt = std::max(in.vx_true_mps, plant.min_speed_mps);
+  const double f1 = in.beta_dot_radps - in.u1_N / (plant.mass_kg * vt);
+  const double f2 = in.yaw_accel_radps2 -
+                    (plant.cg_to_front_axle_m * in.u1_N + in.u2_Nm) / plant.yaw_inertia_kgm2;
+  r.e[0] = f1 - in.fhat.f1_radps;
+  r.e[1] = f2 - in.fhat.f2_radps2;
+  r.z[0] = in.zeta1_radps - in.fhat.f1_radps;
+  r.z[1] = in.zeta2_radps2 - in.fhat.f2_radps2;
+  // Delta = G_true G_hat^-1 - I, the 2x2 product in closed form (exact zeros where they belong).
+  const double mh_vh = nominal.mass_kg * in.vx_controller_mps;
+  r.delta[0][0] = mh_vh / (plant.mass_kg * vt) - 1.0;
+  r.delta[0][1] = 0.0;
+  r.delta[1][0] =
+      (plant.cg_to_front_axle_m - nominal.cg_to_front_axle_m) * mh_vh / plant.yaw_inertia_kgm2;
+  r.delta[1][1] = nominal.yaw_inertia_kgm2 / plant.yaw_inertia_kgm2 - 1.0;
+  // K_eff: the gains as they act in zeta units; P = (I + Delta) K_eff.
+  const double k1 = c.k1_radps, k2 = c.k2_radps2;
+  const double c21 = c.gain_placement == GainPlacement::kOutside
+                         ? nominal.cg_to_front_axle_m * mh_vh / nominal.yaw_inertia_kgm2
+                         : 0.0;
+  const double(&d)[2][2] = r.delta;
+  const double p12 = d[0][1] * k2;
+  const double p21 = (d[1][0] + (1.0 + d[1][1]) * c21) * k1;
+  const double diagonal_per_gain[2] = {1.0 + d[0][0] + d[0][1] * c21, 1.0 + d[1][1]};
+  r.off_diagonal[0] = std::abs(p12);
+  r.off_diagonal[1] = std::abs(p21);
+  for (int j = 0; j < 2; ++j) {
+    const double needed = std::abs(r.e[j]) + std::abs(d[j][0]) * std::abs(r.z[0]) +
+                          std::abs(d[j][1]) * std::abs(r.z[1]) + r.off_diagonal[j];
+    r.requirement[j] = SafeRatio(needed, diagonal_per_gain[j] - margin);
+    r.requirement_no_eta[j] = SafeRatio(needed, diagonal_per_gain[j]);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Lower layer at one braked wheel.
+struct SlipTruth {
+  const VehicleParamsd* plant;
+  const Stated* x;
+  const Stated* xd;
+  const VehicleOutputs<double>* out;
+  double drive_torque_Nm;
+  double front_steer_rate_radps;  // driver's road-wheel angle rate (front wheels only)
+};
+
+struct SlipEstimate {  // what the slip controller sees (slip_controller.cc)
+  const VehicleParamsd* nominal;
+  double vx_mps, yaw_rate_radps, ax_mps2, ay_mps2, omega_radps;
+  double beta_rad, delta_front_rad, mu;
+  double lambda_d_dot_per_s;
+};
+
+struct SlipResult {
+  bool valid = false;
+  double lambda_true = 0.0, lambda_hat = 0.0;
+  double e = 0.0, delta = 0.0, z = 0.0;
+  double requirement = 0.0, requirement_no_eta = 0.0;
+};
+
+// The controller's measured slip of wheel i (eq. 15 with its wheel-speed estimate).
+double ControllerSlip(const VehicleParamsd& n, int i, double vx_mps, double r_radps,
+                      double omega_radps, double* v_hat) {
+  const double vx = std::max(vx_mps, n.min_speed_mps);
+  const double half_t = 0.5 * n.track_width_m;
+  *v_hat = std::max(vx + (IsLeft(i) ? half_t : -half_t) * r_radps, n.min_speed_mps);
+  const double rim = n.wheel_radius_m * omega_radps;
+  return rim < *v_hat ? rim / *v_hat - 1.0 : 1.0 - *v_hat / std::max(rim, n.min_speed_mps);
+}
+
+// What the slip controller believes about wheel i: its slip, wheel speed and longitudinal force
+// (nominal Dugoff at its load, slip-angle and friction estimates; slip_controller.cc).
+struct NominalWheel {
+  double lambda, v_mps, force_N;
+};
+NominalWheel ControllerWheel(int i, const SlipEstimate& s) {
+  const VehicleParamsd& n = *s.nominal;
+  NominalWheel w;
+  w.lambda = ControllerSlip(n, i, s.vx_mps, s.yaw_rate_radps, s.omega_radps, &w.v_mps);
+  const bool front = IsFront(i);
+  const double vx_c = std::max(s.vx_mps, n.min_speed_mps);
+  const AxleLoads axle = NominalAxleLoads(n, s.ax_mps2);
+  const double lateral_transfer = n.mass_kg * s.ay_mps2 * n.cg_height_m / n.track_width_m;
+  const double roll_share =
+      front ? n.front_roll_stiffness_ratio : 1.0 - n.front_roll_stiffness_ratio;
+  const double load = std::max(0.5 * (front ? axle.front_N : axle.rear_N) +
+                                   (IsLeft(i) ? 1.0 : -1.0) * roll_share * lateral_transfer,
+                               0.0);
+  const double alpha =
+      front ? s.delta_front_rad - s.beta_rad - n.cg_to_front_axle_m * s.yaw_rate_radps / vx_c
+            : -s.beta_rad + n.cg_to_rear_axle_m * s.yaw_rate_radps / vx_c;
+  const DugoffParams<double> tire{n.cornering_stiffness_N_per_rad, n.longitudinal_stiffness_N,
+                                  n.road_adhesion_reduction_s_per_m};
+  w.force_N = DugoffForces(tire, w.lambda, std::tan(alpha), load, s.mu, vx_c).longitudinal_N;
+  return w;
+}
+
+// U2 as applied, through the controller's own brake model: the yaw moment (eq. 27) its nominal
+// tire model gives the braked wheels at their measured slips.
+double NominalBrakeYawMoment(const SlipEstimate& base, const Measurement* m, const Stated* x,
+                             const std::array<double, kNumWheels>& brake_Nm) {
+  const VehicleParamsd& n = *base.nominal;
+  double moment = 0.0;
+  for (int i = 0; i < kNumWheels; ++i) {
+    if (!(brake_Nm[i] > 0.0)) continue;
+    SlipEstimate s = base;
+    s.omega_radps = m != nullptr ? m->omega_radps[i] : (*x)[kOmega + i];
+    const double steer = IsFront(i) ? s.delta_front_rad : 0.0;
+    moment += (IsLeft(i) ? 1.0 : -1.0) * ControllerWheel(i, s).force_N * std::cos(steer);
+  }
+  return 0.5 * n.track_width_m * moment;
+}
+
+SlipResult EvaluateSlip(int i, const SlipTruth& t, const SlipEstimate& s, double margin) {
+  SlipResult r;
+  const VehicleParamsd& p = *t.plant;
+  const Stated& x = *t.x;
+  const Stated& xd = *t.xd;
+  const WheelForces<double>& w = t.out->wheel[i];
+  const double omega = x[kOmega + i];
+  if (omega <= 0.0) return r;  // a locked wheel: no slip dynamics to speak of
+  // True wheel-centre speed in the wheel frame and its derivative (chain rule on eq. 17).
+  const bool front = IsFront(i);
+  const double xi = front ? p.cg_to_front_axle_m : -p.cg_to_rear_axle_m;
+  const double yi = (IsLeft(i) ? -0.5 : 0.5) * p.track_width_m;
+  const double u = x[kVx] - x[kR] * yi, v = x[kVy] + x[kR] * xi;
+  const double du = xd[kVx] - xd[kR] * yi, dv = xd[kVy] + xd[kR] * xi;
+  const double sd = std::sin(w.steer_rad), cd = std::cos(w.steer_rad);
+  const double steer_rate =
+      (front ? p.front_roll_steer_rad_per_rad : p.rear_roll_steer_rad_per_rad) * x[kP] +
+      (front ? t.front_steer_rate_radps : 0.0);
+  const double v_xw = u * cd + v * sd, v_yw = -u * sd + v * cd;
+  const double v_xw_dot = du * cd + dv * sd + v_yw * steer_rate;
+  const double speed = std::max(std::abs(v_xw), p.min_speed_mps);
+  const double speed_dot = std::abs(v_xw) > p.min_speed_mps ? std::copysign(v_xw_dot, v_xw) : 0.0;
+  const double rw = p.wheel_radius_m, iw = p.wheel_inertia_kgm2;
+  const double rim = rw * omega;
+  const double torque_free = t.drive_torque_Nm - rw * w.longitudinal_force_N;  // without T_b
+  double a3, b3;
+  if (rim < speed) {  // braking: lambda = rim/v - 1
+    r.lambda_true = rim / speed - 1.0;
+    a3 = rw / (iw * speed) * torque_free - (1.0 + r.lambda_true) * speed_dot / speed;
+    b3 = -rw / (iw * speed);
+  } else {  // driving: lambda = 1 - v/rim
+    r.lambda_true = 1.0 - speed / std::max(rim, p.min_speed_mps);
+    a3 = -speed_dot / rim + speed * torque_free / (iw * rw * omega * omega);
+    b3 = -speed / (iw * rw * omega * omega);
+  }
+  // The slip controller's model.
+  const VehicleParamsd& n = *s.nominal;
+  const NominalWheel hat = ControllerWheel(i, s);
+  r.lambda_hat = hat.lambda;
+  const double rw_n = n.wheel_radius_m, iw_n = n.wheel_inertia_kgm2;
+  const double a3_hat =
+      -rw_n * rw_n * hat.force_N / (iw_n * hat.v_mps) - (1.0 + hat.lambda) * s.ax_mps2 / hat.v_mps;
+  const double b3_hat = -rw_n / (iw_n * hat.v_mps);
+  r.e = a3 - a3_hat;
+  r.delta = b3 / b3_hat - 1.0;
+  r.z = s.lambda_d_dot_per_s - a3_hat;
+  const double needed = std::abs(r.e) + std::abs(r.delta) * std::abs(r.z);
+  r.requirement = SafeRatio(needed, 1.0 + r.delta - margin);
+  r.requirement_no_eta = SafeRatio(needed, 1.0 + r.delta);
+  r.valid = true;
+  return r;
+}
+
+// ---------------------------------------------------------------------------------------------
+// What a worst case is made of, kept to split its model error afterwards (upper surfaces).
+struct UpperSnapshot {
+  bool valid = false;
+  Stated x{};
+  Inputd u;
+  VehicleParamsd plant, nominal;
+  double delta_driver_rad = 0, beta_used_rad = 0, yaw_rate_radps = 0, vx_mps = 0, ax_mps2 = 0,
+         mu = 0, u1_N = 0, u2_Nm = 0;
+};
+
+// The same by reference, copied only when a maximum moves.
+struct SnapshotSource {
+  const Stated* x;
+  const Inputd* u;
+  const VehicleParamsd* plant;
+  const VehicleParamsd* nominal;
+  double delta_driver_rad, beta_used_rad, yaw_rate_radps, vx_mps, ax_mps2, mu, u1_N, u2_Nm;
+
+  UpperSnapshot Take() const {
+    UpperSnapshot s;
+    s.valid = true;
+    s.x = *x;
+    s.u = *u;
+    s.plant = *plant;
+    s.nominal = *nominal;
+    s.delta_driver_rad = delta_driver_rad;
+    s.beta_used_rad = beta_used_rad;
+    s.yaw_rate_radps = yaw_rate_radps;
+    s.vx_mps = vx_mps;
+    s.ax_mps2 = ax_mps2;
+    s.mu = mu;
+    s.u1_N = u1_N;
+    s.u2_Nm = u2_Nm;
+    return s;
+  }
+};
+
+// y_dot = [beta_dot, r_dot] of the plant; the steady-state lateral forces in *out.
+void OutputRates(const Stated& x, const Inputd& u, const VehicleParamsd& p, double y_dot[2],
+                 VehicleOutputs<double>* out) {
+  Stated xd;
+  Derivative(x, u, p, &xd, out);
+  double beta = 0.0;
+  BetaAndRate(x, xd, &beta, &y_dot[0]);
+  y_dot[1] = xd[kR];
+}
+
+// e_j = (y0 - y1) + (y1 - y2 - G U1) + (y2 - y3 - G U2) + (f_hat(beta) - f_hat(beta_used))
+//       + (y3 - f_hat(beta)),
+// y0 the plant, y1 with the lateral forces at their steady state, y2 that without the AFS angle,
+// y3 that with every wheel rolling freely (no brake slip).
+void SplitModelError(const UpperSnapshot& s, int j, VerifyPoint* p) {
+  if (!s.valid) return;
+  VehicleOutputs<double> out;
+  double y0[2], y1[2], y2[2], y3[2];
+  const auto settle = [&](Stated* x, const Inputd& u, bool free_rolling, double y[2]) {
+    for (int it = 0; it < 3; ++it) {
+      OutputRates(*x, u, s.plant, y, &out);
+      for (int i = 0; i < kNumWheels; ++i) {
+        (*x)[kFs + i] = out.wheel[i].lateral_force_ss_N;
+        if (free_rolling) {
+          (*x)[kOmega + i] =
+              std::max(std::abs(out.wheel[i].wheel_speed_mps), s.plant.min_speed_mps) /
+              s.plant.wheel_radius_m;
+        }
+      }
+    }
+    OutputRates(*x, u, s.plant, y, &out);
+  };
+  OutputRates(s.x, s.u, s.plant, y0, &out);
+  Stated x1 = s.x;
+  for (int i = 0; i < kNumWheels; ++i) x1[kFs + i] = out.wheel[i].lateral_force_ss_N;
+  OutputRates(x1, s.u, s.plant, y1, &out);
+  Inputd u2 = s.u;
+  u2.delta_rw_rad = s.delta_driver_rad;
+  Stated x2 = x1;
+  settle(&x2, u2, false, y2);
+  Inputd u3 = u2;
+  u3.brake_torque_Nm = {};
+  Stated x3 = x2;
+  settle(&x3, u3, true, y3);
+  const double vt = std::max(s.x[kVx], s.plant.min_speed_mps);
+  const double g_u1[2] = {s.u1_N / (s.plant.mass_kg * vt),
+                          s.plant.cg_to_front_axle_m * s.u1_N / s.plant.yaw_inertia_kgm2};
+  const double g_u2[2] = {0.0, s.u2_Nm / s.plant.yaw_inertia_kgm2};
+  const double beta = std::atan2(s.x[kVy], s.x[kVx]);
+  const BicycleForces used = NominalBicycleForces(s.nominal, s.beta_used_rad, s.yaw_rate_radps,
+                                                  s.vx_mps, s.delta_driver_rad, s.ax_mps2, s.mu);
+  const BicycleForces true_beta = NominalBicycleForces(s.nominal, beta, s.yaw_rate_radps, s.vx_mps,
+                                                       s.delta_driver_rad, s.ax_mps2, s.mu);
+  const double f_used = j == 0 ? used.f1_radps : used.f2_radps2;
+  const double f_true_beta = j == 0 ? true_beta.f1_radps : true_beta.f2_radps2;
+  p->error_lag = y0[j] - y1[j];
+  p->error_afs = y1[j] - y2[j] - g_u1[j];
+  p->error_dyc = y2[j] - y3[j] - g_u2[j];
+  p->error_estimation = f_true_beta - f_used;
+  p->error_rest = y3[j] - f_true_beta;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Running maxima of one surface.
+struct SurfaceAccumulator {
+  SurfaceBound* s;
+  double off_diagonal_max = 0.0;
+  UpperSnapshot k_min_snapshot, l_f_snapshot;
+
+  void Add(const VerifyPoint& p, double requirement_no_eta, double off_diagonal, bool trajectory,
+           const SnapshotSource* snapshot) {
+    ++s->points;
+    if (p.requirement > s->k_configured) ++s->violated_points;
+    if (!s->k_min_at.valid || p.requirement > s->k_min) {
+      s->k_min = p.requirement;
+      s->k_min_at = p;
+      s->k_min_at.valid = true;
+      if (snapshot != nullptr) k_min_snapshot = snapshot->Take();
+    }
+    s->k_min_no_eta = std::max(s->k_min_no_eta, requirement_no_eta);
+    double& k_part = trajectory ? s->k_min_trajectories : s->k_min_samples;
+    k_part = std::max(k_part, p.requirement);
+    const double e = std::abs(p.model_error);
+    if (!s->l_f_at.valid || e > s->l_f) {
+      s->l_f = e;
+      s->l_f_at = p;
+      s->l_f_at.valid = true;
+      if (snapshot != nullptr) l_f_snapshot = snapshot->Take();
+    }
+    double& l_part = trajectory ? s->l_f_trajectories : s->l_f_samples;
+    l_part = std::max(l_part, e);
+    if (!s->d_at.valid || std::abs(p.delta) > s->d) {
+      s->d = std::abs(p.delta);
+      s->d_at = p;
+      s->d_at.valid = true;
+    }
+    if (!s->z_at.valid || std::abs(p.zeta_minus_fhat) > s->z) {
+      s->z = std::abs(p.zeta_minus_fhat);
+      s->z_at = p;
+      s->z_at.valid = true;
+    }
+    off_diagonal_max = std::max(off_diagonal_max, off_diagonal);
+  }
+};
+
+struct Context {
+  const ControllerSpec* spec;
+  const VerifyOptions* options;
+  VerifyReport* report;
+  SurfaceAccumulator acc[3];
+  std::vector<int> brakeable_wheels;
+
+  void AddDelta(const double (&delta)[2][2]) {
+    for (int j = 0; j < 2; ++j) {
+      for (int k = 0; k < 2; ++k) {
+        report->delta_max[j][k] = std::max(report->delta_max[j][k], std::abs(delta[j][k]));
+      }
+    }
+  }
+};
+
+// Fills the state part of a point.
+VerifyPoint MakePoint(const char* source, const std::string& scenario, const std::string& corner,
+                      double vx, double beta, double beta_fhat, double r, double delta_driver,
+                      double afs, double mu) {
+  VerifyPoint p;
+  p.valid = true;
+  p.source = source;
+  p.scenario = scenario;
+  p.corner = corner;
+  p.vx_mps = vx;
+  p.beta_rad = beta;
+  p.beta_fhat_rad = beta_fhat;
+  p.yaw_rate_radps = r;
+  p.delta_driver_rad = delta_driver;
+  p.afs_rad = afs;
+  p.mu = mu;
+  return p;
+}
+
+void AddUpperPoint(Context* c, const VerifyPoint& base, const UpperResult& u, bool trajectory,
+                   const SnapshotSource& snapshot) {
+  c->AddDelta(u.delta);
+  for (int j = 0; j < 2; ++j) {
+    VerifyPoint p = base;
+    p.model_error = u.e[j];
+    p.delta = u.delta[j][j];
+    p.zeta_minus_fhat = u.z[j];
+    p.requirement = u.requirement[j];
+    c->acc[j].Add(p, u.requirement_no_eta[j], u.off_diagonal[j], trajectory, &snapshot);
+  }
+}
+
+void AddSlipPoint(Context* c, VerifyPoint p, int wheel, const SlipResult& s, double lambda_d,
+                  bool trajectory) {
+  p.wheel = wheel;
+  p.slip_ratio = s.lambda_true;
+  p.lambda_d = lambda_d;
+  p.model_error = s.e;
+  p.delta = s.delta;
+  p.zeta_minus_fhat = s.z;
+  p.requirement = s.requirement;
+  c->report->delta3_max = std::max(c->report->delta3_max, std::abs(s.delta));
+  c->acc[kS3].Add(p, s.requirement_no_eta, 0.0, trajectory, nullptr);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trajectories: the driver hook reads the plant state at every step; the probe wraps the real
+// controller and evaluates each controller sample once the actuators have answered.
+class StateTap final : public Driver {
+ public:
+  explicit StateTap(const Scenario& scenario) : scenario_(scenario) {}
+  DriverCommand Command(double t_s, const Stated& x) override {
+    t_s_ = t_s;
+    x_ = x;
+    return {scenario_.steering.SteerSwDeg(t_s), scenario_.drive_torque_Nm};
+  }
+  double t_s() const { return t_s_; }
+  const Stated& x() const { return x_; }
+
+ private:
+  const Scenario& scenario_;
+  double t_s_ = -1.0;
+  Stated x_{};
+};
+
+class Probe final : public Controller {
+ public:
+  Probe(std::unique_ptr<Controller> inner, const Scenario& scenario, const StateTap* tap,
+        Context* context, VerifyRun* run)
+      : inner_(std::move(inner)),
+        scenario_(scenario),
+        scenario_name_(run->scenario),
+        corner_name_(run->corner),
+        plant_(scenario.Plant()),
+        tap_(tap),
+        context_(context),
+        config_(context->spec->msmc),
+        run_(run),
+        reference_(scenario.vehicle, config_.reference_time_constant_s) {}
+
+  std::string Name() const override { return inner_->Name(); }
+  void Reset(const Scenario& scenario) override {
+    inner_->Reset(scenario);
+    reference_.Reset();
+    previous_applied_ = ActuatorCommand();
+    previous_lambda_d_.fill(std::nan(""));
+  }
+  ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override {
+    const VehicleParamsd& n = scenario_.vehicle;
+    const double vx = std::max(m.vx_mps, n.min_speed_mps);
+    const double mu = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
+    reference_output_ = reference_.Step(m.delta_driver_rad, vx, mu, dt_s);
+    ControllerDiagnostics local;
+    ControllerDiagnostics* diagnostics = d != nullptr ? d : &local;
+    command_ = inner_->Step(m, dt_s, diagnostics);
+    measurement_ = m;
+    diagnostics_ = *diagnostics;
+    dt_s_ = dt_s;
+    return command_;
+  }
+  void Applied(const ActuatorCommand& applied) override {
+    inner_->Applied(applied);
+    Evaluate(applied);
+    previous_applied_ = applied;
+    previous_lambda_d_ = diagnostics_.lambda_d;
+  }
+
+ private:
+  void Evaluate(const ActuatorCommand& applied);
+
+  std::unique_ptr<Controller> inner_;
+  const Scenario& scenario_;
+  std::string scenario_name_, corner_name_;
+  VehicleParamsd plant_;
+  const StateTap* tap_;
+  Context* context_;
+  const MsmcConfig& config_;
+  VerifyRun* run_;
+  ReferenceModel reference_;
+  ReferenceOutput reference_output_;
+  ActuatorCommand command_, previous_applied_;
+  Measurement measurement_;
+  ControllerDiagnostics diagnostics_;
+  std::array<double, kNumWheels> previous_lambda_d_{};
+  double dt_s_ = 0.0;
+};
+
+void Probe::Evaluate(const ActuatorCommand& applied) {
+  const Measurement& m = measurement_;
+  if (tap_->t_s() != m.t_s) {
+    throw std::logic_error("verify: the plant state and the controller sample are out of step");
+  }
+  const VerifyOptions& o = *context_->options;
+  const VehicleParamsd& n = scenario_.vehicle;
+  const Stated& x = tap_->x();
+  Inputd u;
+  u.delta_rw_rad = m.delta_driver_rad + applied.afs_rad;
+  u.brake_torque_Nm = applied.brake_torque_Nm;
+  for (int i = 0; i < kNumWheels; ++i) {
+    u.drive_torque_Nm[i] = scenario_.drive_torque_Nm;
+    u.mu[i] = m.truth.mu[i];
+  }
+  Stated xd;
+  VehicleOutputs<double> out;
+  Derivative(x, u, plant_, &xd, &out);
+  double beta = 0.0, beta_dot = 0.0;
+  BetaAndRate(x, xd, &beta, &beta_dot);
+  run_->peak_beta_rad = std::max(run_->peak_beta_rad, std::abs(beta));
+  if (x[kVx] < o.envelope.min_speed_mps || std::abs(beta) > o.envelope.max_beta_rad) {
+    if (run_->outside_envelope++ == 0) run_->left_envelope_t_s = m.t_s;
+    return;
+  }
+  ++run_->points;
+
+  // The controller's view.
+  const double vx_c = std::max(m.vx_mps, n.min_speed_mps);
+  const double mu_c = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
+  const double beta_ctrl = config_.use_true_beta ? m.truth.beta_rad : diagnostics_.beta_est_rad;
+  const double beta_f = o.fhat_beta == FhatBeta::kTruth ? m.truth.beta_rad : beta_ctrl;
+  const double r_c = diagnostics_.s2 + reference_output_.yaw_rate_radps;  // after its pre-filter
+  const bool bounded = config_.mode == CoordinationMode::kBoundedBeta;
+
+  UpperInputs in;
+  in.beta_dot_radps = beta_dot;
+  in.yaw_accel_radps2 = xd[kR];
+  in.vx_true_mps = x[kVx];
+  const double c_axle_hat = 2.0 * n.cornering_stiffness_N_per_rad;
+  in.u1_N = c_axle_hat * applied.afs_rad;
+  SlipEstimate view;  // the lower layer's view of the car (its wheel speed goes in per wheel)
+  view.nominal = &n;
+  view.vx_mps = m.vx_mps;
+  view.yaw_rate_radps = m.yaw_rate_radps;
+  view.ax_mps2 = m.ax_mps2;
+  view.ay_mps2 = m.ay_mps2;
+  view.omega_radps = 0.0;
+  view.beta_rad = beta_ctrl;
+  view.delta_front_rad = m.delta_driver_rad + previous_applied_.afs_rad;
+  view.mu = mu_c;
+  view.lambda_d_dot_per_s = 0.0;
+  in.u2_Nm = NominalBrakeYawMoment(view, &m, nullptr, applied.brake_torque_Nm);
+  in.fhat = NominalBicycleForces(n, beta_f, r_c, vx_c, m.delta_driver_rad, m.ax_mps2, mu_c);
+  in.vx_controller_mps = vx_c;
+  in.zeta1_radps = bounded ? 0.0 : reference_output_.beta_dot_radps;
+  in.zeta2_radps2 = reference_output_.yaw_rate_dot_radps2;
+  const UpperResult ur = EvaluateUpper(n, plant_, config_, o.margin, in);
+  VerifyPoint base = MakePoint("trajectory", scenario_name_, corner_name_, x[kVx], beta, beta_f,
+                               x[kR], m.delta_driver_rad, applied.afs_rad, m.truth.mu[kFl]);
+  base.t_s = m.t_s;
+  const SnapshotSource snapshot{&x,      &u,      &plant_, &n,        m.delta_driver_rad,
+                                beta_f,  r_c,     vx_c,    m.ax_mps2, mu_c,
+                                in.u1_N, in.u2_Nm};
+  AddUpperPoint(context_, base, ur, true, snapshot);
+
+  // Saturation, and whether the upper layer realised the eq. 36 target.
+  VerifyReport& report = *context_->report;
+  bool saturated = std::abs(applied.afs_rad - command_.afs_rad) > 1e-12;
+  for (int i = 0; i < kNumWheels; ++i) {
+    saturated =
+        saturated || std::abs(applied.brake_torque_Nm[i] - command_.brake_torque_Nm[i]) > 1e-9;
+  }
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double lambda_d = diagnostics_.lambda_d[i];
+    saturated = saturated || (std::isfinite(lambda_d) &&
+                              -lambda_d >= (1.0 - 1e-3) * config_.slip.max_brake_slip);
+  }
+  if (saturated) ++report.saturated_points;
+  if (std::isfinite(diagnostics_.s1) && std::isfinite(diagnostics_.mz_cmd_Nm)) {
+    const double t1 = std::tanh(diagnostics_.s1 / config_.phi1_rad);
+    const double t2 = std::tanh(diagnostics_.s2 / config_.phi2_radps);
+    const double mh_vh = n.mass_kg * vx_c, a = n.cg_to_front_axle_m, izz = n.yaw_inertia_kgm2;
+    const double c21 = config_.gain_placement == GainPlacement::kOutside ? a * mh_vh / izz : 0.0;
+    const double v1 = in.zeta1_radps - in.fhat.f1_radps - config_.k1_radps * t1;
+    const double v2 =
+        in.zeta2_radps2 - in.fhat.f2_radps2 - c21 * config_.k1_radps * t1 - config_.k2_radps2 * t2;
+    const double u1 = command_.afs_rad * c_axle_hat, u2 = diagnostics_.mz_cmd_Nm;
+    const double g1 = u1 / mh_vh, g2 = (a * u1 + u2) / izz;
+    if (std::abs(g1 - v1) <= kRealisedTolerance * std::abs(v1) + 1e-9 &&
+        std::abs(g2 - v2) <= kRealisedTolerance * std::abs(v2) + 1e-9) {
+      ++report.law_realised_points;
+    }
+  }
+
+  if (std::isfinite(diagnostics_.mz_cmd_Nm) &&
+      std::abs(diagnostics_.mz_cmd_Nm) >= config_.slip.min_yaw_moment_Nm) {
+    const double gap = std::abs(in.u2_Nm - diagnostics_.mz_cmd_Nm) / n.yaw_inertia_kgm2;
+    ++report.dyc_points;
+    report.dyc_gap_max_radps2 = std::max(report.dyc_gap_max_radps2, gap);
+    report.dyc_gap_rms_radps2 += gap * gap;  // a sum of squares until the end
+  }
+
+  // The braked wheels.
+  const double tau = config_.slip.slip_filter_time_constant_s;
+  const double blend = tau > 0.0 ? 1.0 - std::exp(-dt_s_ / tau) : 1.0;
+  SlipTruth truth{&plant_, &x, &xd, &out, scenario_.drive_torque_Nm, 0.0};
+  bool steer_rate_known = false;
+  for (int i = 0; i < kNumWheels; ++i) {
+    const double lambda_d = diagnostics_.lambda_d[i];
+    if (!std::isfinite(lambda_d)) continue;
+    if (IsFront(i) && !steer_rate_known) {
+      const double h = 1e-4;
+      truth.front_steer_rate_radps = (scenario_.steering.SteerSwDeg(m.t_s + h) -
+                                      scenario_.steering.SteerSwDeg(std::max(m.t_s - h, 0.0))) /
+                                     (m.t_s + h - std::max(m.t_s - h, 0.0)) * kPi / 180.0 /
+                                     plant_.steering_ratio;
+      steer_rate_known = true;
+    }
+    SlipEstimate est = view;
+    est.omega_radps = m.omega_radps[i];
+    // lambda_d_dot as the slip controller computed it: (raw - filtered)/tau, recovered from two
+    // consecutive filtered targets; a newly braked wheel's filter starts at min(lambda_hat, 0).
+    double before = previous_lambda_d_[i];
+    if (!std::isfinite(before)) {
+      double v_hat = 0.0;
+      before =
+          std::min(ControllerSlip(n, i, m.vx_mps, m.yaw_rate_radps, m.omega_radps[i], &v_hat), 0.0);
+    }
+    est.lambda_d_dot_per_s = tau > 0.0 ? (lambda_d - before) / (blend * tau) : 0.0;
+    const SlipResult sr = EvaluateSlip(i, truth, est, o.margin);
+    if (sr.valid) AddSlipPoint(context_, base, i, sr, lambda_d, true);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Sampled states.
+constexpr int kQuasiSteadyIterations = 8;
+
+// Completes (vx, beta, r) under the input u to a quasi-steady plant state: lagged lateral forces at
+// their steady state, wheels at the given slip (braked_wheel) or rolling freely, load-transfer
+// filters at the current accelerations, roll at the equilibrium of eq. 4 with p = p_dot = 0,
+//   m (K_theta phi - ms hs g sin(phi)) = -ms hs sum(F_y).
+void QuasiSteadyState(const VehicleParamsd& p, double vx, double beta, double r, const Inputd& u,
+                      int braked_wheel, double slip, Stated* x, Stated* xd,
+                      VehicleOutputs<double>* out) {
+  x->fill(0.0);
+  (*x)[kVx] = vx;
+  (*x)[kVy] = vx * std::tan(beta);
+  (*x)[kR] = r;
+  for (int i = 0; i < kNumWheels; ++i) (*x)[kOmega + i] = vx / p.wheel_radius_m;
+  const double ms_hs = p.sprung_mass_kg * p.roll_arm_m;
+  const double roll_den = p.mass_kg * (p.roll_stiffness_Nm_per_rad - ms_hs * p.gravity_mps2);
+  for (int it = 0; it < kQuasiSteadyIterations; ++it) {
+    Derivative(*x, u, p, xd, out);
+    double sum_fy = 0.0;
+    for (int i = 0; i < kNumWheels; ++i) {
+      const WheelForces<double>& w = out->wheel[i];
+      const double lambda = i == braked_wheel ? slip : 0.0;
+      (*x)[kOmega + i] = (1.0 + lambda) * std::max(std::abs(w.wheel_speed_mps), p.min_speed_mps) /
+                         p.wheel_radius_m;
+      (*x)[kFs + i] = w.lateral_force_ss_N;
+      sum_fy += w.force_y_N;
+    }
+    (*x)[kAxF] = out->ax_mps2;
+    (*x)[kAyF] = out->ay_mps2;
+    const double phi = (*x)[kPhi];
+    (*x)[kPhi] =
+        roll_den > 0.0
+            ? (-ms_hs * sum_fy + p.mass_kg * ms_hs * p.gravity_mps2 * (std::sin(phi) - phi)) /
+                  roll_den
+            : 0.0;
+  }
+  Derivative(*x, u, p, xd, out);
+}
+
+// The friction values a scenario's road has (both sides of a split-mu road).
+std::vector<double> FrictionValues(const FrictionMap& f) {
+  std::set<double> values{f.mu};
+  if (f.kind == FrictionMap::Kind::kTimeStep) values.insert(f.mu_after);
+  for (const FrictionZone& z : f.zones) values.insert(z.mu);
+  if (f.right_factor != 1.0) {
+    const std::set<double> left = values;
+    for (double mu : left) values.insert(mu * f.right_factor);
+  }
+  return {values.begin(), values.end()};
+}
+
+struct CornerList {
+  std::vector<UncertaintyCorner> corners;
+  bool own_plant = false;  // an empty set: each scenario's own plant
+};
+
+VehicleParamsd CornerPlant(const Scenario& s, const CornerList& list, size_t k) {
+  return list.own_plant ? s.Plant() : ApplyFactors(s.vehicle, list.corners[k].plant_factors);
+}
+
+void EvaluateSamples(Context* c, const std::vector<Scenario>& scenarios, const CornerList& list) {
+  const VerifyOptions& o = *c->options;
+  const MsmcConfig& config = c->spec->msmc;
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * unit(rng); };
+  const auto pick = [&](size_t n) { return std::min(n - 1, static_cast<size_t>(unit(rng) * n)); };
+  std::vector<std::vector<double>> mu_values;
+  for (const Scenario& s : scenarios) mu_values.push_back(FrictionValues(s.friction));
+  const OperatingEnvelope& env = o.envelope;
+  for (int k = 0; k < o.samples; ++k) {
+    // Every draw, in a fixed order, whatever is used: the seed alone fixes the states.
+    const size_t si = pick(scenarios.size());
+    const double vx = uniform(env.min_speed_mps, env.max_speed_mps);
+    const double beta = uniform(-env.max_beta_rad, env.max_beta_rad);
+    const double r_fraction = uniform(-env.yaw_rate_fraction, env.yaw_rate_fraction);
+    const double steer = uniform(-env.max_steer_rad, env.max_steer_rad);
+    const double mu0 = mu_values[si][pick(mu_values[si].size())];
+    const bool braked = unit(rng) < o.braked_sample_share;
+    const int wheel = c->brakeable_wheels[pick(c->brakeable_wheels.size())];
+    const double slip = -config.slip.max_brake_slip * unit(rng);
+    const Scenario& s = scenarios[si];
+    const VehicleParamsd& n = s.vehicle;
+    ++c->report->sample_states;
+    if (braked) ++c->report->sampled_braked;
+    const size_t n_corners = list.own_plant ? 1 : list.corners.size();
+    for (size_t ci = 0; ci < n_corners; ++ci) {
+      const VehicleParamsd plant = CornerPlant(s, list, ci);
+      const double offset = list.own_plant ? 0.0 : list.corners[ci].friction_offset;
+      const double mu = std::max(0.05, mu0 + offset);
+      const double r = r_fraction * mu * plant.gravity_mps2 / vx;
+      Inputd u;
+      u.delta_rw_rad = steer;
+      for (int i = 0; i < kNumWheels; ++i) {
+        u.drive_torque_Nm[i] = s.drive_torque_Nm;
+        u.mu[i] = mu;
+      }
+      Stated x, xd;
+      VehicleOutputs<double> out;
+      QuasiSteadyState(plant, vx, beta, r, u, braked ? wheel : -1, slip, &x, &xd, &out);
+      double beta_true = 0.0, beta_dot = 0.0;
+      BetaAndRate(x, xd, &beta_true, &beta_dot);
+      const double vx_c = std::max(vx, n.min_speed_mps);
+      const double mu_c = config.friction_belief < 0.0 ? mu : config.friction_belief;
+      UpperInputs in;
+      in.beta_dot_radps = beta_dot;
+      in.yaw_accel_radps2 = xd[kR];
+      in.vx_true_mps = vx;
+      in.u1_N = 0.0;
+      SlipEstimate view;
+      view.nominal = &n;
+      view.vx_mps = vx;
+      view.yaw_rate_radps = r;
+      view.ax_mps2 = out.ax_mps2;
+      view.ay_mps2 = out.ay_mps2;
+      view.omega_radps = braked ? x[kOmega + wheel] : 0.0;
+      view.beta_rad = beta_true;
+      view.delta_front_rad = steer;
+      view.mu = mu_c;
+      view.lambda_d_dot_per_s = 0.0;
+      std::array<double, kNumWheels> braked_wheels{};
+      if (braked) braked_wheels[wheel] = 1.0;
+      in.u2_Nm = NominalBrakeYawMoment(view, nullptr, &x, braked_wheels);
+      in.fhat = NominalBicycleForces(n, beta_true, r, vx_c, steer, out.ax_mps2, mu_c);
+      in.vx_controller_mps = vx_c;
+      in.zeta1_radps = 0.0;
+      in.zeta2_radps2 = 0.0;
+      const UpperResult ur = EvaluateUpper(n, plant, config, o.margin, in);
+      const std::string corner = list.own_plant ? "scenario_plant" : list.corners[ci].name;
+      VerifyPoint base =
+          MakePoint("sample", s.name, corner, vx, beta_true, beta_true, r, steer, 0.0, mu);
+      base.sample_index = k;
+      const SnapshotSource snapshot{&x, &u,   &plant,      &n,   steer,   beta_true,
+                                    r,  vx_c, out.ax_mps2, mu_c, in.u1_N, in.u2_Nm};
+      AddUpperPoint(c, base, ur, false, snapshot);
+      if (!braked) continue;
+      const SlipTruth truth{&plant, &x, &xd, &out, s.drive_torque_Nm, 0.0};
+      const SlipResult sr = EvaluateSlip(wheel, truth, view, o.margin);
+      if (sr.valid) AddSlipPoint(c, base, wheel, sr, std::nan(""), false);
+    }
+  }
+}
+
+// A trajectory state shortly after a time step of the road's friction says so: the controller's
+// belief jumps, the plant's lagged tire forces do not.
+void AnnotateFrictionStep(const std::vector<Scenario>& scenarios, VerifyPoint* p) {
+  if (!p->valid || p->source != "trajectory") return;
+  for (const Scenario& s : scenarios) {
+    const FrictionMap& f = s.friction;
+    if (s.name != p->scenario || f.kind != FrictionMap::Kind::kTimeStep) continue;
+    const double since = p->t_s - f.switch_time_s;
+    if (since >= 0.0 && since < 0.2) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "%.3f s after the road's friction step %g -> %g (+ offset)",
+                    since, f.mu, f.mu_after);
+      p->note = buf;
+    }
+  }
+}
+
+void CheckOptions(const VerifyOptions& o) {
+  const auto fail = [](const std::string& what) { throw InputError("verify: " + what); };
+  const OperatingEnvelope& e = o.envelope;
+  if (o.samples < 0) fail("the sample count must be >= 0");
+  if (!(o.margin >= 0.0 && o.margin < 0.5)) fail("the margin must lie in [0, 0.5)");
+  if (!(o.braked_sample_share >= 0.0 && o.braked_sample_share <= 1.0)) {
+    fail("the braked share of the samples must lie in [0, 1]");
+  }
+  if (!(e.min_speed_mps > 0.0 && e.max_speed_mps >= e.min_speed_mps)) {
+    fail("the envelope's speeds must satisfy 0 < min <= max");
+  }
+  if (!(e.max_beta_rad >= 0.0 && e.max_beta_rad < 1.5 && e.yaw_rate_fraction >= 0.0 &&
+        e.max_steer_rad >= 0.0 && e.max_steer_rad < 1.0)) {
+    fail("the envelope's sideslip, yaw-rate and steer ranges must be >= 0 (and small angles)");
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Text.
+std::string Num(double v, int digits = 4) {
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (std::isnan(v)) return "-";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+  return buf;
+}
+
+std::string Fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return Num(v);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string Percent(double part, double whole) {
+  return whole > 0 ? Fixed(100.0 * part / whole, 1) + " %" : "-";
+}
+
+std::string DescribePoint(const VerifyPoint& p, bool slip) {
+  if (!p.valid) return "no state evaluated";
+  std::string s = p.source == "trajectory" ? "trajectory " + p.scenario + " @ " + p.corner +
+                                                 ", t = " + Fixed(p.t_s, 3) + " s"
+                                           : "sample #" + std::to_string(p.sample_index) + " (" +
+                                                 p.scenario + "'s frictions) @ " + p.corner;
+  s += ": vx " + Fixed(p.vx_mps, 2) + " m/s, beta " + Fixed(p.beta_rad, 4) + " rad";
+  if (p.beta_fhat_rad != p.beta_rad) s += " (f_hat at " + Fixed(p.beta_fhat_rad, 4) + ")";
+  s += ", r " + Fixed(p.yaw_rate_radps, 4) + " rad/s, delta " + Fixed(p.delta_driver_rad, 4) +
+       " rad, afs " + Fixed(p.afs_rad, 4) + " rad, mu " + Fixed(p.mu, 2);
+  if (slip) {
+    s += ", wheel " + std::string(p.wheel >= 0 ? kWheelNames[p.wheel] : "?") + " lambda " +
+         Fixed(p.slip_ratio, 4) + " (lambda_d " + Num(p.lambda_d) + ")";
+  }
+  s += "\n      " + std::string(slip ? "a3 - a3_hat" : "f - f_hat") + " = " + Num(p.model_error) +
+       ", Delta = " + Num(p.delta) + ", " + (slip ? "lambda_d_dot - a3_hat" : "zeta_d - f_hat") +
+       " = " + Num(p.zeta_minus_fhat) + ", needs K >= " + Num(p.requirement);
+  if (std::isfinite(p.error_lag)) {
+    s += "\n      f - f_hat = tire lag " + Num(p.error_lag) + " + AFS beyond its nominal force " +
+         Num(p.error_afs) + " + brakes beyond their nominal moment " + Num(p.error_dyc) +
+         " + beta estimation " + Num(p.error_estimation) +
+         " + the rest (tire curves, parameters, loads, roll steer) " + Num(p.error_rest);
+  }
+  if (!p.note.empty()) s += "\n      (" + p.note + ")";
+  return s;
+}
+
+nlohmann::json Finite(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+nlohmann::json PointToJson(const VerifyPoint& p) {
+  if (!p.valid) return nlohmann::json();
+  nlohmann::json j;
+  j["source"] = p.source;
+  j["scenario"] = p.scenario;
+  j["corner"] = p.corner;
+  if (p.source == "trajectory") {
+    j["t_s"] = p.t_s;
+  } else {
+    j["sample_index"] = p.sample_index;
+  }
+  j["vx_mps"] = p.vx_mps;
+  j["beta_rad"] = p.beta_rad;
+  j["beta_fhat_rad"] = Finite(p.beta_fhat_rad);
+  j["yaw_rate_radps"] = p.yaw_rate_radps;
+  j["delta_driver_rad"] = p.delta_driver_rad;
+  j["afs_rad"] = p.afs_rad;
+  j["mu"] = p.mu;
+  if (p.wheel >= 0) {
+    j["wheel"] = kWheelNames[p.wheel];
+    j["slip_ratio"] = p.slip_ratio;
+    j["lambda_d"] = Finite(p.lambda_d);
+  }
+  j["model_error"] = Finite(p.model_error);
+  j["delta"] = Finite(p.delta);
+  j["zeta_minus_fhat"] = Finite(p.zeta_minus_fhat);
+  j["requirement"] = Finite(p.requirement);
+  if (std::isfinite(p.error_lag)) {
+    j["model_error_split"] = {{"tire_lag", p.error_lag},
+                              {"afs_beyond_nominal", p.error_afs},
+                              {"brakes_beyond_nominal", p.error_dyc},
+                              {"beta_estimation", p.error_estimation},
+                              {"rest", p.error_rest}};
+  }
+  if (!p.note.empty()) j["note"] = p.note;
+  return j;
+}
+
+}  // namespace
+
+VerifyReport VerifyGains(const ControllerSpec& spec, const std::vector<Scenario>& scenarios,
+                         const UncertaintySet& uncertainty, const VerifyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (spec.type != "msmc") {
+    throw InputError("verify: the gain bounds are those of the MSMC (eqs. 36-44, 53-62); '" +
+                     spec.name + "' is of type '" + spec.type + "'");
+  }
+  if (scenarios.empty()) throw InputError("verify: no scenarios");
+  CheckOptions(options);
+  const MsmcConfig& m = spec.msmc;
+
+  VerifyReport report;
+  report.controller_name = spec.name;
+  report.controller_file = spec.file;
+  report.coordination = CoordinationModeName(m.mode);
+  report.gain_placement = GainPlacementName(m.gain_placement);
+  report.fhat_beta = options.fhat_beta == FhatBeta::kTruth ? "truth (verify option)"
+                     : m.use_true_beta                     ? "truth (the controller's)"
+                                                           : "observer (the controller's)";
+  report.uncertainty_name = uncertainty.name;
+  report.options = options;
+  for (const Scenario& s : scenarios) report.scenarios.push_back(s.name);
+  CornerList list;
+  list.corners = uncertainty.corners;
+  list.own_plant = list.corners.empty();
+  if (list.own_plant) {
+    report.corners.push_back("scenario_plant");
+  } else {
+    for (const UncertaintyCorner& c : list.corners) report.corners.push_back(c.name);
+  }
+
+  const struct {
+    const char* name;
+    const char* path;
+    const char* unit;
+    double k, phi;
+  } surfaces[3] = {
+      {"S1 sideslip", "upper_layer.k1_radps", "rad/s", m.k1_radps, m.phi1_rad},
+      {"S2 yaw rate", "upper_layer.k2_radps2", "rad/s^2", m.k2_radps2, m.phi2_radps},
+      {"S3 wheel slip", "slip_controller.k3_per_s", "1/s", m.slip.k3_per_s, m.slip.phi3},
+  };
+  Context context;
+  context.spec = &spec;
+  context.options = &options;
+  context.report = &report;
+  for (int j = 0; j < 3; ++j) {
+    SurfaceBound& s = report.surfaces[j];
+    s.name = surfaces[j].name;
+    s.gain_path = surfaces[j].path;
+    s.unit = surfaces[j].unit;
+    s.k_configured = surfaces[j].k;
+    s.phi = surfaces[j].phi;
+    s.eta = options.margin * s.k_configured;
+    context.acc[j].s = &s;
+  }
+  context.brakeable_wheels =
+      m.slip.four_wheel ? std::vector<int>{kFl, kFr, kRl, kRr} : std::vector<int>{kRl, kRr};
+
+  if (options.trajectories) {
+    for (const Scenario& scenario : scenarios) {
+      const size_t n_corners = list.own_plant ? 1 : list.corners.size();
+      for (size_t ci = 0; ci < n_corners; ++ci) {
+        const Scenario sc = list.own_plant ? scenario : ApplyCorner(scenario, list.corners[ci]);
+        VerifyRun run;
+        run.scenario = scenario.name;
+        run.corner = report.corners[ci];
+        StateTap tap(sc);
+        Probe probe(MakeController(spec), sc, &tap, &context, &run);
+        SimulationOptions so;
+        so.record_trace = false;
+        so.driver = &tap;
+        so.actuator_limits = spec.limits;
+        const SimulationResult result = Simulate(sc, &probe, so);
+        run.status = RunStatusName(result.status);
+        run.end_time_s = result.end_time_s;
+        report.trajectory_points += run.points;
+        report.trajectory_outside += run.outside_envelope;
+        report.runs.push_back(run);
+      }
+    }
+  }
+  EvaluateSamples(&context, scenarios, list);
+
+  // Separate maxima (Assumption 4) and the verdicts.
+  const double z1 = report.surfaces[kS1].z, z2 = report.surfaces[kS2].z;
+  const auto& d = report.delta_max;
+  const double box_num[3] = {
+      report.surfaces[kS1].l_f + d[0][0] * z1 + d[0][1] * z2 + context.acc[kS1].off_diagonal_max,
+      report.surfaces[kS2].l_f + d[1][0] * z1 + d[1][1] * z2 + context.acc[kS2].off_diagonal_max,
+      report.surfaces[kS3].l_f + report.delta3_max * report.surfaces[kS3].z};
+  const double box_d[3] = {d[0][0], d[1][1], report.delta3_max};
+  report.pass = true;
+  for (int j = 0; j < 3; ++j) {
+    SurfaceBound& s = report.surfaces[j];
+    s.k_min_box = SafeRatio(box_num[j], 1.0 - box_d[j] - options.margin);
+    s.margin_abs = s.k_configured - s.k_min;
+    s.margin_ratio = s.k_min > 0.0 ? s.k_configured / s.k_min - 1.0 : kInf;
+    s.pass = s.points > 0 && std::isfinite(s.k_min) && s.k_configured >= s.k_min;
+    s.band = s.pass && s.k_configured > 0.0 ? s.phi * std::atanh(s.k_min / s.k_configured) : kInf;
+    report.pass = report.pass && s.pass;
+  }
+  if (report.dyc_points > 0) {
+    report.dyc_gap_rms_radps2 = std::sqrt(report.dyc_gap_rms_radps2 / report.dyc_points);
+  }
+  for (int j = 0; j < 2; ++j) {
+    SplitModelError(context.acc[j].k_min_snapshot, j, &report.surfaces[j].k_min_at);
+    SplitModelError(context.acc[j].l_f_snapshot, j, &report.surfaces[j].l_f_at);
+  }
+  for (SurfaceBound& s : report.surfaces) {
+    for (VerifyPoint* p : {&s.k_min_at, &s.l_f_at, &s.d_at, &s.z_at}) {
+      AnnotateFrictionStep(scenarios, p);
+    }
+  }
+  report.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+std::function<std::vector<std::pair<std::string, double>>(const ControllerSpec&)>
+GainBoundsFunction(std::vector<Scenario> scenarios, UncertaintySet uncertainty,
+                   VerifyOptions options) {
+  return [scenarios = std::move(scenarios), uncertainty = std::move(uncertainty),
+          options](const ControllerSpec& spec) {
+    return GainBounds(VerifyGains(spec, scenarios, uncertainty, options));
+  };
+}
+
+std::vector<std::pair<std::string, double>> GainBounds(const VerifyReport& report) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const SurfaceBound& s : report.surfaces) out.emplace_back(s.gain_path, s.k_min);
+  return out;
+}
+
+std::string VerifyReportText(const VerifyReport& r) {
+  const VerifyOptions& o = r.options;
+  std::string t;
+  t += "yawlab verify: " + r.controller_name +
+       (r.controller_file.empty() ? "" : " (" + r.controller_file + ")") + ", coordination " +
+       r.coordination + ", gain placement " + r.gain_placement +
+       (r.gain_placement == "inside" ? " (eq. 36)" : " (eq. 49 as printed)") + "\n";
+  t += "f_hat: the nominal model of eqs. 28-29 at the controller's inputs, beta = " + r.fhat_beta +
+       "; eta_j = " + Num(o.margin) + " * K_j\n";
+  t += "scenarios:";
+  for (const std::string& s : r.scenarios) t += " " + s;
+  t += "; uncertainty set " + r.uncertainty_name + ": " + std::to_string(r.corners.size()) +
+       " corner(s)\n";
+  if (!r.runs.empty()) {
+    std::string unusual;
+    for (const VerifyRun& run : r.runs) {
+      if (run.status != std::string("completed")) {
+        unusual += std::string(unusual.empty() ? " " : ", ") + run.scenario + "@" + run.corner +
+                   " " + run.status + " at " + Fixed(run.end_time_s, 2) + " s";
+      }
+    }
+    t += "closed loop: " + std::to_string(r.runs.size()) + " runs" +
+         (unusual.empty() ? ", all completed" : ", not completed:" + unusual) + "\n";
+    std::string left;
+    for (const VerifyRun& run : r.runs) {
+      if (run.outside_envelope == 0) continue;
+      left += "\n    " + run.scenario + "@" + run.corner +
+              " from t = " + Fixed(run.left_envelope_t_s, 3) + " s (peak |beta| " +
+              Fixed(run.peak_beta_rad, 3) + " rad)";
+    }
+    if (!left.empty()) {
+      t += "  runs that left the envelope (the conditions say nothing about what follows):" + left +
+           "\n";
+    }
+    t += "  " + std::to_string(r.trajectory_points) +
+         " controller samples in the envelope (vx >= " + Num(o.envelope.min_speed_mps) +
+         " m/s, |beta| <= " + Num(o.envelope.max_beta_rad) + " rad); " +
+         std::to_string(r.trajectory_outside) + " outside it, not counted\n";
+  } else {
+    t += "closed loop: not evaluated\n";
+  }
+  t += "samples: " + std::to_string(r.sample_states) + " states x " +
+       std::to_string(r.corners.size()) + " corner(s) (seed " + std::to_string(o.seed) + "; vx " +
+       Num(o.envelope.min_speed_mps) + ".." + Num(o.envelope.max_speed_mps) +
+       " m/s, |beta| <= " + Num(o.envelope.max_beta_rad) +
+       " rad, |r| <= " + Num(o.envelope.yaw_rate_fraction) +
+       "*mu*g/vx, |delta| <= " + Num(o.envelope.max_steer_rad) +
+       " rad, mu from the scenarios' roads with each corner's "
+       "offset; quasi-steady), " +
+       std::to_string(r.sampled_braked) + " with a braked wheel\n\n";
+
+  char line[256];
+  std::snprintf(line, sizeof line, "%-14s %-26s %10s %10s %11s %11s  %s\n", "surface", "gain", "K",
+                "K_min", "K/K_min-1", "K-K_min", "verdict");
+  t += line;
+  for (const SurfaceBound& s : r.surfaces) {
+    std::snprintf(line, sizeof line, "%-14s %-26s %10s %10s %11s %11s  %s\n", s.name.c_str(),
+                  s.gain_path.c_str(), Num(s.k_configured).c_str(), Num(s.k_min).c_str(),
+                  std::isfinite(s.margin_ratio) ? (Fixed(100.0 * s.margin_ratio, 1) + " %").c_str()
+                                                : Num(s.margin_ratio).c_str(),
+                  Num(s.margin_abs).c_str(),
+                  s.points == 0 ? "FAIL (no states)"
+                  : s.pass      ? "PASS"
+                                : "FAIL");
+    t += line;
+  }
+  t += "(K in rad/s, rad/s^2, 1/s. K_min = sup over the states of the gain each needs, "
+       "(|f_j - f_hat_j| + |Delta_jj| |zeta_dj - f_hat_j| + coupling) / (1 + Delta_jj - margin))\n";
+
+  for (int j = 0; j < 3; ++j) {
+    const SurfaceBound& s = r.surfaces[j];
+    const bool slip = j == kS3;
+    t += "\n" + s.name + " [" + s.unit + "]: " + (slip ? "L_f3 = sup|a3 - a3_hat| = " : "L_f = ") +
+         Num(s.l_f) + " (trajectories " + Num(s.l_f_trajectories) + ", samples " +
+         Num(s.l_f_samples) + "), D = " + Num(s.d) +
+         (s.d > 0.0 && s.d_at.valid ? " (" + s.d_at.scenario + " @ " + s.d_at.corner + ")" : "") +
+         ", sup|" + (slip ? "lambda_d_dot - a3_hat" : "zeta_d - f_hat") + "| = " + Num(s.z) + "\n";
+    t += "  K_min " + Num(s.k_min) + " (trajectories " + Num(s.k_min_trajectories) + ", samples " +
+         Num(s.k_min_samples) + "); without eta " + Num(s.k_min_no_eta) +
+         (slip ? " (= F of eq. 62)" : "") + "; from the separate maxima " + Num(s.k_min_box) + "\n";
+    t += "  the configured K is short of what the state needs at " +
+         std::to_string(s.violated_points) + " of " + std::to_string(s.points) + " states (" +
+         Percent(s.violated_points, s.points) + ")\n";
+    t += "  worst case (K_min): " + DescribePoint(s.k_min_at, slip) + "\n";
+    if (s.l_f_at.valid &&
+        !(s.l_f_at.source == s.k_min_at.source && s.l_f_at.t_s == s.k_min_at.t_s &&
+          s.l_f_at.sample_index == s.k_min_at.sample_index &&
+          s.l_f_at.corner == s.k_min_at.corner && s.l_f_at.scenario == s.k_min_at.scenario)) {
+      t += "  L_f attained at: " + DescribePoint(s.l_f_at, slip) + "\n";
+    }
+  }
+  const auto& d = r.delta_max;
+  t += "\nDelta = G G_hat^-1 - I, sup|Delta_jk| = [" + Num(d[0][0]) + ", " + Num(d[0][1]) + "; " +
+       Num(d[1][0]) + ", " + Num(d[1][1]) + "]; slip surface sup|Delta3| = " + Num(r.delta3_max) +
+       "\n";
+  if (r.trajectory_points > 0) {
+    t += "applied law: an actuator at a range or rate limit at " +
+         Percent(r.saturated_points, r.trajectory_points) +
+         " of the trajectory states (a slip target at the cap included); the upper layer's command "
+         "met the eq. 36 target G_hat U = zeta_d - f_hat - K tanh(S/phi) within 5 % at " +
+         Percent(r.law_realised_points, r.trajectory_points) + " of them" +
+         (r.coordination == "bounded_beta"
+              ? " (bounded_beta's allocation trades it against actuator effort and drops the "
+                "sideslip row inside the bound)"
+              : "") +
+         ". Where the applied law is not eq. 36, these conditions do not apply.\n";
+  }
+  if (r.dyc_points > 0) {
+    t += "DYC: the lower layer's gap |M_z applied - M_z commanded|/Izz_hat (the brakes' moment by "
+         "the controller's own tire model at the wheels' slips; slip transients, the slip cap and "
+         "brake rate limits, S3's and saturation's business, not in L_f2) max " +
+         Num(r.dyc_gap_max_radps2) + " rad/s^2, rms " + Num(r.dyc_gap_rms_radps2) +
+         " rad/s^2 over " + std::to_string(r.dyc_points) + " states with a command\n";
+  }
+  t += "\nRead with care:\n";
+  t += "- K_min, L_f and D are maxima over " + std::to_string(r.trajectory_points) +
+       " trajectory states and " + std::to_string(r.sample_states * r.corners.size()) +
+       " sampled states: estimates of a supremum, not bounds. A state not visited can need more; "
+       "the worst cases found are shown above.\n";
+  t += "- tanh(S/phi) replaces sign(S): where K_j > K_min_j the reaching condition holds only "
+       "outside the band |S_j| <= phi_j*atanh(K_min_j/K_j), so the guarantee is convergence to a "
+       "band of width ~phi, not to S = 0.";
+  std::string bands;
+  for (const SurfaceBound& s : r.surfaces) {
+    if (s.pass) bands += " " + s.name + " |S| <= " + Num(s.band, 3) + ";";
+  }
+  t += bands.empty() ? " (no surface passes)\n" : " Bands:" + bands + "\n";
+  std::string failed;
+  for (const SurfaceBound& s : r.surfaces) {
+    if (!s.pass) failed += (failed.empty() ? "" : ", ") + s.name.substr(0, 2);
+  }
+  t += "\nverdict: " + std::string(r.pass ? "PASS" : "FAIL (" + failed + ")") + "   [" +
+       Fixed(r.wall_time_s, 2) + " s]\n";
+  if (r.pass) {
+    t += "PASS says the configured gains exceed the estimated K_min, no more: it does not promise "
+         "that the closed loop slides where actuators saturate or the law is not eq. 36" +
+         std::string(r.trajectory_outside > 0
+                         ? ", nor that it stays in the envelope (some runs left it, see above)"
+                         : "") +
+         ".\n";
+  }
+  return t;
+}
+
+nlohmann::json VerifyReportToJson(const VerifyReport& r) {
+  nlohmann::json j;
+  j["controller"] = r.controller_name;
+  j["controller_file"] = r.controller_file;
+  j["coordination"] = r.coordination;
+  j["gain_placement"] = r.gain_placement;
+  j["fhat_beta"] = r.fhat_beta;
+  j["uncertainty"] = r.uncertainty_name;
+  j["scenarios"] = r.scenarios;
+  j["corners"] = r.corners;
+  const VerifyOptions& o = r.options;
+  j["options"] = {{"samples", o.samples},
+                  {"seed", o.seed},
+                  {"margin", o.margin},
+                  {"trajectories", o.trajectories},
+                  {"braked_sample_share", o.braked_sample_share},
+                  {"envelope",
+                   {{"min_speed_mps", o.envelope.min_speed_mps},
+                    {"max_speed_mps", o.envelope.max_speed_mps},
+                    {"max_beta_rad", o.envelope.max_beta_rad},
+                    {"yaw_rate_fraction", o.envelope.yaw_rate_fraction},
+                    {"max_steer_rad", o.envelope.max_steer_rad}}}};
+  nlohmann::json surfaces = nlohmann::json::array();
+  for (const SurfaceBound& s : r.surfaces) {
+    surfaces.push_back({{"name", s.name},
+                        {"gain_path", s.gain_path},
+                        {"unit", s.unit},
+                        {"k_configured", s.k_configured},
+                        {"phi", s.phi},
+                        {"eta", s.eta},
+                        {"k_min", Finite(s.k_min)},
+                        {"k_min_no_eta", Finite(s.k_min_no_eta)},
+                        {"k_min_trajectories", Finite(s.k_min_trajectories)},
+                        {"k_min_samples", Finite(s.k_min_samples)},
+                        {"k_min_box", Finite(s.k_min_box)},
+                        {"l_f", Finite(s.l_f)},
+                        {"l_f_trajectories", Finite(s.l_f_trajectories)},
+                        {"l_f_samples", Finite(s.l_f_samples)},
+                        {"d", Finite(s.d)},
+                        {"z", Finite(s.z)},
+                        {"margin_ratio", Finite(s.margin_ratio)},
+                        {"margin_abs", Finite(s.margin_abs)},
+                        {"band", Finite(s.band)},
+                        {"pass", s.pass},
+                        {"points", s.points},
+                        {"violated_points", s.violated_points},
+                        {"k_min_at", PointToJson(s.k_min_at)},
+                        {"l_f_at", PointToJson(s.l_f_at)},
+                        {"d_at", PointToJson(s.d_at)},
+                        {"z_at", PointToJson(s.z_at)}});
+  }
+  j["surfaces"] = surfaces;
+  j["delta_max"] = {{r.delta_max[0][0], r.delta_max[0][1]}, {r.delta_max[1][0], r.delta_max[1][1]}};
+  j["delta3_max"] = r.delta3_max;
+  nlohmann::json runs = nlohmann::json::array();
+  for (const VerifyRun& run : r.runs) {
+    runs.push_back({{"scenario", run.scenario},
+                    {"corner", run.corner},
+                    {"status", run.status},
+                    {"end_time_s", run.end_time_s},
+                    {"peak_beta_rad", run.peak_beta_rad},
+                    {"points", run.points},
+                    {"outside_envelope", run.outside_envelope},
+                    {"left_envelope_t_s", Finite(run.left_envelope_t_s)}});
+  }
+  j["runs"] = runs;
+  j["trajectory_points"] = r.trajectory_points;
+  j["trajectory_outside_envelope"] = r.trajectory_outside;
+  j["sample_states"] = r.sample_states;
+  j["sampled_states_evaluated"] = r.sample_states * static_cast<long>(r.corners.size());
+  j["sampled_braked"] = r.sampled_braked;
+  j["saturated_points"] = r.saturated_points;
+  j["law_realised_points"] = r.law_realised_points;
+  j["dyc_delivery"] = {{"points", r.dyc_points},
+                       {"gap_max_radps2", r.dyc_gap_max_radps2},
+                       {"gap_rms_radps2", r.dyc_gap_rms_radps2}};
+  j["pass"] = r.pass;
+  j["wall_time_s"] = r.wall_time_s;
+  j["notes"] = {
+      "K_min, L_f and D are maxima over the states evaluated: estimates of a supremum, not bounds",
+      "with tanh(S/phi) the guarantee is convergence to the band |S_j| <= phi_j*atanh(K_min_j/K_j) "
+      "(about phi), not to S = 0",
+      "null stands for an infinite or undefined value"};
+  return j;
+}
+
+}  // namespace yawlab
