@@ -6,6 +6,7 @@
 #include "cli/commands.h"
 #include "model/io/scenario_io.h"
 #include "tuning/tune.h"
+#include "tuning/verify.h"
 
 namespace yawlab::cli {
 
@@ -13,11 +14,13 @@ namespace {
 const char kTuneHelp[] =
     "usage: yawlab tune --out FILE [--controller FILE] [--scenarios FILE,...]\n"
     "                   [--uncertainty FILE|none] [--algorithm GLOBAL[+LOCAL]] [--max-evals N]\n"
-    "                   [--time-budget-s S] [--seed N] [--jobs N] [--quiet]\n"
+    "                   [--time-budget-s S] [--seed N] [--jobs N] [--require-verified]\n"
+    "                   [--quiet]\n"
     "Searches the controller's gains (NLopt) against the scenario set on every corner of the\n"
     "uncertainty set and writes the tuned controller file (same format, with a provenance block).\n"
     "The file is rewritten atomically at every improvement: Ctrl-C or the time budget leave the\n"
-    "best point so far.\n"
+    "best point so far. --require-verified adds the sliding-condition bounds K >= K_min of\n"
+    "`yawlab verify` (sampled states, no trajectories) as constraints.\n"
     "Defaults: controller DATA/controllers/msmc_default.json, the paper's three scenarios,\n"
     "uncertainty DATA/uncertainty/paper_corners.json, GN_ISRES+LN_BOBYQA, 1000 evaluations,\n"
     "seed 1, jobs = all cores.\n"
@@ -32,7 +35,7 @@ int Tune(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"controller", "scenarios", "uncertainty", "algorithm", "max-evals",
                    "time-budget-s", "seed", "jobs", "out"},
-                  {"quiet"});
+                  {"quiet", "require-verified"});
   if (args.help()) {
     std::cout << kTuneHelp;
     return 0;
@@ -86,6 +89,16 @@ int Tune(const std::vector<std::string>& argv) {
   options.command_line = "yawlab tune";
   for (const std::string& a : argv) options.command_line += " " + a;
 
+  if (args.Flag("require-verified")) {
+    VerifyOptions verify;
+    verify.trajectories = false;  // K_min from sampled states: independent of the gains, cheap
+    // Computed once: without trajectories the bounds do not depend on the gains.
+    const auto bounds = GainBoundsFunction(scenarios, uncertainty, verify)(start);
+    for (const auto& [path, k_min] : bounds) {
+      std::cerr << "tune: constraint " << path << " >= " << k_min << " (yawlab verify)\n";
+    }
+    options.gain_bounds = [bounds](const ControllerSpec&) { return bounds; };
+  }
   const CostFunction cost(scenarios, uncertainty, CostWeights(), jobs);
   std::signal(SIGINT, OnSigint);
   std::cerr << "tune: " << cost.runs_per_evaluation() << " runs per evaluation on " << jobs
