@@ -14,25 +14,14 @@
 #include <string>
 #include <vector>
 
+#include "tests/test_support.h"
+
 namespace yawlab {
 namespace {
 
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\"\n  does not contain \"" << part << "\"";
-}
-
-template <class F>
-std::string RuntimeErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no std::runtime_error thrown";
-  return "";
-}
+using test::Contains;
+using test::ErrorOf;
+using test::RuntimeErrorOf;
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -9,25 +9,14 @@
 #include <limits>
 #include <string>
 
+#include "tests/test_support.h"
+
 namespace yawlab {
 namespace {
 
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\"\n  does not contain \"" << part << "\"";
-}
-
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return "";
-}
+using test::Contains;
+using test::ErrorOf;
+using test::RuntimeErrorOf;
 
 // The message ParseCsvText gives for `text` read as "trace.csv".
 std::string CsvError(const std::string& text, const std::string& time_column = "t_s") {

@@ -9,30 +9,19 @@
 #include <string>
 #include <type_traits>
 
+#include "tests/test_support.h"
+
 namespace yawlab {
 namespace {
+
+using test::Contains;
+using test::ErrorOf;
+using test::RuntimeErrorOf;
 
 using nlohmann::json;
 
 // Whether `text` contains `part` (gmock's HasSubstr without linking gmock).
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\"\n  does not contain \"" << part << "\"";
-}
-
 // The message of the InputError `f` throws ("" and a test failure if it throws none).
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return "";
-}
-
 class TempFile {
  public:
   explicit TempFile(const std::string& content, const std::string& suffix = ".json")

@@ -11,9 +11,14 @@
 
 #include "model/io/json_reader.h"
 #include "model/io/vehicle_io.h"
+#include "tests/test_support.h"
 
 namespace yawlab {
 namespace {
+
+using test::Contains;
+using test::ErrorOf;
+using test::RuntimeErrorOf;
 
 using nlohmann::json;
 
@@ -21,23 +26,6 @@ const std::string kDataDir = YAWLAB_DATA_DIR;
 const std::string kScenarios = kDataDir + "/scenarios/";
 // A scenario "file" in the shipped folder, so that "../vehicles/paper_sedan.json" resolves.
 const std::string kEdited = kScenarios + "edited.json";
-
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\"\n  does not contain \"" << part << "\"";
-}
-
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return "";
-}
 
 json Shipped(const std::string& name) { return ParseJsonFile(kScenarios + name + ".json"); }
 

@@ -12,30 +12,18 @@
 #include <vector>
 
 #include "model/io/json_reader.h"
+#include "tests/test_support.h"
 
 namespace yawlab {
 namespace {
 
+using test::Contains;
+using test::ErrorOf;
+using test::RuntimeErrorOf;
+
 using nlohmann::json;
 
 const std::string kPaperSedan = std::string(YAWLAB_DATA_DIR) + "/vehicles/paper_sedan.json";
-
-::testing::AssertionResult Contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\"\n  does not contain \"" << part << "\"";
-}
-
-template <class F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "no InputError thrown";
-  return "";
-}
 
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
