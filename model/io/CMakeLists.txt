@@ -4,6 +4,7 @@ add_library(yawlab_model_io
   atomic_file.cc
   csv.cc
   json_reader.cc
+  read_file.cc
   vehicle_io.cc
   scenario_io.cc
 )

@@ -11,6 +11,8 @@
 #include <set>
 #include <sstream>
 
+#include "model/io/read_file.h"
+
 namespace yawlab {
 namespace {
 
@@ -184,22 +186,7 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 }
 
 CsvTable ReadCsv(const std::string& path, const std::string& time_column) {
-  std::error_code error_code;
-  if (std::filesystem::is_directory(path, error_code)) {
-    throw InputError(path + ": cannot read file (it is a directory)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw InputError(path + ": cannot open file (" +
-                     std::string(error != 0 ? std::strerror(error) : "unknown error") + ")");
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    throw InputError(path + ": cannot read file (" + std::string(std::strerror(errno)) + ")");
-  }
-  return ParseCsvText(buffer.str(), path, time_column);
+  return ParseCsvText(ReadInputFile(path), path, time_column);
 }
 
 std::string FormatCsvNumber(double value) {

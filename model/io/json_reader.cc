@@ -13,6 +13,8 @@
 #include <sstream>
 #include <utility>
 
+#include "model/io/read_file.h"
+
 namespace yawlab {
 namespace {
 
@@ -245,22 +247,7 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
 }
 
 nlohmann::json ParseJsonFile(const std::string& path) {
-  std::error_code error_code;
-  if (std::filesystem::is_directory(path, error_code)) {
-    throw InputError(path + ": cannot read file (it is a directory)");
-  }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    const int error = errno;
-    throw InputError(path + ": cannot open file (" +
-                     std::string(error != 0 ? std::strerror(error) : "unknown error") + ")");
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    throw InputError(path + ": cannot read file (" + std::string(std::strerror(errno)) + ")");
-  }
-  return ParseJsonText(buffer.str(), path);
+  return ParseJsonText(ReadInputFile(path), path);
 }
 
 std::string NearestName(const std::string& name, const std::vector<std::string>& candidates) {
