@@ -71,7 +71,9 @@ ObserverOutput SideslipObserver::Update(const Measurement& m, double mz_brake_Nm
   // bracket that shrinks with every evaluation (the force is monotone in tan(alpha)).
   double lo = -t_max, hi = t_max, t = std::clamp(last_tan_alpha_rear_, lo, hi);
   constexpr double kStep = 1e-6;
-  for (int it = 0; it < 20; ++it) {
+  // Beyond what the axle can give the inverse has no answer and the model's weight is zero: keep
+  // the last slip angle instead of searching for one.
+  for (int it = 0; it < 20 && out.model_weight > 0.0; ++it) {
     const double ft = axle_force(t) - target;
     if (std::abs(ft) <= 1.0) break;  // 1 N
     if (ft < 0)
