@@ -1,1 +1,648 @@
-// Placeholder: being written (see the matching header).
+#include "validation/fmvss126.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include "model/io/csv.h"
+#include "validation/driver_model.h"
+
+namespace yawlab {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
+
+struct Biquad {
+  double b0, b1, b2, a1, a2;
+};
+
+// Digital Butterworth low-pass of even order as cascaded biquads (bilinear transform, cutoff
+// prewarped): each analog section w_c^2 / (s^2 + 2 zeta_k w_c s + w_c^2) with
+// zeta_k = sin(pi (2k + 1) / (2 order)), k = 0 .. order/2 - 1.
+std::vector<Biquad> ButterworthSections(double sample_rate_hz, double cutoff_hz, int order) {
+  if (order < 2 || order % 2 != 0) throw std::invalid_argument("Butterworth order must be even");
+  if (!(cutoff_hz > 0.0) || !(cutoff_hz < 0.5 * sample_rate_hz)) {
+    throw std::invalid_argument("Butterworth cutoff must lie in (0, Nyquist)");
+  }
+  const double w = std::tan(kPi * cutoff_hz / sample_rate_hz);
+  std::vector<Biquad> sections;
+  for (int k = 0; k < order / 2; ++k) {
+    const double zeta = std::sin(kPi * (2 * k + 1) / (2.0 * order));
+    const double a0 = 1.0 + 2.0 * zeta * w + w * w;
+    const double b = w * w / a0;
+    sections.push_back(
+        {b, 2.0 * b, b, 2.0 * (w * w - 1.0) / a0, (1.0 - 2.0 * zeta * w + w * w) / a0});
+  }
+  return sections;
+}
+
+// Runs the sections over x (direct form II transposed), each starting in the steady state of
+// x.front() so that a constant signal passes unchanged.
+void FilterForward(const std::vector<Biquad>& sections, std::vector<double>* x) {
+  if (x->empty()) return;
+  for (const Biquad& s : sections) {
+    const double x0 = x->front();
+    double z2 = (s.b2 - s.a2) * x0;
+    double z1 = (s.b1 - s.a1) * x0 + z2;
+    for (double& v : *x) {
+      const double in = v;
+      const double out = s.b0 * in + z1;
+      z1 = s.b1 * in - s.a1 * out + z2;
+      z2 = s.b2 * in - s.a2 * out;
+      v = out;
+    }
+  }
+}
+
+double SampleRateHz(const std::vector<double>& t) {
+  if (t.size() < 2) throw std::invalid_argument("a signal needs at least two samples");
+  return static_cast<double>(t.size() - 1) / (t.back() - t.front());
+}
+
+double MeanOver(const std::vector<double>& t, const std::vector<double>& v, double from_s,
+                double to_s) {
+  double sum = 0.0;
+  int n = 0;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= from_s && t[i] <= to_s) {
+      sum += v[i];
+      ++n;
+    }
+  }
+  return n > 0 ? sum / n : 0.0;
+}
+
+std::vector<double> Minus(std::vector<double> v, double offset) {
+  for (double& x : v) x -= offset;
+  return v;
+}
+
+std::vector<double> Scaled(std::vector<double> v, double factor) {
+  for (double& x : v) x *= factor;
+  return v;
+}
+
+size_t FirstIndexAtOrAfter(const std::vector<double>& t, double t_s) {
+  return static_cast<size_t>(std::lower_bound(t.begin(), t.end(), t_s) - t.begin());
+}
+
+double RoundTo(double value, double step) { return std::round(value / step) * step; }
+
+std::string Num(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+const char* DirectionName(int direction) { return direction < 0 ? "left" : "right"; }
+
+}  // namespace
+
+// ---- Signal helpers ----
+
+LinearFit FitLine(const std::vector<double>& x, const std::vector<double>& y) {
+  LinearFit fit;
+  fit.n = static_cast<int>(std::min(x.size(), y.size()));
+  if (fit.n < 2) {
+    fit.slope = fit.intercept = fit.r_squared = NAN;
+    return fit;
+  }
+  double mx = 0, my = 0;
+  for (int i = 0; i < fit.n; ++i) {
+    mx += x[i];
+    my += y[i];
+  }
+  mx /= fit.n;
+  my /= fit.n;
+  double sxx = 0, sxy = 0, syy = 0;
+  for (int i = 0; i < fit.n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  if (!(sxx > 0.0)) {
+    fit.slope = fit.intercept = fit.r_squared = NAN;
+    return fit;
+  }
+  fit.slope = sxy / sxx;
+  fit.intercept = my - fit.slope * mx;
+  fit.r_squared = syy > 0.0 ? sxy * sxy / (sxx * syy) : 1.0;
+  return fit;
+}
+
+double InterpolateAt(const std::vector<double>& t, const std::vector<double>& v, double t_query) {
+  if (t.empty() || !(t_query >= t.front()) || !(t_query <= t.back())) return NAN;
+  const size_t i = FirstIndexAtOrAfter(t, t_query);
+  if (i == 0) return v[0];
+  const double w = (t_query - t[i - 1]) / (t[i] - t[i - 1]);
+  return v[i - 1] + w * (v[i] - v[i - 1]);
+}
+
+double FirstCrossing(const std::vector<double>& t, const std::vector<double>& v, double level,
+                     bool rising, size_t from) {
+  for (size_t i = std::max<size_t>(from, 1); i < v.size(); ++i) {
+    const bool crossed =
+        rising ? (v[i - 1] < level && v[i] >= level) : (v[i - 1] > level && v[i] <= level);
+    if (crossed) {
+      const double w = (level - v[i - 1]) / (v[i] - v[i - 1]);
+      return t[i - 1] + w * (t[i] - t[i - 1]);
+    }
+  }
+  return NAN;
+}
+
+std::vector<double> ZeroPhaseButterworth(const std::vector<double>& v, double sample_rate_hz,
+                                         double cutoff_hz, int order) {
+  if (v.empty()) return v;
+  const std::vector<Biquad> sections = ButterworthSections(sample_rate_hz, cutoff_hz, order);
+  const size_t pad = static_cast<size_t>(std::lround(sample_rate_hz));  // 1 s each side
+  std::vector<double> x;
+  x.reserve(v.size() + 2 * pad);
+  x.insert(x.end(), pad, v.front());
+  x.insert(x.end(), v.begin(), v.end());
+  x.insert(x.end(), pad, v.back());
+  FilterForward(sections, &x);
+  std::reverse(x.begin(), x.end());
+  FilterForward(sections, &x);
+  std::reverse(x.begin(), x.end());
+  return std::vector<double>(x.begin() + static_cast<long>(pad),
+                             x.begin() + static_cast<long>(pad + v.size()));
+}
+
+std::vector<double> RunningAverage(const std::vector<double>& v, int window) {
+  const int half = std::max(0, window / 2);
+  const int n = static_cast<int>(v.size());
+  std::vector<double> out(v.size());
+  for (int i = 0; i < n; ++i) {
+    const int lo = std::max(0, i - half), hi = std::min(n - 1, i + half);
+    double sum = 0.0;
+    for (int j = lo; j <= hi; ++j) sum += v[j];
+    out[i] = sum / (hi - lo + 1);
+  }
+  return out;
+}
+
+std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vector<double>& v) {
+  const size_t n = v.size();
+  std::vector<double> d(n, 0.0);
+  if (n < 2) return d;
+  d[0] = (v[1] - v[0]) / (t[1] - t[0]);
+  d[n - 1] = (v[n - 1] - v[n - 2]) / (t[n - 1] - t[n - 2]);
+  for (size_t i = 1; i + 1 < n; ++i) d[i] = (v[i + 1] - v[i - 1]) / (t[i + 1] - t[i - 1]);
+  return d;
+}
+
+// ---- FMVSS 126 ----
+
+Fmvss126Signals SignalsFromTrace(const std::vector<TraceRow>& trace) {
+  Fmvss126Signals s;
+  for (const TraceRow& row : trace) {
+    s.t_s.push_back(row.t_s);
+    s.steer_sw_deg.push_back(row.steer_sw_deg);
+    s.yaw_rate_degps.push_back(row.yaw_rate_radps * kRadToDeg);
+    s.ay_mps2.push_back(row.ay_mps2);
+    s.y_m.push_back(row.y_m);
+  }
+  return s;
+}
+
+Fmvss126Events DetectEvents(const std::vector<double>& t_s,
+                            const std::vector<double>& steer_filtered_deg,
+                            const Fmvss126Config& config) {
+  Fmvss126Events e;
+  if (t_s.size() < 3 || steer_filtered_deg.size() != t_s.size()) {
+    e.error = "too few samples";
+    return e;
+  }
+  const double fs = SampleRateHz(t_s);
+  const int window = 2 * static_cast<int>(std::lround(0.5 * config.rate_average_s * fs)) + 1;
+  const std::vector<double> rate = RunningAverage(TimeDerivative(t_s, steer_filtered_deg), window);
+  // S7.11.5.1: the first instant |rate| > 75 deg/s from which it stays above for 200 ms.
+  const size_t n = t_s.size();
+  for (size_t i = 0; i < n && !std::isfinite(e.zeroing_end_s); ++i) {
+    if (!(std::abs(rate[i]) > config.rate_threshold_deg_per_s)) continue;
+    if (t_s[i] + config.rate_hold_s > t_s.back()) break;
+    bool held = true;
+    for (size_t j = i; j < n && t_s[j] <= t_s[i] + config.rate_hold_s; ++j) {
+      if (!(std::abs(rate[j]) > config.rate_threshold_deg_per_s)) {
+        held = false;
+        break;
+      }
+    }
+    if (held) e.zeroing_end_s = t_s[i];
+  }
+  if (!std::isfinite(e.zeroing_end_s)) {
+    e.error = "the steering rate never stays above the threshold for the hold time";
+    return e;
+  }
+  const double offset =
+      MeanOver(t_s, steer_filtered_deg, e.zeroing_end_s - config.zeroing_s, e.zeroing_end_s);
+  const std::vector<double> zeroed = Minus(steer_filtered_deg, offset);
+  const size_t i0 = FirstIndexAtOrAfter(t_s, e.zeroing_end_s);
+  size_t i_bos = n;
+  for (size_t i = i0; i < n; ++i) {
+    if (std::abs(zeroed[i]) >= config.bos_threshold_deg) {
+      i_bos = i;
+      break;
+    }
+  }
+  if (i_bos == n) {
+    e.error = "the steering never reaches the BOS threshold";
+    return e;
+  }
+  e.direction = zeroed[i_bos] > 0.0 ? 1 : -1;
+  const std::vector<double> d = Scaled(zeroed, e.direction);
+  e.bos_s = i_bos == 0 ? t_s[0] : FirstCrossing(t_s, d, config.bos_threshold_deg, true, i_bos);
+  e.reversal_s = FirstCrossing(t_s, d, 0.0, false, i_bos);
+  if (!std::isfinite(e.reversal_s)) {
+    e.error = "the steering never reverses";
+    return e;
+  }
+  const size_t i_rev = FirstIndexAtOrAfter(t_s, e.reversal_s);
+  size_t i_lobe = n;
+  for (size_t i = i_rev; i < n; ++i) {
+    if (d[i] <= -config.bos_threshold_deg) {
+      i_lobe = i;
+      break;
+    }
+  }
+  if (i_lobe == n) {
+    e.error = "the reversed steer never reaches the BOS threshold";
+    return e;
+  }
+  e.cos_s = FirstCrossing(t_s, d, 0.0, true, i_lobe);
+  if (!std::isfinite(e.cos_s)) {
+    e.cos_s = FirstCrossing(t_s, d, -config.cos_tolerance_deg, true, i_lobe);
+  }
+  if (!std::isfinite(e.cos_s)) {
+    e.error = "the steering never returns to zero after the dwell";
+    return e;
+  }
+  e.ok = true;
+  return e;
+}
+
+YawRatePeak FirstYawRatePeakAfterReversal(const std::vector<double>& t_s,
+                                          const std::vector<double>& yaw_rate, double reversal_s,
+                                          int direction) {
+  YawRatePeak peak;
+  const size_t n = t_s.size();
+  const size_t i0 = FirstIndexAtOrAfter(t_s, reversal_s);
+  const auto s = [&](size_t i) { return -direction * yaw_rate[i]; };
+  for (size_t i = std::max<size_t>(i0, 1); i + 1 < n; ++i) {
+    if (s(i) > 0.0 && s(i) >= s(i - 1) && s(i) > s(i + 1)) {
+      peak.found = peak.local = true;
+      peak.t_s = t_s[i];
+      peak.value = s(i);
+      return peak;
+    }
+  }
+  for (size_t i = i0; i < n; ++i) {
+    if (s(i) > 0.0 && (!peak.found || s(i) > peak.value)) {
+      peak.found = true;
+      peak.t_s = t_s[i];
+      peak.value = s(i);
+    }
+  }
+  return peak;
+}
+
+Fmvss126Figures EvaluateSineWithDwell(const Fmvss126Signals& signals, double amplitude_multiple,
+                                      const Fmvss126Config& config) {
+  Fmvss126Figures f;
+  f.displacement_applies = amplitude_multiple >= config.displacement_from_multiple - 1e-9;
+  const std::vector<double>& t = signals.t_s;
+  if (t.size() < 3) {
+    f.note = "too few samples";
+    return f;
+  }
+  const double fs = SampleRateHz(t);
+  const std::vector<double> steer =
+      ZeroPhaseButterworth(signals.steer_sw_deg, fs, config.steer_cutoff_hz, config.filter_order);
+  std::vector<double> yaw = ZeroPhaseButterworth(signals.yaw_rate_degps, fs,
+                                                 config.response_cutoff_hz, config.filter_order);
+  std::vector<double> ay =
+      ZeroPhaseButterworth(signals.ay_mps2, fs, config.response_cutoff_hz, config.filter_order);
+  f.events = DetectEvents(t, steer, config);
+  if (!f.events.ok) {
+    f.note = f.events.error;
+    return f;
+  }
+  const Fmvss126Events& e = f.events;
+  const double z0 = e.zeroing_end_s - config.zeroing_s, z1 = e.zeroing_end_s;
+  yaw = Minus(yaw, MeanOver(t, yaw, z0, z1));
+  ay = Minus(ay, MeanOver(t, ay, z0, z1));
+
+  f.peak = FirstYawRatePeakAfterReversal(t, yaw, e.reversal_s, e.direction);
+  f.yaw_rate_1000_degps = -e.direction * InterpolateAt(t, yaw, e.cos_s + 1.0);
+  f.yaw_rate_1750_degps = -e.direction * InterpolateAt(t, yaw, e.cos_s + 1.75);
+  if (f.peak.found) {
+    f.ratio_1000 = f.yaw_rate_1000_degps / f.peak.value;
+    f.ratio_1750 = f.yaw_rate_1750_degps / f.peak.value;
+  }
+
+  // Lateral displacement: velocity and displacement zero at BOS, trapezoidal integration.
+  const double t_end = e.bos_s + config.displacement_time_s;
+  if (t_end <= t.back()) {
+    double t_prev = e.bos_s, a_prev = InterpolateAt(t, ay, e.bos_s);
+    double velocity = 0.0, displacement = 0.0;
+    for (size_t i = FirstIndexAtOrAfter(t, e.bos_s); i < t.size() && t_prev < t_end; ++i) {
+      const double t_next = std::min(t[i], t_end);
+      if (t_next <= t_prev) continue;
+      const double a_next = t_next == t[i] ? ay[i] : InterpolateAt(t, ay, t_next);
+      const double h = t_next - t_prev;
+      const double velocity_next = velocity + 0.5 * h * (a_prev + a_next);
+      displacement += 0.5 * h * (velocity + velocity_next);
+      velocity = velocity_next;
+      t_prev = t_next;
+      a_prev = a_next;
+    }
+    f.lateral_displacement_m = e.direction * displacement;
+    if (signals.y_m.size() == t.size()) {
+      f.ground_lateral_displacement_m = e.direction * (InterpolateAt(t, signals.y_m, t_end) -
+                                                       InterpolateAt(t, signals.y_m, e.bos_s));
+    }
+  }
+
+  f.pass_1000 = f.ratio_1000 <= config.ratio_1000_max;
+  f.pass_1750 = f.ratio_1750 <= config.ratio_1750_max;
+  f.pass_displacement =
+      !f.displacement_applies || f.lateral_displacement_m >= config.displacement_min_m;
+  f.pass = f.pass_1000 && f.pass_1750 && f.pass_displacement;
+  if (!f.peak.found) {
+    f.note = "no yaw-rate peak in the reversed direction";
+  } else if (!f.peak.local) {
+    f.note = "no local yaw-rate peak after the reversal: the largest value was used";
+  }
+  if (!std::isfinite(f.ratio_1750)) {
+    f.note += std::string(f.note.empty() ? "" : "; ") + "record ends before COS + 1.75 s";
+  }
+  return f;
+}
+
+SisFigures EvaluateSlowlyIncreasingSteer(const Fmvss126Signals& signals, const Fmvss126Config& c,
+                                         double gravity_mps2, const std::vector<double>& vx_mps) {
+  SisFigures f;
+  const std::vector<double>& t = signals.t_s;
+  if (t.size() < 3) {
+    f.error = "too few samples";
+    return f;
+  }
+  const double fs = SampleRateHz(t);
+  std::vector<double> steer =
+      ZeroPhaseButterworth(signals.steer_sw_deg, fs, c.steer_cutoff_hz, c.filter_order);
+  std::vector<double> ay =
+      ZeroPhaseButterworth(signals.ay_mps2, fs, c.response_cutoff_hz, c.filter_order);
+  // Zeroed over the static time before the ramp.
+  const double z0 = std::max(t.front(), c.sis_start_s - c.zeroing_s);
+  steer = Minus(steer, MeanOver(t, steer, z0, c.sis_start_s));
+  ay = Minus(ay, MeanOver(t, ay, z0, c.sis_start_s));
+  f.direction = steer.back() >= 0.0 ? 1 : -1;
+  const double low = c.regression_low_g * gravity_mps2;
+  const double high = c.regression_high_g * gravity_mps2;
+  std::vector<double> x, y;
+  for (size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < c.sis_start_s) continue;
+    if (std::abs(ay[i]) > high) {
+      f.window_to_s = t[i];
+      break;
+    }
+    if (std::abs(ay[i]) >= low && ay[i] * f.direction > 0.0) {
+      if (x.empty()) f.window_from_s = t[i];
+      x.push_back(steer[i]);
+      y.push_back(ay[i]);
+      if (i < vx_mps.size()) {
+        const double v_kmh = vx_mps[i] * 3.6;
+        f.min_speed_kmh = std::isfinite(f.min_speed_kmh) ? std::min(f.min_speed_kmh, v_kmh) : v_kmh;
+        f.max_speed_kmh = std::isfinite(f.max_speed_kmh) ? std::max(f.max_speed_kmh, v_kmh) : v_kmh;
+      }
+    }
+  }
+  if (!std::isfinite(f.window_to_s)) {
+    f.error = "|ay| never exceeds the regression window's upper end";
+    return f;
+  }
+  f.fit = FitLine(x, y);
+  if (f.fit.n < 10 || !std::isfinite(f.fit.slope) || f.fit.slope == 0.0) {
+    f.error = "too few samples in the regression window";
+    return f;
+  }
+  const double a = (f.direction * c.target_g * gravity_mps2 - f.fit.intercept) / f.fit.slope;
+  f.a_deg = RoundTo(std::abs(a), 0.1);
+  f.ok = true;
+  return f;
+}
+
+std::vector<SwdAmplitude> SwdAmplitudes(double a_deg, const Fmvss126Config& config) {
+  std::vector<SwdAmplitude> out;
+  if (!(a_deg > 0.0)) return out;
+  const double final_deg =
+      std::min(std::max(config.last_multiple * a_deg, config.min_final_amplitude_deg),
+               config.max_amplitude_deg);
+  for (int k = 0;; ++k) {
+    const double m = config.first_multiple + k * config.multiple_step;
+    if (m * a_deg > final_deg + 1e-9) break;
+    out.push_back({m, m * a_deg});
+  }
+  if (out.empty() || out.back().amplitude_deg < final_deg - 1e-9) {
+    out.push_back({final_deg / a_deg, final_deg});
+  }
+  return out;
+}
+
+Scenario SlowlyIncreasingSteerScenario(const Scenario& base, int direction,
+                                       const Fmvss126Config& config) {
+  Scenario s = base;
+  s.name = std::string("fmvss126_sis_") + DirectionName(direction);
+  s.description = "FMVSS 126 slowly increasing steer, speed held";
+  s.initial_speed_mps = config.speed_kmh / 3.6;
+  s.steering = SteeringProfile();
+  s.steering.kind = SteeringProfile::Kind::kIncreasing;
+  s.steering.start_s = config.sis_start_s;
+  s.steering.rate_deg_per_s = direction * config.sis_rate_deg_per_s;
+  s.steering.amplitude_deg = config.sis_max_steer_deg;
+  s.duration_s = config.sis_start_s + config.sis_max_steer_deg / config.sis_rate_deg_per_s + 0.5;
+  s.log_dt_s = config.log_dt_s;
+  s.score_from_s = config.sis_start_s;
+  s.drive_torque_Nm = 0.0;
+  return s;
+}
+
+Scenario SineWithDwellScenario(const Scenario& base, double signed_amplitude_deg,
+                               const Fmvss126Config& config) {
+  Scenario s = base;
+  char name[96];
+  std::snprintf(name, sizeof name, "fmvss126_swd_%s_%.1fdeg",
+                DirectionName(signed_amplitude_deg < 0 ? -1 : 1), std::abs(signed_amplitude_deg));
+  s.name = name;
+  s.description = "FMVSS 126 sine with dwell, coasting";
+  s.initial_speed_mps = config.speed_kmh / 3.6;
+  s.steering = SteeringProfile();
+  s.steering.kind = SteeringProfile::Kind::kSineWithDwell;
+  s.steering.start_s = config.swd_start_s;
+  s.steering.amplitude_deg = signed_amplitude_deg;
+  s.steering.frequency_hz = config.frequency_hz;
+  s.steering.dwell_s = config.dwell_s;
+  s.duration_s =
+      config.swd_start_s + 1.0 / config.frequency_hz + config.dwell_s + config.swd_after_cos_s;
+  s.log_dt_s = config.log_dt_s;
+  s.score_from_s = config.swd_start_s;
+  s.drive_torque_Nm = 0.0;
+  return s;
+}
+
+SisRun RunSlowlyIncreasingSteer(const Scenario& base, const ControllerSpec& spec, int direction,
+                                const Fmvss126Config& config) {
+  const Scenario s = SlowlyIncreasingSteerScenario(base, direction, config);
+  ProfileDriver driver;
+  SimulationOptions options;
+  options.actuator_limits = spec.limits;
+  options.driver = &driver;
+  const std::unique_ptr<Controller> controller = MakeController(spec);
+  const SimulationResult r = Simulate(s, controller.get(), options);
+  SisRun run;
+  run.status = r.status;
+  run.message = r.message;
+  std::vector<double> vx;
+  for (const TraceRow& row : r.trace) vx.push_back(row.vx_mps);
+  run.figures =
+      EvaluateSlowlyIncreasingSteer(SignalsFromTrace(r.trace), config, s.Plant().gravity_mps2, vx);
+  run.figures.direction = direction;
+  return run;
+}
+
+SwdRun RunSineWithDwell(const Scenario& base, const ControllerSpec& spec, double multiple,
+                        double amplitude_deg, int direction, const Fmvss126Config& config,
+                        bool keep_trace) {
+  const Scenario s = SineWithDwellScenario(base, direction * amplitude_deg, config);
+  SimulationOptions options;
+  options.actuator_limits = spec.limits;
+  const std::unique_ptr<Controller> controller = MakeController(spec);
+  SimulationResult r = Simulate(s, controller.get(), options);
+  SwdRun run;
+  run.direction = direction;
+  run.multiple = multiple;
+  run.amplitude_deg = amplitude_deg;
+  run.status = r.status;
+  run.message = r.message;
+  run.metrics = r.metrics;
+  run.figures = EvaluateSineWithDwell(SignalsFromTrace(r.trace), multiple, config);
+  if (r.status != RunStatus::kCompleted) {
+    run.figures.pass = false;
+    run.figures.note = std::string(RunStatusName(r.status)) + ": " + r.message +
+                       (run.figures.note.empty() ? "" : "; " + run.figures.note);
+  }
+  if (keep_trace) run.trace = std::move(r.trace);
+  return run;
+}
+
+int Fmvss126Result::passed() const {
+  int n = 0;
+  for (const SwdRun& r : runs) n += r.figures.pass ? 1 : 0;
+  return n;
+}
+
+int Fmvss126Result::failed() const { return static_cast<int>(runs.size()) - passed(); }
+
+double CombineA(const SisRun& left, const SisRun& right, std::string* error) {
+  for (const SisRun* r : {&left, &right}) {
+    if (!r->figures.ok) {
+      if (error) {
+        *error = std::string("slowly increasing steer ") + DirectionName(r->figures.direction) +
+                 ": " + r->figures.error;
+      }
+      return NAN;
+    }
+  }
+  return RoundTo(0.5 * (left.figures.a_deg + right.figures.a_deg), 0.1);
+}
+
+std::string Fmvss126RunsCsv(const std::vector<Fmvss126Result>& results) {
+  std::string out =
+      "controller,a_deg,direction,amplitude_multiple,amplitude_sw_deg,status,bos_s,cos_s,"
+      "yaw_rate_peak_degps,yaw_rate_peak_t_s,peak_is_local,yaw_rate_cos_1000_degps,"
+      "yaw_rate_cos_1750_degps,ratio_1000_pct,ratio_1750_pct,lateral_displacement_m,"
+      "ground_lateral_displacement_m,displacement_applies,pass_1000,pass_1750,"
+      "pass_displacement,verdict,note\n";
+  for (const Fmvss126Result& res : results) {
+    for (const SwdRun& r : res.runs) {
+      const Fmvss126Figures& f = r.figures;
+      std::string note = f.note;
+      for (char& ch : note) {
+        if (ch == ',' || ch == '\n') ch = ';';
+      }
+      out += res.controller + "," + FormatCsvNumber(res.a_deg) + "," + DirectionName(r.direction) +
+             "," + FormatCsvNumber(r.multiple) + "," + FormatCsvNumber(r.amplitude_deg) + "," +
+             RunStatusName(r.status) + "," + FormatCsvNumber(f.events.bos_s) + "," +
+             FormatCsvNumber(f.events.cos_s) + "," + FormatCsvNumber(f.peak.value) + "," +
+             FormatCsvNumber(f.peak.t_s) + "," + (f.peak.local ? "1" : "0") + "," +
+             FormatCsvNumber(f.yaw_rate_1000_degps) + "," + FormatCsvNumber(f.yaw_rate_1750_degps) +
+             "," + FormatCsvNumber(100.0 * f.ratio_1000) + "," +
+             FormatCsvNumber(100.0 * f.ratio_1750) + "," +
+             FormatCsvNumber(f.lateral_displacement_m) + "," +
+             FormatCsvNumber(f.ground_lateral_displacement_m) + "," +
+             (f.displacement_applies ? "1" : "0") + "," + (f.pass_1000 ? "1" : "0") + "," +
+             (f.pass_1750 ? "1" : "0") + "," + (f.pass_displacement ? "1" : "0") + "," +
+             (f.pass ? "PASS" : "FAIL") + "," + note + "\n";
+    }
+  }
+  return out;
+}
+
+std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config& config) {
+  std::string out =
+      "| direction | amplitude (xA) | amplitude (deg) | status | BOS (s) | COS (s) | peak r "
+      "(deg/s) "
+      "| r(COS+1.000) % | r(COS+1.750) % | lat. disp. (m) | ground Y (m) | verdict | note |\n"
+      "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
+  for (const SwdRun& r : res.runs) {
+    const Fmvss126Figures& f = r.figures;
+    const std::string mark_1000 = f.pass_1000 ? "" : " **x**";
+    const std::string mark_1750 = f.pass_1750 ? "" : " **x**";
+    const std::string disp = f.displacement_applies ? Num(f.lateral_displacement_m, 2) +
+                                                          (f.pass_displacement ? "" : " **x**")
+                                                    : "(" + Num(f.lateral_displacement_m, 2) + ")";
+    out += std::string("| ") + DirectionName(r.direction) + " | " + Num(r.multiple, 2) + " | " +
+           Num(r.amplitude_deg, 1) + " | " + RunStatusName(r.status) + " | " +
+           Num(f.events.bos_s, 3) + " | " + Num(f.events.cos_s, 3) + " | " + Num(f.peak.value, 2) +
+           " | " + Num(100.0 * f.ratio_1000, 1) + mark_1000 + " | " + Num(100.0 * f.ratio_1750, 1) +
+           mark_1750 + " | " + disp + " | " + Num(f.ground_lateral_displacement_m, 2) + " | " +
+           (f.pass ? "PASS" : "**FAIL**") + " | " + f.note + " |\n";
+  }
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "\n%d runs: %d PASS, %d FAIL (criteria: r(COS+1.000) <= %.0f %%, r(COS+1.750) <= "
+                "%.0f %% of the first peak after the reversal; displacement >= %.2f m at BOS + "
+                "%.2f s from %.0fA; parenthesised displacements are not assessed).\n",
+                static_cast<int>(res.runs.size()), res.passed(), res.failed(),
+                100.0 * config.ratio_1000_max, 100.0 * config.ratio_1750_max,
+                config.displacement_min_m, config.displacement_time_s,
+                config.displacement_from_multiple);
+  out += line;
+  return out;
+}
+
+std::string Fmvss126SisMarkdown(const std::vector<Fmvss126Result>& results) {
+  std::string out =
+      "| controller | direction | status | A (deg) | slope (m/s^2/deg) | intercept (m/s^2) | R^2 "
+      "| samples | window (s) | speed (km/h) |\n|---|---|---|---:|---:|---:|---:|---:|---|---|\n";
+  for (const Fmvss126Result& res : results) {
+    for (const SisRun& r : res.sis) {
+      const SisFigures& f = r.figures;
+      out += "| " + res.controller + " | " + DirectionName(f.direction) + " | " +
+             RunStatusName(r.status) + " | " + (f.ok ? Num(f.a_deg, 1) : "- (" + f.error + ")") +
+             " | " + Num(f.fit.slope, 4) + " | " + Num(f.fit.intercept, 4) + " | " +
+             Num(f.fit.r_squared, 5) + " | " + std::to_string(f.fit.n) + " | " +
+             Num(f.window_from_s, 2) + " - " + Num(f.window_to_s, 2) + " | " +
+             Num(f.min_speed_kmh, 2) + " - " + Num(f.max_speed_kmh, 2) + " |\n";
+    }
+    out += "| " + res.controller + " | **A** | | **" + Num(res.a_deg, 1) + "** | | | | | | |\n";
+  }
+  return out;
+}
+
+}  // namespace yawlab

@@ -1,1 +1,395 @@
-// Placeholder: being written (see the matching header).
+#include "validation/iso3888.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "model/io/csv.h"
+#include "validation/fmvss126.h"
+
+namespace yawlab {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRadToDeg = 180.0 / kPi;
+constexpr double kMaxConeSpacing_m = 3.0;
+constexpr double kPathSpacing_m = 0.25;
+
+std::string Num(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+TrackSection Gated(int number, double start_x_m, double length_m, double left_y_m,
+                   double right_y_m) {
+  TrackSection s;
+  s.number = number;
+  s.start_x_m = start_x_m;
+  s.length_m = length_m;
+  s.gated = true;
+  s.left_y_m = left_y_m;
+  s.right_y_m = right_y_m;
+  return s;
+}
+
+TrackSection Free(int number, double start_x_m, double length_m) {
+  TrackSection s;
+  s.number = number;
+  s.start_x_m = start_x_m;
+  s.length_m = length_m;
+  return s;
+}
+
+// The gated section whose x range contains x (first match), or nullptr.
+const TrackSection* GatedSectionAt(const Track& track, double x_m) {
+  for (const TrackSection& s : track.sections) {
+    if (s.gated && x_m >= s.start_x_m && x_m <= s.end_x_m()) return &s;
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+const char* Iso3888PartName(Iso3888Part part) {
+  return part == Iso3888Part::kDoubleLaneChange ? "ISO 3888-1 double lane change"
+                                                : "ISO 3888-2 obstacle avoidance";
+}
+
+Track MakeIso3888Track(Iso3888Part part, double vehicle_width_m, double start_x_m,
+                       LaneOffsetConvention convention) {
+  Track t;
+  t.part = part;
+  t.vehicle_width_m = vehicle_width_m;
+  t.convention = convention;
+  t.start_x_m = start_x_m;
+  const double w = vehicle_width_m;
+  double x = start_x_m;
+  const auto add = [&](const TrackSection& s) {
+    t.sections.push_back(s);
+    x += s.length_m;
+  };
+  if (part == Iso3888Part::kDoubleLaneChange) {
+    t.name = "iso3888_1";
+    const double w1 = 1.1 * w + 0.25, w3 = 1.2 * w + 0.25, w5 = 1.3 * w + 0.25;
+    const double offset_m = 3.5;
+    double right3, right5;
+    if (convention == LaneOffsetConvention::kRightBoundaries) {
+      right3 = 0.5 * w1 - offset_m;
+      right5 = 0.5 * w1;
+    } else {
+      right3 = -offset_m + 0.5 * w3;
+      right5 = 0.5 * w5;
+    }
+    add(Gated(1, x, 15.0, -0.5 * w1, 0.5 * w1));
+    add(Free(2, x, 30.0));
+    add(Gated(3, x, 25.0, right3 - w3, right3));
+    add(Free(4, x, 25.0));
+    add(Gated(5, x, 15.0, right5 - w5, right5));
+    add(Gated(6, x, 15.0, right5 - w5, right5));
+  } else {
+    t.name = "iso3888_2";
+    const double w1 = 1.1 * w + 0.25, w3 = w + 1.0, w5 = std::max(1.3 * w + 0.25, 3.0);
+    const double right3 = -0.5 * w1 - 1.0;
+    add(Gated(1, x, 12.0, -0.5 * w1, 0.5 * w1));
+    add(Free(2, x, 13.5));
+    add(Gated(3, x, 11.0, right3 - w3, right3));
+    add(Free(4, x, 12.5));
+    add(Gated(5, x, 12.0, 0.5 * w1 - w5, 0.5 * w1));
+  }
+  for (const TrackSection& s : t.sections) {
+    if (!s.gated) continue;
+    const int intervals = static_cast<int>(std::ceil(s.length_m / kMaxConeSpacing_m - 1e-9));
+    const double spacing = s.length_m / intervals;
+    for (int side = 0; side < 2; ++side) {
+      for (int k = 0; k <= intervals; ++k) {
+        Cone c;
+        c.x_m = s.start_x_m + k * spacing;
+        c.left = side == 0;
+        c.y_m = c.left ? s.left_y_m : s.right_y_m;
+        c.section = s.number;
+        c.from_x_m = std::max(s.start_x_m, c.x_m - 0.5 * spacing);
+        c.to_x_m = std::min(s.end_x_m(), c.x_m + 0.5 * spacing);
+        t.cones.push_back(c);
+      }
+    }
+  }
+  return t;
+}
+
+namespace {
+
+struct Knot {
+  double x_m, y_m;
+};
+
+// The knots of the driver's line (see DriverLine in the header).
+std::vector<Knot> LineKnots(const Track& track, const DriverLine& line) {
+  struct Lane {
+    double start_x_m, end_x_m, centre_y_m, slack_m;
+  };
+  std::vector<Lane> lanes;
+  for (const TrackSection& s : track.sections) {
+    if (!s.gated) continue;
+    const double slack = std::max(0.0, 0.5 * (s.width_m() - track.vehicle_width_m));
+    if (!lanes.empty() && lanes.back().end_x_m == s.start_x_m &&
+        lanes.back().centre_y_m == s.centre_y_m() && lanes.back().slack_m == slack) {
+      lanes.back().end_x_m = s.end_x_m();  // one lane over consecutive sections
+      continue;
+    }
+    lanes.push_back({s.start_x_m, s.end_x_m(), s.centre_y_m(), slack});
+  }
+  std::vector<Knot> knots;
+  const auto toward = [](double from, double to) {
+    return to > from ? 1.0 : to < from ? -1.0 : 0.0;
+  };
+  for (size_t i = 0; i < lanes.size(); ++i) {
+    const Lane& l = lanes[i];
+    const double shift = line.lane_use * l.slack_m;
+    const bool first = i == 0, last = i + 1 == lanes.size();
+    const double y_in =
+        l.centre_y_m + (first ? 0.0 : shift * toward(l.centre_y_m, lanes[i - 1].centre_y_m));
+    const double y_out =
+        l.centre_y_m + (last ? 0.0 : shift * toward(l.centre_y_m, lanes[i + 1].centre_y_m));
+    const double ext = line.transition_extension_m;
+    double x_in = l.start_x_m + (first ? 0.0 : ext);
+    double x_out = l.end_x_m - (last ? 0.0 : ext);
+    if (x_out < x_in) x_in = x_out = 0.5 * (l.start_x_m + l.end_x_m);
+    knots.push_back({x_in, y_in});
+    knots.push_back({x_out, y_out});
+  }
+  return knots;
+}
+
+}  // namespace
+
+double Track::LineY(double x_m, const DriverLine& line) const {
+  const std::vector<Knot> knots = LineKnots(*this, line);
+  if (knots.empty()) return 0.0;
+  if (x_m <= knots.front().x_m) return knots.front().y_m;
+  for (size_t i = 1; i < knots.size(); ++i) {
+    if (x_m > knots[i].x_m) continue;
+    const Knot& a = knots[i - 1];
+    const Knot& b = knots[i];
+    if (!(b.x_m > a.x_m)) return b.y_m;
+    const double u = (x_m - a.x_m) / (b.x_m - a.x_m);
+    return a.y_m + (b.y_m - a.y_m) * 0.5 * (1.0 - std::cos(kPi * u));
+  }
+  return knots.back().y_m;
+}
+
+Path Track::DriverPath(const DriverLine& line, double exit_m) const {
+  std::vector<double> x, y;
+  const double end = end_x_m() + exit_m;
+  const int n = static_cast<int>(std::ceil(end / kPathSpacing_m));
+  for (int i = 0; i <= n; ++i) {
+    const double xi = i * kPathSpacing_m;
+    x.push_back(xi);
+    y.push_back(LineY(xi, line));
+  }
+  return Path(std::move(x), std::move(y));
+}
+
+BodyGeometry DefaultBody(const VehicleParamsd& vehicle) {
+  BodyGeometry b;
+  b.width_m = vehicle.track_width_m + 0.30;
+  return b;
+}
+
+std::array<std::array<double, 2>, 4> BodyCorners(double x_m, double y_m, double psi_rad,
+                                                 const VehicleParamsd& vehicle,
+                                                 const BodyGeometry& body) {
+  const double front = vehicle.cg_to_front_axle_m + body.front_overhang_m;
+  const double rear = -(vehicle.cg_to_rear_axle_m + body.rear_overhang_m);
+  const double half = 0.5 * body.width_m;
+  const double local[4][2] = {{front, -half}, {front, half}, {rear, -half}, {rear, half}};
+  const double c = std::cos(psi_rad), s = std::sin(psi_rad);
+  std::array<std::array<double, 2>, 4> out;
+  for (int i = 0; i < 4; ++i) {
+    out[i] = {x_m + c * local[i][0] - s * local[i][1], y_m + s * local[i][0] + c * local[i][1]};
+  }
+  return out;
+}
+
+ConeCheck CheckCones(const Track& track, const std::vector<TraceRow>& trace,
+                     const VehicleParamsd& vehicle, const BodyGeometry& body) {
+  ConeCheck check;
+  std::vector<bool> hit(track.cones.size(), false);
+  for (const TraceRow& row : trace) {
+    const auto corners = BodyCorners(row.x_m, row.y_m, row.psi_rad, vehicle, body);
+    double rear_x = INFINITY;
+    for (const auto& corner : corners) {
+      rear_x = std::min(rear_x, corner[0]);
+      const TrackSection* s = GatedSectionAt(track, corner[0]);
+      if (s == nullptr) continue;
+      for (int side = 0; side < 2; ++side) {
+        const bool left = side == 0;
+        const double excess = left ? s->left_y_m - corner[1] : corner[1] - s->right_y_m;
+        if (excess <= 0.0) continue;
+        check.max_excess_m = std::max(check.max_excess_m, excess);
+        for (size_t k = 0; k < track.cones.size(); ++k) {
+          const Cone& cone = track.cones[k];
+          if (cone.section != s->number || cone.left != left) continue;
+          if (corner[0] < cone.from_x_m || corner[0] > cone.to_x_m) continue;
+          if (!hit[k] && !std::isfinite(check.first_hit_x_m)) check.first_hit_x_m = corner[0];
+          hit[k] = true;
+          break;
+        }
+      }
+    }
+    if (rear_x > track.end_x_m()) check.reached_end = true;
+  }
+  for (size_t k = 0; k < hit.size(); ++k) {
+    if (hit[k]) check.hit_cones.push_back(static_cast<int>(k));
+  }
+  check.cones_hit = static_cast<int>(check.hit_cones.size());
+  return check;
+}
+
+Scenario LaneChangeScenario(const Scenario& base, const Track& track, double speed_kmh,
+                            const LaneChangeConfig& config) {
+  Scenario s = base;
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%.0fkmh", track.name.c_str(), speed_kmh);
+  s.name = name;
+  s.description = Iso3888PartName(track.part);
+  s.initial_speed_mps = speed_kmh / 3.6;
+  s.steering = SteeringProfile();  // the driver steers
+  const double distance_m = track.end_x_m() + 0.5 * config.exit_m;
+  s.duration_s = distance_m / (0.75 * s.initial_speed_mps) + 1.0;
+  s.log_dt_s = config.log_dt_s;
+  s.score_from_s = std::min(1.0, 0.5 * s.duration_s);
+  s.drive_torque_Nm = 0.0;
+  return s;
+}
+
+LaneChangeRun RunLaneChange(const Scenario& base, const ControllerSpec& spec, Iso3888Part part,
+                            double speed_kmh, const LaneChangeConfig& config, bool keep_trace) {
+  const VehicleParamsd plant = base.Plant();
+  const BodyGeometry body = DefaultBody(plant);
+  const Track track = MakeIso3888Track(part, body.width_m, config.run_up_m, config.convention);
+  const Scenario s = LaneChangeScenario(base, track, speed_kmh, config);
+  PreviewDriverConfig driver_config = config.driver;
+  driver_config.hold_speed = true;
+  if (part == Iso3888Part::kObstacleAvoidance) driver_config.coast_from_x_m = track.start_x_m;
+  PreviewDriver driver(track.DriverPath(config.line, config.exit_m), driver_config);
+  SimulationOptions options;
+  options.actuator_limits = spec.limits;
+  options.driver = &driver;
+  const std::unique_ptr<Controller> controller = MakeController(spec);
+  SimulationResult r = Simulate(s, controller.get(), options);
+
+  LaneChangeRun run;
+  run.entry_speed_kmh = speed_kmh;
+  run.status = r.status;
+  run.message = r.message;
+  run.cones = CheckCones(track, r.trace, plant, body);
+  std::vector<double> x, vx;
+  for (const TraceRow& row : r.trace) {
+    if (!x.empty() && row.x_m <= x.back()) break;  // x is increasing while the car goes ahead
+    x.push_back(row.x_m);
+    vx.push_back(row.vx_mps * 3.6);
+  }
+  run.measured_entry_speed_kmh = InterpolateAt(x, vx, track.start_x_m);
+  run.exit_speed_kmh = InterpolateAt(x, vx, track.end_x_m());
+  for (const TraceRow& row : r.trace) {
+    run.peak_abs_beta_deg = std::max(run.peak_abs_beta_deg, std::abs(row.beta_rad) * kRadToDeg);
+    run.peak_abs_ay_mps2 = std::max(run.peak_abs_ay_mps2, std::abs(row.ay_mps2));
+    run.max_abs_steer_sw_deg = std::max(run.max_abs_steer_sw_deg, std::abs(row.steer_sw_deg));
+  }
+  run.passed =
+      r.status == RunStatus::kCompleted && run.cones.reached_end && run.cones.cones_hit == 0;
+  if (keep_trace) run.trace = std::move(r.trace);
+  return run;
+}
+
+SpeedSearch SearchHighestPassedSpeed(const Scenario& base, const ControllerSpec& spec,
+                                     Iso3888Part part, const LaneChangeConfig& config) {
+  SpeedSearch search;
+  search.part = part;
+  search.mu = base.friction.Nominal(0.0, 0.0);
+  const auto run = [&](double speed_kmh) {
+    LaneChangeRun r = RunLaneChange(base, spec, part, speed_kmh, config, true);
+    LaneChangeRun copy = r;
+    copy.trace.clear();
+    copy.trace.shrink_to_fit();
+    search.runs.push_back(std::move(copy));
+    return r;
+  };
+  double lo = config.min_speed_kmh, hi = config.max_speed_kmh;
+  LaneChangeRun at_lo = run(lo);
+  if (!at_lo.passed) {
+    search.first_fail = std::move(at_lo);
+    return search;
+  }
+  search.best = std::move(at_lo);
+  LaneChangeRun at_hi = run(hi);
+  if (at_hi.passed) {
+    search.passed_at_max = true;
+    search.highest_passed_kmh = hi;
+    search.best = std::move(at_hi);
+    return search;
+  }
+  search.first_fail = std::move(at_hi);
+  const double step = config.resolution_kmh;
+  while (hi - lo > step + 1e-9) {
+    const double mid = lo + std::floor(0.5 * (hi - lo) / step) * step;
+    LaneChangeRun r = run(mid);
+    if (r.passed) {
+      lo = mid;
+      search.best = std::move(r);
+    } else {
+      hi = mid;
+      search.first_fail = std::move(r);
+    }
+  }
+  search.highest_passed_kmh = lo;
+  return search;
+}
+
+std::string TrackMarkdown(const Track& track) {
+  char head[256];
+  std::snprintf(head, sizeof head, "%s, vehicle width W = %.3f m, lane offset convention: %s\n\n",
+                Iso3888PartName(track.part), track.vehicle_width_m,
+                track.convention == LaneOffsetConvention::kRightBoundaries ? "right-hand boundaries"
+                                                                           : "centrelines");
+  std::string out = head;
+  out +=
+      "| section | x from (m) | x to (m) | length (m) | lane width (m) | left boundary y (m) | "
+      "right boundary y (m) | centre y (m) |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const TrackSection& s : track.sections) {
+    out += "| " + std::to_string(s.number) + " | " + Num(s.start_x_m, 2) + " | " +
+           Num(s.end_x_m(), 2) + " | " + Num(s.length_m, 2) + " | " +
+           (s.gated ? Num(s.width_m(), 3) : "(free)") + " | " +
+           (s.gated ? Num(s.left_y_m, 3) : "") + " | " + (s.gated ? Num(s.right_y_m, 3) : "") +
+           " | " + (s.gated ? Num(s.centre_y_m(), 3) : "") + " |\n";
+  }
+  out += "\n(y is SAE ground y, positive to the right; the lane change goes to the left.)\n";
+  return out;
+}
+
+std::string TrackConesCsv(const Track& track) {
+  std::string out = "x_m,y_m,section,left\n";
+  for (const Cone& c : track.cones) {
+    out += FormatCsvNumber(c.x_m) + "," + FormatCsvNumber(c.y_m) + "," + std::to_string(c.section) +
+           "," + (c.left ? "1" : "0") + "\n";
+  }
+  return out;
+}
+
+std::string BodyPathCsv(const std::vector<TraceRow>& trace, const VehicleParamsd& vehicle,
+                        const BodyGeometry& body) {
+  std::string out = "t_s,x_m,y_m,fl_x_m,fl_y_m,fr_x_m,fr_y_m,rl_x_m,rl_y_m,rr_x_m,rr_y_m\n";
+  for (const TraceRow& row : trace) {
+    out +=
+        FormatCsvNumber(row.t_s) + "," + FormatCsvNumber(row.x_m) + "," + FormatCsvNumber(row.y_m);
+    for (const auto& c : BodyCorners(row.x_m, row.y_m, row.psi_rad, vehicle, body)) {
+      out += "," + FormatCsvNumber(c[0]) + "," + FormatCsvNumber(c[1]);
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace yawlab

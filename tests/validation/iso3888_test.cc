@@ -1,0 +1,191 @@
+// ISO 3888-1/-2 (validation/iso3888.h): track dimensions for a given vehicle width under both
+// lane-offset conventions, cone placement, the corner-based cone check on synthetic traces, the
+// driver's line, and the two procedures (speed held / coasting) on the simulated car.
+#include "validation/iso3888.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "model/io/scenario_io.h"
+
+namespace yawlab {
+namespace {
+
+Scenario Base() {
+  return LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/standard/base_80kmh_mu1.json");
+}
+
+// W = 1.8 m. ISO 3888-1: lane widths 1.1 W + 0.25 = 2.23, 1.2 W + 0.25 = 2.41, 1.3 W + 0.25 = 2.59;
+// sections 15, 30, 25, 25, 15, 15 m (125 m).
+TEST(Iso3888Track, DoubleLaneChangeDimensionsForAGivenWidth) {
+  const Track t = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, 1.8, 10.0);
+  ASSERT_EQ(t.sections.size(), 6u);
+  const double lengths[] = {15, 30, 25, 25, 15, 15};
+  const bool gated[] = {true, false, true, false, true, true};
+  double x = 10.0;
+  for (int i = 0; i < 6; ++i) {
+    EXPECT_EQ(t.sections[i].number, i + 1);
+    EXPECT_DOUBLE_EQ(t.sections[i].start_x_m, x);
+    EXPECT_DOUBLE_EQ(t.sections[i].length_m, lengths[i]);
+    EXPECT_EQ(t.sections[i].gated, gated[i]);
+    x += lengths[i];
+  }
+  EXPECT_DOUBLE_EQ(t.end_x_m(), 135.0);
+  EXPECT_NEAR(t.sections[0].width_m(), 2.23, 1e-12);
+  EXPECT_NEAR(t.sections[2].width_m(), 2.41, 1e-12);
+  EXPECT_NEAR(t.sections[4].width_m(), 2.59, 1e-12);
+  EXPECT_NEAR(t.sections[5].width_m(), 2.59, 1e-12);
+  // Lane 1 centred on the entry line; default convention: 3.5 m between the right-hand
+  // boundaries of lanes 1 and 3 (to the left: negative y); lanes 5-6 on lane 1's right boundary.
+  EXPECT_NEAR(t.sections[0].centre_y_m(), 0.0, 1e-12);
+  EXPECT_NEAR(t.sections[0].right_y_m - t.sections[2].right_y_m, 3.5, 1e-12);
+  EXPECT_NEAR(t.sections[4].right_y_m, t.sections[0].right_y_m, 1e-12);
+  EXPECT_NEAR(t.sections[2].centre_y_m(), 1.115 - 3.5 - 1.205, 1e-12);
+  // Centreline convention: 3.5 m between the centres, lanes 5-6 centred on lane 1.
+  const Track c = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, 1.8, 10.0,
+                                   LaneOffsetConvention::kCentrelines);
+  EXPECT_NEAR(c.sections[2].centre_y_m(), -3.5, 1e-12);
+  EXPECT_NEAR(c.sections[4].centre_y_m(), 0.0, 1e-12);
+  EXPECT_NEAR(c.sections[2].width_m(), 2.41, 1e-12);
+}
+
+// ISO 3888-2, W = 1.8: widths 2.23, W + 1 = 2.8, max(1.3 W + 0.25, 3) = 3.0; sections 12, 13.5,
+// 11, 12.5, 12 m (61 m); lane 3's right boundary 1 m left of lane 1's left boundary.
+TEST(Iso3888Track, ObstacleAvoidanceDimensionsForAGivenWidth) {
+  const Track t = MakeIso3888Track(Iso3888Part::kObstacleAvoidance, 1.8, 0.0);
+  ASSERT_EQ(t.sections.size(), 5u);
+  EXPECT_DOUBLE_EQ(t.end_x_m(), 61.0);
+  EXPECT_DOUBLE_EQ(t.sections[2].start_x_m, 25.5);
+  EXPECT_DOUBLE_EQ(t.sections[4].start_x_m, 49.0);
+  EXPECT_NEAR(t.sections[0].width_m(), 2.23, 1e-12);
+  EXPECT_NEAR(t.sections[2].width_m(), 2.8, 1e-12);
+  EXPECT_NEAR(t.sections[4].width_m(), 3.0, 1e-12);
+  EXPECT_NEAR(t.sections[0].left_y_m - t.sections[2].right_y_m, 1.0, 1e-12);
+  EXPECT_NEAR(t.sections[4].right_y_m, t.sections[0].right_y_m, 1e-12);
+  // A wide vehicle: 1.3 W + 0.25 exceeds 3 m.
+  const Track wide = MakeIso3888Track(Iso3888Part::kObstacleAvoidance, 2.5, 0.0);
+  EXPECT_NEAR(wide.sections[4].width_m(), 3.5, 1e-12);
+}
+
+TEST(Iso3888Track, ConesLineEveryGatedBoundaryAtMostThreeMetresApart) {
+  const Track t = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, 1.63, 30.0);
+  int count = 0;
+  for (const TrackSection& s : t.sections) {
+    if (!s.gated) continue;
+    for (bool left : {true, false}) {
+      std::vector<double> xs;
+      for (const Cone& c : t.cones) {
+        if (c.section != s.number || c.left != left) continue;
+        xs.push_back(c.x_m);
+        EXPECT_DOUBLE_EQ(c.y_m, left ? s.left_y_m : s.right_y_m);
+        ++count;
+      }
+      ASSERT_GE(xs.size(), 2u);
+      EXPECT_DOUBLE_EQ(xs.front(), s.start_x_m);
+      EXPECT_NEAR(xs.back(), s.end_x_m(), 1e-9);
+      for (size_t i = 1; i < xs.size(); ++i) EXPECT_LE(xs[i] - xs[i - 1], 3.0 + 1e-9);
+    }
+  }
+  // 15 m -> 6 cones a side, 25 m -> 10: (6 + 10 + 6 + 6) * 2.
+  EXPECT_EQ(count, 56);
+  EXPECT_EQ(static_cast<int>(t.cones.size()), 56);
+}
+
+TEST(Iso3888Track, TheDriversLineRunsThroughTheLaneCentres) {
+  const Track t = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, 1.63, 30.0);
+  const DriverLine centre;
+  for (const TrackSection& s : t.sections) {
+    if (!s.gated) continue;
+    for (double u : {0.0, 0.5, 1.0}) {
+      EXPECT_NEAR(t.LineY(s.start_x_m + u * s.length_m, centre), s.centre_y_m(), 1e-12);
+    }
+  }
+  EXPECT_NEAR(t.LineY(0.0, centre), 0.0, 1e-12);
+  // Half-way through section 2 the blend is half-way between the lanes.
+  EXPECT_NEAR(t.LineY(60.0, centre), 0.5 * t.sections[2].centre_y_m(), 1e-12);
+  // lane_use moves lane 3's entry toward lane 1 (to the right) by that share of the slack.
+  DriverLine use;
+  use.lane_use = 0.5;
+  const double slack = 0.5 * (t.sections[2].width_m() - 1.63);
+  EXPECT_NEAR(t.LineY(t.sections[2].start_x_m, use), t.sections[2].centre_y_m() + 0.5 * slack,
+              1e-12);
+  const Path p = t.DriverPath(centre);
+  EXPECT_NEAR(p.x_m().back(), t.end_x_m() + 60.0, 0.25);
+}
+
+std::vector<TraceRow> StraightTrace(double y_m, double speed_mps, double end_x_m) {
+  std::vector<TraceRow> trace;
+  for (double x = 0.0; x <= end_x_m; x += speed_mps * 0.01) {
+    TraceRow row{};
+    row.t_s = x / speed_mps;
+    row.x_m = x;
+    row.y_m = y_m;
+    row.psi_rad = 0.0;
+    trace.push_back(row);
+  }
+  return trace;
+}
+
+TEST(Iso3888Cones, ACarDrivingStraightOnHitsEveryRightConeOfTheOffsetLane) {
+  const Scenario base = Base();
+  const BodyGeometry body = DefaultBody(base.vehicle);
+  EXPECT_NEAR(body.width_m, 1.63, 1e-12);  // paper car: track 1.33 m + 0.30 m
+  const Track t = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, body.width_m, 30.0);
+  const ConeCheck check = CheckCones(t, StraightTrace(0.0, 20.0, 200.0), base.vehicle, body);
+  // Section 3 (25 m: 10 cones a side) lies 2.48 m and more to the left: its right-hand
+  // boundary is crossed by the whole car; lanes 1, 5 and 6 contain it.
+  EXPECT_EQ(check.cones_hit, 10);
+  for (int k : check.hit_cones) {
+    EXPECT_EQ(t.cones[k].section, 3);
+    EXPECT_FALSE(t.cones[k].left);
+  }
+  EXPECT_NEAR(check.max_excess_m, 0.5 * body.width_m - t.sections[2].right_y_m, 1e-9);
+  EXPECT_NEAR(check.first_hit_x_m, 75.0, 0.21);  // the front corner entering section 3
+  EXPECT_TRUE(check.reached_end);
+  // Shifted 0.25 m right in lane 1 the corners (0.815 m half width) stay inside its 1.022 m.
+  const Track t2 = MakeIso3888Track(Iso3888Part::kObstacleAvoidance, body.width_m, 30.0);
+  std::vector<TraceRow> short_trace = StraightTrace(0.2, 20.0, 30.0 + 12.0 - 4.1);
+  EXPECT_EQ(CheckCones(t2, short_trace, base.vehicle, body).cones_hit, 0);
+  short_trace = StraightTrace(0.25, 20.0, 30.0 + 12.0 - 4.1);
+  const ConeCheck right = CheckCones(t2, short_trace, base.vehicle, body);
+  EXPECT_GT(right.cones_hit, 0);
+  EXPECT_NEAR(right.max_excess_m, 0.25 + 0.815 - 1.0215, 1e-9);
+  EXPECT_FALSE(right.reached_end);
+}
+
+TEST(Iso3888Cones, BodyCornersRotateWithTheHeading) {
+  const VehicleParamsd v;
+  const BodyGeometry b;
+  const auto c = BodyCorners(10.0, 2.0, 3.14159265358979323846 / 2.0, v, b);
+  // Heading +90 deg (SAE: toward +y): the front-left corner lies at +x of the CG... rotated:
+  // body x -> ground +y, body y (right) -> ground -x.
+  EXPECT_NEAR(c[0][0], 10.0 + 0.5 * b.width_m, 1e-9);  // left side is toward +x
+  EXPECT_NEAR(c[0][1], 2.0 + v.cg_to_front_axle_m + b.front_overhang_m, 1e-9);
+  EXPECT_NEAR(c[3][0], 10.0 - 0.5 * b.width_m, 1e-9);
+  EXPECT_NEAR(c[3][1], 2.0 - v.cg_to_rear_axle_m - b.rear_overhang_m, 1e-9);
+}
+
+TEST(Iso3888Run, SlowRunsPassFastRunsFailAndTheProceduresDiffer) {
+  const Scenario base = Base();
+  const ControllerSpec none = LoadControllerSpec("none");
+  const LaneChangeConfig c;
+  const LaneChangeRun slow =
+      RunLaneChange(base, none, Iso3888Part::kDoubleLaneChange, 40.0, c, false);
+  EXPECT_TRUE(slow.passed) << slow.cones.cones_hit << " cones";
+  EXPECT_EQ(slow.status, RunStatus::kCompleted);
+  // ISO 3888-1 holds the speed, ISO 3888-2 coasts from the entry.
+  EXPECT_NEAR(slow.measured_entry_speed_kmh, 40.0, 0.2);
+  EXPECT_NEAR(slow.exit_speed_kmh, 40.0, 1.0);
+  const LaneChangeRun coast =
+      RunLaneChange(base, none, Iso3888Part::kObstacleAvoidance, 40.0, c, false);
+  EXPECT_TRUE(coast.passed) << coast.cones.cones_hit << " cones";
+  EXPECT_LT(coast.exit_speed_kmh, coast.measured_entry_speed_kmh - 0.5);
+  const LaneChangeRun fast =
+      RunLaneChange(base, none, Iso3888Part::kDoubleLaneChange, 120.0, c, false);
+  EXPECT_FALSE(fast.passed);
+  EXPECT_GT(fast.cones.cones_hit, 0);
+}
+
+}  // namespace
+}  // namespace yawlab

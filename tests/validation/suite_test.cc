@@ -1,0 +1,128 @@
+// `yawlab suite` (validation/suite.h, cli/suite_command.cc) end to end through the built binary:
+// the report and its tables are written, they agree with each other, the output is the same
+// bytes with one thread and with two, and bad usage exits with 2. Plots are left out (--no-plots)
+// to keep the test fast; they go through the same writers as `yawlab compare`'s.
+#include "validation/suite.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace yawlab {
+namespace {
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+int RunYawlab(const std::string& args) {
+  const std::string cmd = std::string(YAWLAB_BINARY) + " " + args + " >/dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string TempDir(const char* tag) {
+  std::string dir = ::testing::TempDir() + "yawlab_suite_" + tag + "_" + std::to_string(getpid());
+  std::system(("rm -rf '" + dir + "'").c_str());
+  return dir;
+}
+
+int CountLines(const std::string& text, const std::string& needle) {
+  int n = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) n += line.find(needle) != std::string::npos;
+  return n;
+}
+
+TEST(Suite, WritesOneConsistentReportWhateverTheThreadCount) {
+  const std::string one = TempDir("j1"), two = TempDir("j2");
+  const std::string controller = std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json";
+  ASSERT_EQ(RunYawlab("suite --controller " + controller + " --no-plots --jobs 2 --out " + two), 0);
+  ASSERT_EQ(RunYawlab("suite --controller " + controller + " --no-plots --jobs 1 --out " + one), 0);
+
+  const std::string report = Slurp(two + "/report.md");
+  ASSERT_FALSE(report.empty());
+  for (const char* section :
+       {"## 1. The paper's scenarios", "## 2. FMVSS 126", "## 3. ISO 3888-1", "## 4. ISO 7401",
+        "yawlab suite --controller", "| none |", "| msmc_default |"}) {
+    EXPECT_NE(report.find(section), std::string::npos) << section;
+  }
+  // The run table: a header and one row per run, both controllers, each PASS or FAIL, and the
+  // report's summary counts agree with it.
+  const std::string runs = Slurp(two + "/fmvss126/fmvss126_runs.csv");
+  const int rows = CountLines(runs, ",left,") + CountLines(runs, ",right,");
+  EXPECT_EQ(rows, CountLines(runs, ",PASS,") + CountLines(runs, ",FAIL,"));
+  EXPECT_GE(rows, 2 * 2 * 11);  // at least 1.5A ... 6.5A both ways for both controllers
+  for (const char* label : {"none", "msmc_default"}) {
+    int n = 0, pass = 0;
+    std::istringstream in(runs);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind(std::string(label) + ",", 0) != 0) continue;
+      ++n;
+      pass += line.find(",PASS,") != std::string::npos;
+    }
+    EXPECT_GT(n, 0) << label;
+    // The summary table: | label | A | runs | PASS | FAIL | ...
+    const std::string counts = " | " + std::to_string(n) + " | " + std::to_string(pass) + " | " +
+                               std::to_string(n - pass) + " | ";
+    const size_t row =
+        report.find("\n| " + std::string(label) + " | ", report.find("| PASS | FAIL |"));
+    ASSERT_NE(row, std::string::npos) << label;
+    EXPECT_NE(report.substr(row, 200).find(counts), std::string::npos) << label << counts;
+  }
+  EXPECT_NE(Slurp(two + "/iso3888/iso3888_searches.csv").find("iso3888_2"), std::string::npos);
+  EXPECT_NE(Slurp(two + "/iso7401/iso7401_step.csv").find("msmc_default"), std::string::npos);
+  EXPECT_NE(Slurp(two + "/paper/comparison.csv").find("jturn_slippery"), std::string::npos);
+
+  // Same bytes with one thread (the report names its own folder in the command that reproduces
+  // it, the only difference between the two folders).
+  const auto normalized = [](std::string text, const std::string& dir) {
+    for (size_t at = text.find(dir); at != std::string::npos; at = text.find(dir, at)) {
+      text.replace(at, dir.size(), "OUT");
+    }
+    return text;
+  };
+  EXPECT_EQ(normalized(Slurp(one + "/report.md"), one), normalized(report, two));
+  EXPECT_EQ(normalized(Slurp(one + "/paper/report.md"), one),
+            normalized(Slurp(two + "/paper/report.md"), two));
+  for (const char* file :
+       {"/fmvss126/fmvss126_runs.csv", "/fmvss126/fmvss126_sis.csv", "/iso3888/iso3888_runs.csv",
+        "/iso3888/iso3888_searches.csv", "/iso7401/iso7401_step.csv", "/iso7401/iso4138.csv",
+        "/paper/comparison.csv", "/iso7401/traces/none_step.csv"}) {
+    EXPECT_EQ(Slurp(one + file), Slurp(two + file)) << file;
+  }
+  std::system(("rm -rf '" + one + "' '" + two + "'").c_str());
+}
+
+TEST(Suite, BadUsageExitsWithTwo) {
+  EXPECT_EQ(RunYawlab("suite --help"), 0);
+  EXPECT_EQ(RunYawlab("suite --jobs 0 --out " + TempDir("bad")), 2);
+  EXPECT_EQ(RunYawlab("suite --jobs two --out " + TempDir("bad")), 2);
+  EXPECT_EQ(RunYawlab("suite --frobnicate"), 2);
+  EXPECT_EQ(RunYawlab("suite --controller /nonexistent/controller.json --out " + TempDir("bad")),
+            2);
+}
+
+TEST(Suite, ParallelForRunsEveryIndexOnceAndRethrowsTheLowestFailure) {
+  std::vector<int> hits(100, 0);
+  ParallelFor(3, hits.size(), [&](size_t i) { hits[i] += 1; });
+  for (int h : hits) EXPECT_EQ(h, 1);
+  try {
+    ParallelFor(2, 10, [](size_t i) {
+      if (i == 7 || i == 3) throw std::runtime_error("task " + std::to_string(i));
+    });
+    FAIL() << "no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "task 3");
+  }
+}
+
+}  // namespace
+}  // namespace yawlab
