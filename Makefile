@@ -58,7 +58,7 @@ fuzz: deps
 	CC=clang CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_FUZZ=ON \
 	  -DYAWLAB_BUILD_TESTS=OFF -DYAWLAB_BUILD_BENCH=OFF $(CMAKE_ARGS)
 	cmake --build $(BUILD_FUZZ) -j $(JOBS)
-	cmake --build $(BUILD_FUZZ) --target fuzz-run -- FUZZ_SECONDS=$(FUZZ_SECONDS)
+	FUZZ_SECONDS=$(FUZZ_SECONDS) cmake --build $(BUILD_FUZZ) --target fuzz-run
 
 format:
 	clang-format -i $$(git ls-files '*.h' '*.cc')

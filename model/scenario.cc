@@ -7,7 +7,9 @@ namespace yawlab {
 VehicleParamsd ApplyFactors(const VehicleParamsd& params,
                             const std::map<std::string, double>& factors) {
   VehicleParamsd out = params;
-  for (const auto& [name, factor] : factors) {
+  for (const auto& item : factors) {
+    const std::string& name = item.first;  // (a structured binding cannot be captured in C++17)
+    const double factor = item.second;
     bool found = false;
     out.Visit([&](const char* field_name, double& value, const FieldInfo&) {
       if (name == field_name) {

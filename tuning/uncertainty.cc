@@ -4,6 +4,7 @@
 
 #include "model/io/errors.h"
 #include "model/io/json_reader.h"
+#include "model/io/vehicle_io.h"
 
 namespace yawlab {
 
@@ -58,6 +59,8 @@ UncertaintySet LoadUncertaintySet(const std::string& path) {
       factors.Finish();
     }
     corner.friction_offset = c.NumberOr("friction_offset", 0.0, -1.0, 1.0);
+    corner.file = path;
+    corner.index = set.corners.size();
     c.Finish();
     set.corners.push_back(corner);
   }
@@ -76,6 +79,9 @@ Scenario ApplyCorner(const Scenario& scenario, const UncertaintyCorner& corner) 
   Scenario s = scenario;
   s.plant_factors = corner.plant_factors;
   s.name = scenario.name + "@" + corner.name;
+  CheckVehicle(s.Plant(), corner.file.empty() ? scenario.source_file : corner.file,
+               "corners[" + std::to_string(corner.index) + "].plant_factors",
+               "the plant's (on scenario " + scenario.name + ")");
   if (corner.friction_offset != 0.0) {
     const auto shift = [&](double mu) { return std::max(0.05, mu + corner.friction_offset); };
     s.friction.mu = shift(s.friction.mu);

@@ -24,6 +24,8 @@ struct UncertaintyCorner {
   std::string name;
   std::map<std::string, double> plant_factors;
   double friction_offset = 0.0;
+  std::string file;  // the uncertainty file it came from, for messages
+  size_t index = 0;  // its place in "corners"
 };
 
 struct UncertaintySet {
@@ -40,7 +42,9 @@ struct UncertaintySet {
 UncertaintySet LoadUncertaintySet(const std::string& path);
 // Only the nominal plant (no corners beyond the scenario itself): what tune uses without a file.
 UncertaintySet NominalOnly();
-// The scenario as seen on `corner`.
+// The scenario as seen on `corner`. Throws InputError, naming the uncertainty file and the corner's
+// key path, when the corner makes the scenario's plant physically impossible (a sprung mass above
+// the total, a roll mass matrix that is not positive definite: the checks of a vehicle file).
 Scenario ApplyCorner(const Scenario& scenario, const UncertaintyCorner& corner);
 
 }  // namespace yawlab

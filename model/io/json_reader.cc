@@ -58,6 +58,7 @@ std::string ParseErrorDetail(const std::string& what) {
 // naming the repeated key by its full path.
 class DuplicateKeyCheck {
  public:
+  static constexpr size_t kMaxNesting = 100;
   explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
 
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
@@ -65,6 +66,12 @@ class DuplicateKeyCheck {
       case json::parse_event_t::object_start:
       case json::parse_event_t::array_start:
         CountElement();
+        // No yawlab file nests deeper than a few levels; nlohmann's dump() and copies recurse once
+        // per level, so a file nested tens of thousands deep would overflow the stack.
+        if (frames_.size() >= kMaxNesting) {
+          throw InputError(file_ + ": invalid JSON: arrays and objects nested deeper than " +
+                           std::to_string(kMaxNesting) + " levels");
+        }
         frames_.push_back(Frame{event == json::parse_event_t::object_start, {}, "", -1});
         break;
       case json::parse_event_t::object_end:
