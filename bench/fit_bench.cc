@@ -1,1 +1,52 @@
-// Placeholder: being written (see the matching header).
+// Speed of the model fit (tuning/fit.h): the acceptance fit of TUNING.md, in process. Cornering
+// stiffness, friction and yaw inertia from the shipped 8 s near-limit chirp
+// (data/traces/chirp_20mps_limit.csv, 801 rows at 10 ms, RK4 at 1 ms), starting from Table 1
+// (data/vehicles/paper_sedan.json). Must stay <= 2 s wall on two cores in a Release build. Run
+//   build/bench/yawlab_bench --benchmark_filter=Fit --benchmark_repetitions=5
+// BM_FitChirp is the default (one segment per started 8 s: single shooting here); the argument of
+// BM_FitChirpSegments is the number of multiple-shooting segments (run on Ceres' threads).
+#include <benchmark/benchmark.h>
+
+#include "model/io/vehicle_io.h"
+#include "tuning/fit.h"
+
+namespace yawlab {
+namespace {
+
+const FitTrace& ChirpTrace() {
+  static const FitTrace trace = LoadFitTrace(YAWLAB_DATA_DIR "/traces/chirp_20mps_limit.csv");
+  return trace;
+}
+
+const VehicleParamsd& PaperSedan() {
+  static const VehicleParamsd vehicle = LoadVehicle(YAWLAB_DATA_DIR "/vehicles/paper_sedan.json");
+  return vehicle;
+}
+
+void RunFit(benchmark::State& state, int segments) {
+  FitOptions options;
+  options.free = {"cornering_stiffness_N_per_rad", "friction_coefficient", "yaw_inertia_kgm2"};
+  options.segments = segments;
+  FitResult result;
+  for (auto _ : state) {
+    result = FitVehicle({ChirpTrace()}, PaperSedan(), options);
+    benchmark::DoNotOptimize(result.final_cost);
+  }
+  state.counters["iterations"] = result.iterations;
+  state.counters["converged"] = result.converged ? 1 : 0;
+  // Relative errors against the truth (36000 N/rad, 0.8, 2750 kg*m^2), in percent.
+  state.counters["C_err_pct"] = 100.0 * (result.parameters[0].estimate / 36000.0 - 1.0);
+  state.counters["mu_err_pct"] = 100.0 * (result.parameters[1].estimate / 0.8 - 1.0);
+  state.counters["Izz_err_pct"] = 100.0 * (result.parameters[2].estimate / 2750.0 - 1.0);
+}
+
+void BM_FitChirp(benchmark::State& state) { RunFit(state, 0); }
+BENCHMARK(BM_FitChirp)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_FitChirpSegments(benchmark::State& state) {
+  RunFit(state, static_cast<int>(state.range(0)));
+}
+BENCHMARK(BM_FitChirpSegments)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace yawlab

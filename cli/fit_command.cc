@@ -1,11 +1,211 @@
+// yawlab fit: fit vehicle/tire parameters and the road friction to measured traces (Ceres), or,
+// with no --free, validate the model against them (tuning/fit.h has the method).
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <set>
+
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "model/io/atomic_file.h"
+#include "model/io/vehicle_io.h"
+#include "tuning/fit.h"
+#include "validation/plot.h"
 
 namespace yawlab::cli {
 
-// Placeholder until the verb lands: a clear usage error, never a silent success.
-int Fit(const std::vector<std::string>&) {
-  throw UsageError("'fit' is not available in this build yet");
+namespace {
+const char kFitHelp[] =
+    "usage: yawlab fit [--trace FILE.csv[,FILE.csv...]] [--vehicle FILE] [--free NAME,NAME...]\n"
+    "                  [--out FILE] [--report DIR] [--map LOG=OURS,...] [--loss huber|none]\n"
+    "                  [--segments N] [--noise CHANNEL=SIGMA,...] [--mu MU]\n"
+    "                  [--speed-mode auto|prescribed|torques] [--verbose]\n"
+    "Fits the named vehicle parameters (and friction_coefficient, the road's) to measured\n"
+    "traces by running the 8-DOF model on them (Ceres, automatic derivatives, multiple\n"
+    "shooting), or with no --free reports how well the model reproduces them.\n"
+    "  --trace FILES     CSV traces (default: DATA/traces/chirp_20mps_limit.csv); columns t_s, a\n"
+    "                    steering column (delta_rw_rad or steer_sw_deg), vx_mps or brake_*_Nm,\n"
+    "                    and measured channels: yaw_rate_radps, ay_mps2, beta_rad, roll_rad,\n"
+    "                    omega_*_radps (vx_mps, ax_mps2 with brake torques); optional mu\n"
+    "  --vehicle FILE    start vehicle (default: DATA/vehicles/paper_sedan.json)\n"
+    "  --free NAMES      parameters to fit: any vehicle field by its key name (e.g.\n"
+    "                    cornering_stiffness_N_per_rad, yaw_inertia_kgm2) and "
+    "friction_coefficient\n"
+    "  --out FILE        write the fitted vehicle file (atomically)\n"
+    "  --report DIR      write report.md, fit.json, the curves CSV and a PNG per channel\n"
+    "  --map LOG=OURS    rename a log's columns to ours (e.g. YawRate=yaw_rate_radps,time=t_s)\n"
+    "  --loss            huber (robust to outliers, threshold 1.345 sigma) or none (default)\n"
+    "  --segments N      multiple-shooting segments per trace (default: one per started 8 s;\n"
+    "                    1 = single shooting)\n"
+    "  --noise CH=SIGMA  channel noise sigmas (default: estimated from each trace)\n"
+    "  --mu MU           friction where a trace has no mu column; the start value when\n"
+    "                    friction_coefficient is free (default 1)\n"
+    "  --speed-mode      auto (default: brake torques as inputs if the trace has all four\n"
+    "                    brake_*_Nm columns, else the measured speed prescribed), prescribed,\n"
+    "                    torques\n"
+    "  --verbose         Ceres' iteration log\n"
+    "Exit code: 0 done (warnings such as a rank-deficient covariance go to stderr), 1 the solver\n"
+    "failed or the fitted model diverged, 2 bad usage or input.\n";
+
+double ParseNumber(const std::string& option, const std::string& text) {
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+    throw UsageError("--" + option + ": expected a number, got '" + text + "'");
+  }
+  return v;
+}
+
+// "a=b,c=d" -> {a: b, c: d}.
+std::map<std::string, std::string> ParsePairs(const std::string& option, const std::string& text) {
+  std::map<std::string, std::string> out;
+  for (const std::string& item : SplitList(text)) {
+    const size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
+      throw UsageError("--" + option + ": expected NAME=VALUE, got '" + item + "'");
+    }
+    const std::string key = item.substr(0, eq);
+    if (!out.emplace(key, item.substr(eq + 1)).second) {
+      throw UsageError("--" + option + ": '" + key + "' is given twice");
+    }
+  }
+  return out;
+}
+
+std::string Stem(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const size_t dot = name.rfind('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+// Writes the report folder; returns the PNG names written (plots are optional extras: a missing
+// gnuplot is a warning).
+void WriteReport(const std::string& dir, const FitResult& result) {
+  EnsureDirectory(dir);
+  std::vector<std::string> pngs;
+  std::set<std::string> stems;
+  for (size_t t = 0; t < result.curves.size(); ++t) {
+    std::string stem = Stem(result.curves[t].file);
+    if (!stems.insert(stem).second) stem += "_" + std::to_string(t);
+    const std::string csv_name = "fit_curves_" + stem + ".csv";
+    const std::string csv = dir + "/" + csv_name;
+    WriteFileAtomic(csv, FitCurvesCsv(result.curves[t]));
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      if (result.curves[t].measured[c].empty()) continue;
+      const std::string column = FitChannelColumn(static_cast<FitChannel>(c));
+      PlotSpec spec;
+      spec.title =
+          stem + ": " + column + (result.solved ? ", measured vs fitted" : ", measured vs model");
+      spec.x_label = "t (s)";
+      spec.y_label = column + " (" + FitChannelUnit(static_cast<FitChannel>(c)) + ")";
+      spec.series.push_back(
+          {csv, "t_s", "measured_" + column, "measured", 1.0, "lines lw 1 lc rgb '#999999'"});
+      if (result.solved) {
+        spec.series.push_back({csv, "t_s", "before_" + column, "start parameters", 1.0,
+                               "lines dt 2 lw 1.5 lc rgb '#1f77b4'"});
+      }
+      spec.series.push_back({csv, "t_s", "fitted_" + column, result.solved ? "fitted" : "model",
+                             1.0, "lines lw 2 lc rgb '#d62728'"});
+      const std::string png = stem + "_" + column + ".png";
+      std::string error;
+      if (RenderPlot(spec, dir + "/" + png, &error)) {
+        pngs.push_back(png);
+      } else {
+        std::cerr << "yawlab fit: warning: " << error << "\n";
+      }
+    }
+  }
+  WriteFileAtomic(dir + "/report.md", FitReportMarkdown(result, pngs));
+  WriteFileAtomic(dir + "/fit.json", FitResultJson(result).dump(2) + "\n");
+}
+
+}  // namespace
+
+int Fit(const std::vector<std::string>& argv) {
+  const Args args(argv,
+                  {"trace", "vehicle", "free", "out", "report", "map", "loss", "segments", "noise",
+                   "mu", "speed-mode"},
+                  {"verbose"});
+  if (args.help()) {
+    std::cout << kFitHelp;
+    return 0;
+  }
+  FitOptions options;
+  options.free = SplitList(args.Get("free", ""));
+  CheckFreeNames(options.free);  // before any file is read: a typo is the likeliest mistake
+  const std::string loss = args.Get("loss", "none");
+  if (loss == "huber") {
+    options.loss = FitLoss::kHuber;
+  } else if (loss != "none") {
+    throw UsageError("--loss: expected huber or none, got '" + loss + "'");
+  }
+  if (args.Has("segments")) {
+    const double n = ParseNumber("segments", args.Get("segments", ""));
+    if (n < 1 || n > 1000 || n != std::floor(n)) {
+      throw UsageError("--segments: expected an integer in [1, 1000], got '" +
+                       args.Get("segments", "") + "'");
+    }
+    options.segments = static_cast<int>(n);
+  }
+  for (const auto& [channel, sigma] : ParsePairs("noise", args.Get("noise", ""))) {
+    options.noise[channel] = ParseNumber("noise", sigma);
+  }
+  if (args.Has("mu")) options.friction_coefficient = ParseNumber("mu", args.Get("mu", ""));
+  const std::string mode = args.Get("speed-mode", "auto");
+  if (mode == "prescribed") {
+    options.speed_mode = SpeedMode::kPrescribed;
+  } else if (mode == "torques") {
+    options.speed_mode = SpeedMode::kTorques;
+  } else if (mode != "auto") {
+    throw UsageError("--speed-mode: expected auto, prescribed or torques, got '" + mode + "'");
+  }
+  options.verbose = args.Flag("verbose");
+  const std::map<std::string, std::string> column_map = ParsePairs("map", args.Get("map", ""));
+
+  const std::vector<std::string> files =
+      SplitList(args.Get("trace", DataDir() + "/traces/chirp_20mps_limit.csv"));
+  if (files.empty()) throw UsageError("--trace: no file given");
+  std::vector<FitTrace> traces;
+  for (const std::string& f : files) traces.push_back(LoadFitTrace(f, column_map));
+  const std::string vehicle_file = args.Get("vehicle", DataDir() + "/vehicles/paper_sedan.json");
+  const NamedVehicle start = LoadNamedVehicle(vehicle_file);
+
+  const FitResult result = FitVehicle(traces, start.params, options);
+  std::cout << FitSummaryText(result) << std::flush;
+  for (const std::string& w : result.warnings) std::cerr << "yawlab fit: warning: " << w << "\n";
+
+  if (args.Has("out") && result.solved) {
+    const std::string out = args.Get("out", "");
+    try {
+      CheckVehicle(result.vehicle, out, "params", "the fitted vehicle's");
+    } catch (const InputError& e) {
+      std::cerr << "yawlab fit: the fitted vehicle fails the physics checks, not written: "
+                << e.what() << "\n";
+      return 1;
+    }
+    std::string description = "'" + start.name + "' fitted by yawlab fit to";
+    for (const std::string& f : files) description += " " + f;
+    description += "; free:";
+    for (const std::string& n : options.free) description += " " + n;
+    if (result.friction_free) {
+      description += "; the road's friction_coefficient (not a vehicle field) = " +
+                     std::to_string(result.friction_coefficient);
+    }
+    WriteFileAtomic(out, VehicleToJson(result.vehicle, start.name + "_fit", description));
+    std::cout << "wrote " << out << "\n";
+  } else if (args.Has("out")) {
+    std::cerr << "yawlab fit: warning: no free parameters, --out not written\n";
+  }
+  if (args.Has("report")) {
+    const std::string dir = args.Get("report", "");
+    WriteReport(dir, result);
+    std::cout << "wrote " << dir << "/report.md, " << dir << "/fit.json\n";
+  }
+  return result.ok ? 0 : 1;
 }
 
 }  // namespace yawlab::cli

@@ -1,1 +1,1620 @@
-// Placeholder: being written (see the matching header).
+#include "tuning/fit.h"
+
+#include <ceres/ceres.h>
+#include <ceres/dynamic_autodiff_cost_function.h>
+#include <ceres/normal_prior.h>
+#include <glog/logging.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "control/simulator.h"
+#include "model/dynamics.h"
+#include "model/integrator.h"
+#include "model/io/json_reader.h"
+
+namespace yawlab {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// FitOptions::segments = 0: one segment per started 8 s. Segments cost Jacobian work (each adds
+// an initial state, and the continuation a second solve): the 8 s acceptance fit takes 6 Jacobians
+// single-shot and 9 with two segments, which the second core only wins back when it is idle.
+constexpr double kAutoSegment_s = 8.0;
+constexpr int kMinSegmentRows = 10;
+constexpr double kContinuityTolerance1 = 1e-3;  // first solve (see Solve)
+constexpr double kContinuityTolerance = 1e-4;   // final solve and covariance
+constexpr double kPriorSigma = 1.0;             // first-segment prior, in state scales
+constexpr double kNoiseFloorOfRange = 1e-4;     // estimated sigma >= this * channel range
+constexpr double kPoorRelativeStd = 0.10;       // warn above this relative standard deviation
+constexpr double kNullSpaceWeight = 0.01;       // a parameter "in the null space" above this
+// Covariance (DENSE_SVD): rank-deficient when sigma_min / sigma_max < sqrt(this).
+constexpr double kMinReciprocalConditionNumber = 1e-14;
+
+// ---------------------------------------------------------------------------------------------
+// Channels and columns.
+
+struct ChannelSpec {
+  const char* column;
+  const char* unit;
+};
+constexpr ChannelSpec kChannels[kNumFitChannels] = {
+    {"yaw_rate_radps", "rad/s"}, {"ay_mps2", "m/s^2"},        {"beta_rad", "rad"},
+    {"roll_rad", "rad"},         {"omega_fl_radps", "rad/s"}, {"omega_fr_radps", "rad/s"},
+    {"omega_rl_radps", "rad/s"}, {"omega_rr_radps", "rad/s"}, {"vx_mps", "m/s"},
+    {"ax_mps2", "m/s^2"}};
+constexpr const char* kBrakeColumns[kNumWheels] = {"brake_fl_Nm", "brake_fr_Nm", "brake_rl_Nm",
+                                                   "brake_rr_Nm"};
+
+FitChannel ChannelAt(int i) { return static_cast<FitChannel>(i); }
+
+// A state the fit treats as an unknown at a segment start, and its typical magnitude (the unit of
+// its parameter coordinate, of its prior and, times kContinuityTolerance, of its continuity).
+struct StateSlot {
+  int index;
+  double scale;
+};
+
+// In prescribed-speed mode vx is an input, not an unknown.
+std::vector<StateSlot> FreeStates(bool torques) {
+  std::vector<StateSlot> slots;
+  if (torques) slots.push_back({kVx, 10.0});
+  slots.push_back({kVy, 0.1});
+  slots.push_back({kR, 0.1});
+  slots.push_back({kPhi, 0.01});
+  slots.push_back({kP, 0.1});
+  for (int i = 0; i < kNumWheels; ++i) slots.push_back({kOmega + i, 10.0});
+  for (int i = 0; i < kNumWheels; ++i) slots.push_back({kFs + i, 1000.0});
+  slots.push_back({kAxF, 1.0});
+  slots.push_back({kAyF, 1.0});
+  return slots;
+}
+
+std::string Format(double value, int digits = 6) {
+  if (!std::isfinite(value)) return "n/a";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
+  return buf;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The free parameters and the model every cost function shares.
+
+struct FreeParameter {
+  std::string name;
+  std::string unit;
+  int field = -1;  // index in VehicleParams::Visit order; -1 = friction
+  double start = 0;
+  double scale = 1;             // theta = value / scale
+  double lower = 0, upper = 0;  // physical bounds
+};
+
+struct FitModel {
+  VehicleParamsd base;
+  std::vector<FreeParameter> free;
+  std::vector<int> field_to_free;  // per Visit field: index in `free` or -1
+  int friction_free = -1;          // index in `free` or -1
+  double fixed_mu = 1.0;           // where a trace has no mu column and mu is not free
+  bool huber = false;
+  double huber_a = 1.345;
+  double continuity_tolerance = kContinuityTolerance;  // continuity residual unit, in state scales
+
+  // The parameters (and the friction, if free) at theta.
+  template <class T>
+  VehicleParams<T> Params(const T* theta, T* mu) const {
+    VehicleParams<T> p = base.template cast<T>();
+    int i = 0;
+    p.Visit([&](const char*, T& field, const FieldInfo&) {
+      const int j = field_to_free[i++];
+      if (j >= 0) field = theta[j] * T(free[j].scale);
+    });
+    *mu = friction_free >= 0 ? theta[friction_free] * T(free[friction_free].scale) : T(fixed_mu);
+    return p;
+  }
+
+  // Huber's function per residual, as a residual whose square is the Huber cost.
+  template <class T>
+  T Robust(const T& e) const {
+    if (!huber) return e;
+    using std::abs;
+    using std::sqrt;
+    const T abs_e = abs(e);
+    if (abs_e <= T(huber_a)) return e;
+    const T value = sqrt(T(2.0 * huber_a) * abs_e - T(huber_a * huber_a));
+    return e < T(0.0) ? -value : value;
+  }
+};
+
+// ---------------------------------------------------------------------------------------------
+// A trace prepared for one fit: mode, channels, sigmas, sub-steps, segments.
+
+struct PreparedTrace {
+  const FitTrace* trace = nullptr;
+  int index = 0;
+  bool torques = false;
+  bool mu_from_column = false;
+  std::vector<int> channels;  // FitChannel values the residuals compare
+  std::vector<double> sigma;  // per `channels` entry
+  std::vector<bool> sigma_given;
+  std::vector<int> valid;          // per `channels` entry: rows with a measurement
+  std::vector<int> substeps;       // per row interval
+  std::vector<double> dvx;         // per row interval: prescribed vx slope
+  std::vector<int> segment_start;  // N + 1 rows; the last is the final row
+  std::vector<StateSlot> slots;
+  int rows() const { return static_cast<int>(trace->t_s.size()); }
+  int segments() const { return static_cast<int>(segment_start.size()) - 1; }
+  int ns() const { return static_cast<int>(slots.size()); }
+  // Residual rows of segment s: [first, end) (the last segment includes the final row).
+  int SegmentEnd(int s) const { return s + 1 == segments() ? rows() : segment_start[s + 1]; }
+  int MeasurementResiduals(int s) const {
+    return (SegmentEnd(s) - segment_start[s]) * static_cast<int>(channels.size());
+  }
+};
+
+template <class T>
+T ChannelValue(int channel, const State<T>& x, const VehicleOutputs<T>& out) {
+  using std::atan2;
+  switch (ChannelAt(channel)) {
+    case FitChannel::kYawRate:
+      return x[kR];
+    case FitChannel::kAy:
+      return out.ay_mps2;
+    case FitChannel::kBeta:
+      return atan2(x[kVy], x[kVx]);
+    case FitChannel::kRoll:
+      return x[kPhi];
+    case FitChannel::kOmegaFl:
+    case FitChannel::kOmegaFr:
+    case FitChannel::kOmegaRl:
+    case FitChannel::kOmegaRr:
+      return x[kOmega + (channel - static_cast<int>(FitChannel::kOmegaFl))];
+    case FitChannel::kVx:
+      return x[kVx];
+    case FitChannel::kAx:
+      return out.ax_mps2;
+  }
+  return T(0.0);
+}
+
+template <class T>
+State<T> StateFromZ(const PreparedTrace& tr, int row, const T* z) {
+  State<T> x;
+  x.fill(T(0.0));
+  if (!tr.torques) x[kVx] = T(tr.trace->vx_mps[row]);
+  for (int j = 0; j < tr.ns(); ++j) x[tr.slots[j].index] = z[j] * T(tr.slots[j].scale);
+  return x;
+}
+
+std::vector<double> ZFromState(const PreparedTrace& tr, const Stated& x) {
+  std::vector<double> z(tr.ns());
+  for (int j = 0; j < tr.ns(); ++j) z[j] = x[tr.slots[j].index] / tr.slots[j].scale;
+  return z;
+}
+
+// Integrates `x` (the state at row `first`) through rows first..last of the trace: the model's
+// Derivative on the trace's inputs, RK4 at the interval's sub-steps. Calls on_row(k, x, outputs)
+// at rows first..last-1, and at `last` too if `evaluate_last`. False if the state turns
+// non-finite. The same code on double (simulations) and on ceres::Jet (derivatives).
+template <class T, class OnRow>
+bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p, const T& mu_value, int first,
+                   int last, bool evaluate_last, State<T>* x, OnRow&& on_row) {
+  const FitTrace& f = *tr.trace;
+  const T steer_scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p.steering_ratio;
+  Input<T> u;
+  State<T> k1;
+  VehicleOutputs<T> out;
+  double s0 = 0, s1 = 0, t0 = 0, inv_dt = 0, dvx = 0;
+  std::array<double, kNumWheels> b0{}, b1{};
+  const auto set_inputs = [&](double frac) {
+    u.delta_rw_rad = steer_scale * T(s0 + frac * (s1 - s0));
+    if (tr.torques) {
+      for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(b0[i] + frac * (b1[i] - b0[i]));
+    }
+  };
+  const auto finish = [&](State<T>* d) {
+    if (!tr.torques) (*d)[kVx] = T(dvx);  // prescribed speed
+    (*d)[kX] = T(0.0);
+    (*d)[kY] = T(0.0);
+    (*d)[kPsi] = T(0.0);
+  };
+  const auto rhs = [&](const T& t, const State<T>& s, State<T>* d) {
+    set_inputs((ToDouble(t) - t0) * inv_dt);
+    Derivative(s, u, p, d);
+    finish(d);
+  };
+  for (int k = first; k <= last; ++k) {
+    const bool step = k < last;
+    if (!step && !evaluate_last) break;
+    const T mu = tr.mu_from_column ? T(f.mu[k]) : mu_value;
+    for (T& m : u.mu) m = mu;
+    t0 = f.t_s[k];
+    s0 = f.steer[k];
+    s1 = step ? f.steer[k + 1] : s0;
+    inv_dt = step ? 1.0 / (f.t_s[k + 1] - t0) : 0.0;
+    if (tr.torques) {
+      for (int i = 0; i < kNumWheels; ++i) {
+        b0[i] = f.brake_Nm[i][k];
+        b1[i] = step ? f.brake_Nm[i][k + 1] : b0[i];
+      }
+    }
+    dvx = step && !tr.torques ? tr.dvx[k] : 0.0;
+    set_inputs(0.0);
+    Derivative(*x, u, p, &k1, &out);
+    finish(&k1);
+    on_row(k, *x, out);
+    if (!step) break;
+    const int n = tr.substeps[k];
+    const double h = (f.t_s[k + 1] - t0) / n;
+    for (int j = 0; j < n; ++j) {
+      const T tj(t0 + j * h);
+      if (j == 0) {
+        Rk4StepFromK1(rhs, tj, T(h), k1, x);
+      } else {
+        Rk4Step(rhs, tj, T(h), x);
+      }
+      for (int i = 0; i < kNumWheels; ++i) {
+        if ((*x)[kOmega + i] < T(0.0)) (*x)[kOmega + i] = T(0.0);  // as the simulator
+      }
+    }
+  }
+  for (const T& v : *x) {
+    if (!std::isfinite(ToDouble(v))) return false;
+  }
+  return true;
+}
+
+// Simulates a whole trace on double from x0; fills the channel values per row (NaN once
+// diverged) and, if `states` is not null, the state at every row.
+bool SimulateTrace(const PreparedTrace& tr, const VehicleParamsd& p, double mu, const Stated& x0,
+                   std::array<std::vector<double>, kNumFitChannels>* values,
+                   std::vector<Stated>* states) {
+  for (int c = 0; c < kNumFitChannels; ++c) {
+    (*values)[c].assign(tr.trace->measured[c].empty() ? 0 : tr.rows(), kNaN);
+  }
+  if (states != nullptr) states->assign(tr.rows(), Stated{});
+  Stated x = x0;
+  const bool ok = IntegrateRows(tr, p, mu, 0, tr.rows() - 1, true, &x,
+                                [&](int k, const Stated& s, const VehicleOutputs<double>& out) {
+                                  for (int c = 0; c < kNumFitChannels; ++c) {
+                                    if (!(*values)[c].empty()) {
+                                      (*values)[c][k] = ChannelValue(c, s, out);
+                                    }
+                                  }
+                                  if (states != nullptr) (*states)[k] = s;
+                                });
+  if (!ok) {
+    // Blank everything from the first non-finite row on.
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      bool bad = false;
+      for (double& v : (*values)[c]) {
+        bad = bad || !std::isfinite(v);
+        if (bad) v = kNaN;
+      }
+    }
+  }
+  return ok;
+}
+
+// The first row's state, guessed from the measurements: measured speed, yaw rate, sideslip, roll
+// and wheel speeds where the trace has them; the lateral tire forces and the filtered
+// accelerations relaxed to the model's steady values; unmeasured wheels rolling freely.
+Stated GuessState(const PreparedTrace& tr, const VehicleParamsd& p, double mu, int row) {
+  const FitTrace& f = *tr.trace;
+  const auto measured = [&](FitChannel c) {
+    const std::vector<double>& v = f.measured[static_cast<int>(c)];
+    return v.empty() ? kNaN : v[row];
+  };
+  double vx = f.vx_mps.empty() ? kNaN : f.vx_mps[row];
+  if (!std::isfinite(vx)) vx = 20.0;
+  Stated x = InitialState(p, std::max(vx, 1.0));
+  x[kVx] = vx;
+  if (std::isfinite(measured(FitChannel::kYawRate))) x[kR] = measured(FitChannel::kYawRate);
+  if (std::isfinite(measured(FitChannel::kBeta)))
+    x[kVy] = vx * std::tan(measured(FitChannel::kBeta));
+  if (std::isfinite(measured(FitChannel::kRoll))) x[kPhi] = measured(FitChannel::kRoll);
+  Inputd u;
+  const double scale = f.steer_is_road_wheel ? 1.0 : kPi / 180.0 / p.steering_ratio;
+  u.delta_rw_rad = f.steer[row] * scale;
+  for (double& m : u.mu) m = tr.mu_from_column ? f.mu[row] : mu;
+  if (tr.torques) {
+    for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = f.brake_Nm[i][row];
+  }
+  Stated d;
+  VehicleOutputs<double> out;
+  for (int pass = 0; pass < 3; ++pass) {
+    Derivative(x, u, p, &d, &out);
+    for (int i = 0; i < kNumWheels; ++i) {
+      x[kFs + i] = out.wheel[i].lateral_force_ss_N;
+      const double w = measured(ChannelAt(static_cast<int>(FitChannel::kOmegaFl) + i));
+      x[kOmega + i] = std::isfinite(w) ? w : out.wheel[i].wheel_speed_mps / p.wheel_radius_m;
+    }
+    x[kAxF] = out.ax_mps2;
+    x[kAyF] = out.ay_mps2;
+  }
+  for (double v : x) {
+    if (!std::isfinite(v)) return InitialState(p, std::max(vx, 1.0));
+  }
+  return x;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Cost functions.
+
+// Measurement residuals of one segment and its end state, from (theta, z): the autodiff part.
+class SegmentFunctor {
+ public:
+  SegmentFunctor(const FitModel* model, const PreparedTrace* trace, int segment)
+      : model_(model), trace_(trace), segment_(segment) {}
+
+  int num_measurements() const { return trace_->MeasurementResiduals(segment_); }
+  bool last() const { return segment_ + 1 == trace_->segments(); }
+  int num_residuals() const { return num_measurements() + (last() ? 0 : trace_->ns()); }
+
+  template <class T>
+  bool operator()(T const* const* blocks, T* residuals) const {
+    const PreparedTrace& tr = *trace_;
+    T mu;
+    const VehicleParams<T> p = model_->Params(blocks[0], &mu);
+    const int first = tr.segment_start[segment_];
+    const int last_row = tr.segment_start[segment_ + 1];
+    State<T> x = StateFromZ(tr, first, blocks[1]);
+    int r = 0;
+    const auto on_row = [&](int k, const State<T>& s, const VehicleOutputs<T>& out) {
+      for (size_t c = 0; c < tr.channels.size(); ++c) {
+        const double y = tr.trace->measured[tr.channels[c]][k];
+        residuals[r++] = std::isfinite(y)
+                             ? model_->Robust((ChannelValue(tr.channels[c], s, out) - T(y)) *
+                                              T(1.0 / tr.sigma[c]))
+                             : T(0.0);
+      }
+    };
+    if (!IntegrateRows(tr, p, mu, first, last_row, last(), &x, on_row)) return false;
+    if (!last()) {
+      // x_end / tolerance; SegmentCost subtracts z_next / tolerance.
+      for (const StateSlot& slot : tr.slots) {
+        residuals[r++] = x[slot.index] * T(1.0 / (model_->continuity_tolerance * slot.scale));
+      }
+    }
+    return true;
+  }
+
+ private:
+  const FitModel* model_;
+  const PreparedTrace* trace_;
+  int segment_;
+};
+
+// The cost of one segment over the blocks (theta, z_k[, z_{k+1}]): the autodiff functor's
+// residuals, with the continuity residuals completed by their linear z_{k+1} term, whose Jacobian
+// -I/tolerance is exact (so the Jets need not carry z_{k+1}).
+class SegmentCost final : public ceres::CostFunction {
+ public:
+  SegmentCost(const FitModel* model, const PreparedTrace* trace, int segment)
+      : model_(model), n_theta_(static_cast<int>(model->free.size())), n_state_(trace->ns()) {
+    auto* functor = new SegmentFunctor(model, trace, segment);
+    num_measurements_ = functor->num_measurements();
+    has_next_ = !functor->last();
+    const int residuals = functor->num_residuals();
+    inner_ = MakeInner(functor, n_theta_ + n_state_);
+    inner_->AddParameterBlock(n_theta_);
+    inner_->AddParameterBlock(n_state_);
+    inner_->SetNumResiduals(residuals);
+    mutable_parameter_block_sizes()->push_back(n_theta_);
+    mutable_parameter_block_sizes()->push_back(n_state_);
+    if (has_next_) mutable_parameter_block_sizes()->push_back(n_state_);
+    set_num_residuals(residuals);
+  }
+
+  bool Evaluate(double const* const* parameters, double* residuals,
+                double** jacobians) const override {
+    double* inner_jacobians[2] = {nullptr, nullptr};
+    if (jacobians != nullptr) {
+      inner_jacobians[0] = jacobians[0];
+      inner_jacobians[1] = jacobians[1];
+    }
+    if (!inner_->Evaluate(parameters, residuals,
+                          jacobians != nullptr ? inner_jacobians : nullptr)) {
+      return false;
+    }
+    if (!has_next_) return true;
+    const double* z_next = parameters[2];
+    const double w = 1.0 / model_->continuity_tolerance;
+    for (int j = 0; j < n_state_; ++j) residuals[num_measurements_ + j] -= z_next[j] * w;
+    if (jacobians != nullptr && jacobians[2] != nullptr) {
+      std::fill(jacobians[2], jacobians[2] + num_residuals() * n_state_, 0.0);
+      for (int j = 0; j < n_state_; ++j) jacobians[2][(num_measurements_ + j) * n_state_ + j] = -w;
+    }
+    return true;
+  }
+
+  int num_measurements() const { return num_measurements_; }
+
+ private:
+  // The smallest Jet that carries every derivative in one pass (more than 32 takes passes).
+  static std::unique_ptr<ceres::DynamicCostFunction> MakeInner(SegmentFunctor* f, int active) {
+    if (active <= 16)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 16>>(f);
+    if (active <= 20)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 20>>(f);
+    if (active <= 24)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 24>>(f);
+    return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 32>>(f);
+  }
+
+  const FitModel* model_;
+  int n_theta_;
+  int n_state_;
+  int num_measurements_ = 0;
+  bool has_next_ = false;
+  std::unique_ptr<ceres::DynamicCostFunction> inner_;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Input checks.
+
+std::vector<std::string> ChannelColumns() {
+  std::vector<std::string> out;
+  for (const ChannelSpec& c : kChannels) out.push_back(c.column);
+  return out;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// " (did you mean 'X'?)" for the nearest candidate, or "". A name with a typo and without its
+// unit suffix (`cornering_stifness`) is matched against the candidates cut to its length.
+std::string Suggest(const std::string& name, const std::vector<std::string>& candidates) {
+  std::string nearest = NearestName(name, candidates);
+  if (nearest.empty() && name.size() >= 4) {
+    std::vector<std::string> heads;
+    for (const std::string& c : candidates) heads.push_back(c.substr(0, name.size()));
+    const std::string head = NearestName(name, heads);
+    if (!head.empty())
+      nearest = candidates[std::find(heads.begin(), heads.end(), head) - heads.begin()];
+  }
+  return nearest.empty() ? "" : " (did you mean '" + nearest + "'?)";
+}
+
+FreeParameter MakeFreeParameter(const std::string& name, const VehicleParamsd& start,
+                                double start_mu) {
+  FreeParameter fp;
+  fp.name = name;
+  if (name == kFrictionName) {
+    fp.unit = "1";
+    fp.start = start_mu;
+    fp.lower = kFrictionMin;
+    fp.upper = kFrictionMax;
+  } else {
+    int i = 0;
+    start.Visit([&](const char* field, const double& value, const FieldInfo& info) {
+      if (name == field) {
+        fp.field = i;
+        fp.unit = info.unit;
+        fp.start = value;
+        fp.lower = info.min;
+        fp.upper = info.max;
+      }
+      ++i;
+    });
+  }
+  fp.scale = std::abs(fp.start) > 0 ? std::abs(fp.start) : 0.01 * (fp.upper - fp.lower);
+  return fp;
+}
+
+PreparedTrace PrepareTrace(const FitTrace& f, int index, const FitOptions& options,
+                           bool friction_free) {
+  PreparedTrace tr;
+  tr.trace = &f;
+  tr.index = index;
+  const bool has_speed = !f.vx_mps.empty();
+  switch (options.speed_mode) {
+    case SpeedMode::kAuto:
+      tr.torques = f.HasBrakes();
+      break;
+    case SpeedMode::kPrescribed:
+      if (!has_speed) {
+        throw InputError(f.file + ": prescribed-speed mode needs a 'vx_mps' column");
+      }
+      tr.torques = false;
+      break;
+    case SpeedMode::kTorques:
+      if (!f.HasBrakes()) {
+        throw InputError(f.file + ": torque mode needs the columns " + kBrakeColumns[0] + ", " +
+                         kBrakeColumns[1] + ", " + kBrakeColumns[2] + ", " + kBrakeColumns[3]);
+      }
+      tr.torques = true;
+      break;
+  }
+  if (tr.torques && (!has_speed || !std::isfinite(f.vx_mps[0]))) {
+    throw InputError(f.file + ":" + std::to_string(CsvTable::LineOfRow(0)) +
+                     ": torque mode needs the initial speed: a 'vx_mps' column with a value in "
+                     "the first row");
+  }
+  if (!tr.torques) {
+    if (!has_speed) {
+      throw InputError(f.file + ": no speed input: the fit needs 'vx_mps' (prescribed speed) or " +
+                       "the four brake_*_Nm columns (torques as inputs)");
+    }
+    for (size_t k = 0; k < f.vx_mps.size(); ++k) {
+      if (!std::isfinite(f.vx_mps[k])) {
+        throw InputError(f.file + ":" + std::to_string(CsvTable::LineOfRow(k)) +
+                         ": column 'vx_mps': empty cell; prescribed-speed mode needs the speed " +
+                         "at every row");
+      }
+      if (f.vx_mps[k] < 1.0) {
+        throw InputError(f.file + ":" + std::to_string(CsvTable::LineOfRow(k)) +
+                         ": column 'vx_mps': " + Format(f.vx_mps[k]) +
+                         " m/s; the fit needs a moving car (vx >= 1 m/s)");
+      }
+    }
+  }
+  tr.mu_from_column = !f.mu.empty() && !friction_free;
+  for (int c = 0; c < kNumFitChannels; ++c) {
+    const FitChannel ch = ChannelAt(c);
+    if (!f.Has(ch)) continue;
+    if (!tr.torques && (ch == FitChannel::kVx || ch == FitChannel::kAx)) continue;
+    const std::vector<double>& y = f.measured[c];
+    int valid = 0;
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (double v : y) {
+      if (!std::isfinite(v)) continue;
+      ++valid;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (valid == 0) continue;
+    double sigma = 0;
+    bool given = false;
+    const auto it = options.noise.find(kChannels[c].column);
+    if (it != options.noise.end()) {
+      sigma = it->second;
+      given = true;
+    } else {
+      sigma = std::max(EstimateNoiseSigma(y), kNoiseFloorOfRange * (hi - lo));
+      if (!(sigma > 0)) sigma = 1e-6;
+    }
+    tr.channels.push_back(c);
+    tr.sigma.push_back(sigma);
+    tr.sigma_given.push_back(given);
+    tr.valid.push_back(valid);
+  }
+  if (tr.channels.empty()) {
+    throw InputError(f.file + ": no measured channel to fit (columns the fit compares: " +
+                     JoinNames(ChannelColumns()) + "; vx_mps and ax_mps2 in torque mode only)");
+  }
+  const int rows = tr.rows();
+  tr.substeps.resize(rows - 1);
+  tr.dvx.assign(rows - 1, 0.0);
+  for (int k = 0; k + 1 < rows; ++k) {
+    const double dt = f.t_s[k + 1] - f.t_s[k];
+    tr.substeps[k] = std::max(1, static_cast<int>(std::ceil(dt / options.max_step_s - 1e-9)));
+    if (!tr.torques) tr.dvx[k] = (f.vx_mps[k + 1] - f.vx_mps[k]) / dt;
+  }
+  int n = options.segments > 0
+              ? options.segments
+              : static_cast<int>(std::ceil(f.duration_s() / kAutoSegment_s - 1e-9));
+  n = std::max(1, std::min(n, (rows - 1) / kMinSegmentRows));
+  for (int s = 0; s <= n; ++s) {
+    tr.segment_start.push_back(
+        static_cast<int>(std::lround(static_cast<double>(s) * (rows - 1) / n)));
+  }
+  tr.slots = FreeStates(tr.torques);
+  return tr;
+}
+
+FitQuality Quality(const std::vector<double>& measured, const std::vector<double>& simulated) {
+  FitQuality q;
+  double sse = 0, sum = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  int n = 0;
+  bool diverged = false;
+  for (size_t k = 0; k < measured.size(); ++k) {
+    if (!std::isfinite(measured[k])) continue;
+    if (!std::isfinite(simulated[k])) diverged = true;
+    const double e = simulated[k] - measured[k];
+    sse += e * e;
+    sum += measured[k];
+    lo = std::min(lo, measured[k]);
+    hi = std::max(hi, measured[k]);
+    ++n;
+  }
+  if (n == 0 || diverged) return {kNaN, kNaN, kNaN};
+  const double mean = sum / n;
+  double sst = 0;
+  for (double y : measured) {
+    if (std::isfinite(y)) sst += (y - mean) * (y - mean);
+  }
+  q.rms = std::sqrt(sse / n);
+  q.nrmse = hi > lo ? q.rms / (hi - lo) : kNaN;
+  q.r2 = sst > 0 ? 1.0 - sse / sst : kNaN;
+  return q;
+}
+
+std::string FileStem(const std::string& path) {
+  const size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  const size_t dot = name.rfind('.');
+  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Public helpers.
+
+const char* FitChannelColumn(FitChannel channel) {
+  return kChannels[static_cast<int>(channel)].column;
+}
+const char* FitChannelUnit(FitChannel channel) { return kChannels[static_cast<int>(channel)].unit; }
+
+std::vector<std::string> FreeableNames() {
+  std::vector<std::string> names;
+  const VehicleParamsd p;
+  p.Visit([&](const char* name, const double&, const FieldInfo&) { names.push_back(name); });
+  names.push_back(kFrictionName);
+  return names;
+}
+
+void CheckFreeNames(const std::vector<std::string>& names) {
+  const std::vector<std::string> valid = FreeableNames();
+  std::set<std::string> seen;
+  for (const std::string& name : names) {
+    if (std::find(valid.begin(), valid.end(), name) == valid.end()) {
+      throw InputError("--free: unknown parameter '" + name + "'" + Suggest(name, valid) +
+                       "; free any of: " + JoinNames(valid));
+    }
+    if (!seen.insert(name).second) {
+      throw InputError("--free: parameter '" + name + "' is given twice");
+    }
+  }
+}
+
+std::vector<std::string> FitColumnNames() {
+  std::vector<std::string> names = {"t_s", "delta_rw_rad", "steer_sw_deg", "mu"};
+  for (const char* b : kBrakeColumns) names.push_back(b);
+  for (const ChannelSpec& c : kChannels) names.push_back(c.column);
+  return names;
+}
+
+FitTrace FitTraceFromTable(const CsvTable& table) {
+  FitTrace f;
+  f.file = table.file;
+  if (table.rows.size() < 3) {
+    throw InputError(table.file + ": the fit needs at least 3 rows, the trace has " +
+                     std::to_string(table.rows.size()));
+  }
+  const auto has = [&](const char* name) { return table.ColumnIndex(name) >= 0; };
+  const auto raw = [&](const char* name) {
+    std::vector<double> v;
+    const int j = table.ColumnIndex(name);
+    for (const std::vector<double>& row : table.rows) v.push_back(row[j]);
+    return v;
+  };
+  f.t_s = table.Column("t_s");
+  for (size_t k = 0; k + 1 < f.t_s.size(); ++k) {
+    if (!(f.t_s[k + 1] > f.t_s[k])) {
+      throw InputError(table.file + ":" + std::to_string(CsvTable::LineOfRow(k + 1)) +
+                       ": column 't_s': time does not increase");
+    }
+  }
+  if (has("delta_rw_rad")) {
+    f.steer = table.Column("delta_rw_rad");
+    f.steer_is_road_wheel = true;
+  } else if (has("steer_sw_deg")) {
+    f.steer = table.Column("steer_sw_deg");
+  } else {
+    throw InputError(table.file +
+                     ": no steering column: the fit needs 'delta_rw_rad' (road-wheel angle) or "
+                     "'steer_sw_deg' (steering-wheel angle); use --map LOG_NAME=steer_sw_deg for "
+                     "a log that names it differently");
+  }
+  if (has("vx_mps")) f.vx_mps = raw("vx_mps");
+  if (!has("vx_mps") && !has(kBrakeColumns[0])) {
+    throw InputError(table.file +
+                     ": no speed input: the fit needs 'vx_mps' (prescribed speed) or " +
+                     "the four brake_*_Nm columns (torques as inputs)");
+  }
+  int brakes = 0;
+  for (const char* b : kBrakeColumns) brakes += has(b) ? 1 : 0;
+  if (brakes != 0 && brakes != kNumWheels) {
+    std::string missing;
+    for (const char* b : kBrakeColumns) {
+      if (!has(b)) missing += (missing.empty() ? "" : ", ") + std::string(b);
+    }
+    throw InputError(table.file + ": brake torques need all four columns; missing " + missing);
+  }
+  if (brakes == kNumWheels) {
+    for (int i = 0; i < kNumWheels; ++i) {
+      f.brake_Nm[i] = table.Column(kBrakeColumns[i]);
+      for (size_t k = 0; k < f.brake_Nm[i].size(); ++k) {
+        if (f.brake_Nm[i][k] < 0) {
+          throw InputError(table.file + ":" + std::to_string(CsvTable::LineOfRow(k)) +
+                           ": column '" + kBrakeColumns[i] +
+                           "': a brake torque is a magnitude (>= 0), got " +
+                           Format(f.brake_Nm[i][k]));
+        }
+      }
+    }
+  }
+  if (has("mu")) {
+    f.mu = table.Column("mu");
+    for (size_t k = 0; k < f.mu.size(); ++k) {
+      if (f.mu[k] < kFrictionMin || f.mu[k] > kFrictionMax) {
+        throw InputError(table.file + ":" + std::to_string(CsvTable::LineOfRow(k)) +
+                         ": column 'mu': expected a friction coefficient in [0.05, 1.5], got " +
+                         Format(f.mu[k]));
+      }
+    }
+  }
+  bool any = false;
+  for (int c = 0; c < kNumFitChannels; ++c) {
+    if (!has(kChannels[c].column)) continue;
+    f.measured[c] = raw(kChannels[c].column);
+    bool valid = false;
+    for (double v : f.measured[c]) valid = valid || std::isfinite(v);
+    if (!valid) f.measured[c].clear();
+    any = any || (valid && ChannelAt(c) != FitChannel::kVx && ChannelAt(c) != FitChannel::kAx);
+  }
+  if (!any && !(f.HasBrakes() && (f.Has(FitChannel::kVx) || f.Has(FitChannel::kAx)))) {
+    throw InputError(table.file + ": no measured output: the fit compares " +
+                     JoinNames(ChannelColumns()) + " (columns: " + JoinNames(table.columns) + ")");
+  }
+  return f;
+}
+
+FitTrace LoadFitTrace(const std::string& path,
+                      const std::map<std::string, std::string>& column_map) {
+  const std::vector<std::string> ours = FitColumnNames();
+  std::string time_column = "t_s";
+  for (const auto& [from, to] : column_map) {
+    if (std::find(ours.begin(), ours.end(), to) == ours.end()) {
+      throw InputError("--map " + from + "=" + to + ": '" + to + "' is not a column the fit reads" +
+                       Suggest(to, ours) + "; it reads " + JoinNames(ours));
+    }
+    if (to == "t_s") time_column = from;
+  }
+  CsvTable table = ReadCsv(path, time_column);
+  for (const auto& [from, to] : column_map) {
+    const int j = table.ColumnIndex(from);
+    if (j < 0) {
+      throw InputError(path + ": --map " + from + "=" + to + ": the file has no column '" + from +
+                       "'" + Suggest(from, table.columns) +
+                       " (columns: " + JoinNames(table.columns) + ")");
+    }
+    const int clash = table.ColumnIndex(to);
+    if (clash >= 0 && clash != j) {
+      throw InputError(path + ": --map " + from + "=" + to + ": the file already has a column '" +
+                       to + "'");
+    }
+    table.columns[j] = to;
+  }
+  return FitTraceFromTable(table);
+}
+
+double EstimateNoiseSigma(const std::vector<double>& samples) {
+  std::vector<double> d3;
+  for (size_t k = 3; k < samples.size(); ++k) {
+    const double a = samples[k - 3], b = samples[k - 2], c = samples[k - 1], d = samples[k];
+    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d)) continue;
+    d3.push_back(std::abs(d - 3.0 * c + 3.0 * b - a));
+  }
+  if (d3.size() < 5) return 0.0;
+  const size_t mid = d3.size() / 2;
+  std::nth_element(d3.begin(), d3.begin() + mid, d3.end());
+  double median = d3[mid];
+  if (d3.size() % 2 == 0) {
+    median = 0.5 * (median + *std::max_element(d3.begin(), d3.begin() + mid));
+  }
+  return 1.482602218505602 * median / std::sqrt(20.0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The problem.
+
+struct FitProblem::Impl {
+  FitOptions options;
+  FitModel model;
+  std::vector<FitTrace> trace_data;
+  std::vector<std::unique_ptr<PreparedTrace>> traces;
+  std::vector<double> theta;
+  std::vector<std::vector<std::vector<double>>> z;  // [trace][segment][slot]
+  std::vector<std::vector<double>> z_guess;         // [trace]: first-segment prior centre
+  std::vector<Stated> x0_guess;                     // [trace]
+  std::vector<std::array<std::vector<double>, kNumFitChannels>> before;  // [trace]
+  std::vector<bool> before_ok;
+  std::unique_ptr<ceres::Problem> problem;
+  struct Block {
+    ceres::ResidualBlockId id = nullptr;
+    ceres::CostFunction* cost = nullptr;
+    std::vector<double*> parameters;
+    std::string label;
+    int num_measurements = 0;  // leading residuals that are measurements
+    int trace = -1;            // segment blocks: trace and segment; priors: -1
+    int segment = -1;
+  };
+  std::vector<Block> blocks;
+  double start_mu = 1.0;
+
+  void Build(const std::vector<FitTrace>& in, const VehicleParamsd& start, const FitOptions& o);
+  void Covariance(FitResult* result);
+};
+
+void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParamsd& start,
+                             const FitOptions& o) {
+  options = o;
+  if (in.empty()) throw InputError("the fit needs at least one trace");
+  if (!(options.max_step_s > 0)) throw InputError("max_step_s must be > 0");
+  CheckFreeNames(options.free);
+  const std::vector<std::string> columns = ChannelColumns();
+  for (const auto& [name, sigma] : options.noise) {
+    if (std::find(columns.begin(), columns.end(), name) == columns.end()) {
+      throw InputError("--noise: '" + name + "' is not a channel" + Suggest(name, columns) +
+                       "; channels: " + JoinNames(columns));
+    }
+    if (!(sigma > 0) || !std::isfinite(sigma)) {
+      throw InputError("--noise: " + name + " = " + Format(sigma) + ": a sigma must be > 0");
+    }
+  }
+  if (!(options.friction_coefficient >= kFrictionMin &&
+        options.friction_coefficient <= kFrictionMax)) {
+    throw InputError("friction coefficient " + Format(options.friction_coefficient) +
+                     " is outside [0.05, 1.5]");
+  }
+  trace_data = in;
+  const bool friction_free =
+      std::find(options.free.begin(), options.free.end(), kFrictionName) != options.free.end();
+
+  // Friction start: the mean of the traces' mu columns, else the option.
+  double mu_sum = 0;
+  int mu_n = 0;
+  for (const FitTrace& f : trace_data) {
+    for (double m : f.mu) {
+      mu_sum += m;
+      ++mu_n;
+    }
+  }
+  start_mu = friction_free && mu_n > 0 ? mu_sum / mu_n : options.friction_coefficient;
+
+  model.base = start;
+  model.fixed_mu = start_mu;
+  model.huber = options.loss == FitLoss::kHuber;
+  model.huber_a = options.huber_threshold_sigma;
+  model.field_to_free.assign(VehicleParamsd::kFieldCount, -1);
+  for (const std::string& name : options.free) {
+    const FreeParameter fp = MakeFreeParameter(name, start, start_mu);
+    if (fp.field >= 0) model.field_to_free[fp.field] = static_cast<int>(model.free.size());
+    if (fp.field < 0) model.friction_free = static_cast<int>(model.free.size());
+    model.free.push_back(fp);
+  }
+
+  for (size_t t = 0; t < trace_data.size(); ++t) {
+    traces.push_back(std::make_unique<PreparedTrace>(
+        PrepareTrace(trace_data[t], static_cast<int>(t), options, friction_free)));
+  }
+
+  // The first simulation with the start parameters: the "before" curves and the initial states
+  // of the later segments.
+  for (const auto& tr : traces) {
+    const Stated x0 = GuessState(*tr, start, start_mu, 0);
+    x0_guess.push_back(x0);
+    std::array<std::vector<double>, kNumFitChannels> values;
+    std::vector<Stated> states;
+    before_ok.push_back(SimulateTrace(*tr, start, start_mu, x0, &values, &states));
+    before.push_back(values);
+    std::vector<std::vector<double>> zs;
+    for (int s = 0; s < tr->segments(); ++s) {
+      const int row = tr->segment_start[s];
+      bool finite = true;
+      for (double v : states[row]) finite = finite && std::isfinite(v);
+      const Stated xs =
+          s == 0 ? x0 : (finite ? states[row] : GuessState(*tr, start, start_mu, row));
+      zs.push_back(ZFromState(*tr, xs));
+    }
+    z_guess.push_back(zs.front());
+    z.push_back(zs);
+  }
+
+  if (model.free.empty()) return;
+  theta.resize(model.free.size());
+  for (size_t j = 0; j < model.free.size(); ++j)
+    theta[j] = model.free[j].start / model.free[j].scale;
+
+  problem = std::make_unique<ceres::Problem>();
+  problem->AddParameterBlock(theta.data(), static_cast<int>(theta.size()));
+  for (size_t j = 0; j < model.free.size(); ++j) {
+    problem->SetParameterLowerBound(theta.data(), static_cast<int>(j),
+                                    model.free[j].lower / model.free[j].scale);
+    problem->SetParameterUpperBound(theta.data(), static_cast<int>(j),
+                                    model.free[j].upper / model.free[j].scale);
+  }
+  for (size_t t = 0; t < traces.size(); ++t) {
+    const PreparedTrace& tr = *traces[t];
+    for (int s = 0; s < tr.segments(); ++s) {
+      auto* cost = new SegmentCost(&model, &tr, s);
+      Block b;
+      b.cost = cost;
+      b.parameters.push_back(theta.data());
+      b.parameters.push_back(z[t][s].data());
+      if (s + 1 < tr.segments()) b.parameters.push_back(z[t][s + 1].data());
+      b.label = "trace " + std::to_string(t) + " segment " + std::to_string(s);
+      b.num_measurements = cost->num_measurements();
+      b.trace = static_cast<int>(t);
+      b.segment = s;
+      b.id = problem->AddResidualBlock(cost, nullptr, b.parameters);
+      blocks.push_back(b);
+    }
+    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(tr.ns(), tr.ns()) / kPriorSigma;
+    Eigen::VectorXd centre = Eigen::Map<const Eigen::VectorXd>(z_guess[t].data(), tr.ns());
+    auto* prior = new ceres::NormalPrior(a, centre);
+    Block b;
+    b.cost = prior;
+    b.parameters.push_back(z[t][0].data());
+    b.label = "trace " + std::to_string(t) + " prior";
+    b.id = problem->AddResidualBlock(prior, nullptr, b.parameters);
+    blocks.push_back(b);
+  }
+}
+
+void FitProblem::Impl::Covariance(FitResult* result) {
+  const int n = static_cast<int>(theta.size());
+  int threads = options.num_threads > 0 ? options.num_threads
+                                        : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, threads);
+
+  // The post-fit measurement residuals (in sigma units, Huber's transform undone), for the
+  // reduced chi-square and, with the Huber loss, a robust residual scale.
+  std::vector<double> normalized;
+  bool any_estimated = false;
+  for (const auto& tr : traces) {
+    for (size_t c = 0; c < tr->channels.size(); ++c) {
+      any_estimated = any_estimated || !tr->sigma_given[c];
+    }
+  }
+  {
+    ceres::Problem::EvaluateOptions eo;
+    eo.num_threads = threads;
+    for (const Block& b : blocks) eo.residual_blocks.push_back(b.id);
+    std::vector<double> residuals;
+    double cost = 0;
+    problem->Evaluate(eo, &cost, &residuals, nullptr, nullptr);
+    size_t offset = 0;
+    const double a = model.huber_a;
+    for (const Block& b : blocks) {
+      if (b.trace >= 0) {
+        const PreparedTrace& tr = *traces[b.trace];
+        int i = 0;
+        for (int k = tr.segment_start[b.segment]; k < tr.SegmentEnd(b.segment); ++k) {
+          for (int c : tr.channels) {
+            const double e = residuals[offset + i++];
+            if (!std::isfinite(tr.trace->measured[c][k])) continue;
+            const bool robust = model.huber && std::abs(e) > a;
+            normalized.push_back(robust ? std::copysign((e * e + a * a) / (2.0 * a), e) : e);
+          }
+        }
+      }
+      offset += b.cost->num_residuals();
+    }
+  }
+  double ssq = 0;
+  for (double e : normalized) ssq += e * e;
+  int dof = static_cast<int>(normalized.size()) - n;
+  for (const auto& tr : traces) dof -= tr->ns();
+  result->reduced_chi_square = dof > 0 ? ssq / dof : kNaN;
+  result->covariance_scale = 1.0;
+  if (any_estimated && model.huber && !normalized.empty()) {
+    // Outliers inflate the chi-square; 1.4826 * MAD is the residual scale of the inliers.
+    std::vector<double> abs_e;
+    for (double e : normalized) abs_e.push_back(std::abs(e));
+    std::nth_element(abs_e.begin(), abs_e.begin() + abs_e.size() / 2, abs_e.end());
+    const double scale = 1.482602218505602 * abs_e[abs_e.size() / 2];
+    result->covariance_scale = scale * scale;
+  } else if (any_estimated && std::isfinite(result->reduced_chi_square)) {
+    result->covariance_scale = result->reduced_chi_square;
+  }
+
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.min_reciprocal_condition_number = kMinReciprocalConditionNumber;
+  co.null_space_rank = 0;
+  co.num_threads = threads;
+  const std::vector<std::pair<const double*, const double*>> wanted = {
+      {theta.data(), theta.data()}};
+  std::vector<bool> determined(n, true);
+  Eigen::MatrixXd cov = Eigen::MatrixXd::Constant(n, n, kNaN);
+  bool ok = false;
+  {
+    // A rank-deficient Jacobian makes Ceres log an error through glog; the fit reports it as a
+    // warning of its own, naming the parameters, so glog is quiet for this one call.
+    const int min_log_level = FLAGS_minloglevel;
+    FLAGS_minloglevel = google::GLOG_FATAL;
+    ceres::Covariance covariance(co);
+    if (covariance.Compute(wanted, problem.get())) {
+      ok = covariance.GetCovarianceBlock(theta.data(), theta.data(), cov.data());
+    }
+    FLAGS_minloglevel = min_log_level;
+  }
+  if (!ok) {
+    result->rank_deficient = true;
+    // Which parameters lie in the Jacobian's null space: eigenvectors of J^T J (columns theta,
+    // then every z block) whose eigenvalue is below the threshold Covariance::Compute applies.
+    ceres::Problem::EvaluateOptions eo;
+    eo.num_threads = threads;
+    eo.parameter_blocks.push_back(theta.data());
+    for (auto& trace_z : z) {
+      for (auto& zs : trace_z) eo.parameter_blocks.push_back(zs.data());
+    }
+    ceres::CRSMatrix crs;
+    double cost = 0;
+    problem->Evaluate(eo, &cost, nullptr, nullptr, &crs);
+    Eigen::MatrixXd jtj = Eigen::MatrixXd::Zero(crs.num_cols, crs.num_cols);
+    for (int r = 0; r < crs.num_rows; ++r) {
+      for (int i = crs.rows[r]; i < crs.rows[r + 1]; ++i) {
+        for (int k = crs.rows[r]; k < crs.rows[r + 1]; ++k) {
+          jtj(crs.cols[i], crs.cols[k]) += crs.values[i] * crs.values[k];
+        }
+      }
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(jtj);
+    const Eigen::VectorXd& lambda = eigen.eigenvalues();  // ascending
+    const double cut = lambda(lambda.size() - 1) * kMinReciprocalConditionNumber;
+    std::vector<std::string> names;
+    for (int j = 0; j < n; ++j) {
+      double weight = 0;
+      for (int k = 0; k < lambda.size() && lambda(k) <= cut; ++k) {
+        weight += eigen.eigenvectors()(j, k) * eigen.eigenvectors()(j, k);
+      }
+      if (weight > kNullSpaceWeight) {
+        determined[j] = false;
+        names.push_back(model.free[j].name);
+      }
+    }
+    std::string message = "covariance is rank-deficient: ";
+    if (names.empty()) {
+      message += "the traces do not determine some combination of the free parameters";
+    } else {
+      message += "the traces do not determine " + JoinNames(names);
+      if (std::find(names.begin(), names.end(), kFrictionName) != names.end()) {
+        message +=
+            " (friction is not excited: the tires never reach the friction limit in these "
+            "traces, so the model's forces do not depend on mu; fix it with --mu or add a trace "
+            "that reaches the limit)";
+      }
+      message += "; their estimates are the start values and have no standard deviation";
+    }
+    result->warnings.push_back(message);
+    co.null_space_rank = -1;  // pseudo-inverse for the determined ones
+    ceres::Covariance covariance(co);
+    if (covariance.Compute(wanted, problem.get())) {
+      covariance.GetCovarianceBlock(theta.data(), theta.data(), cov.data());
+    }
+  }
+  result->correlation.assign(n, std::vector<double>(n, kNaN));
+  for (int i = 0; i < n; ++i) {
+    const double var = cov(i, i) * result->covariance_scale;
+    result->parameters[i].std_dev =
+        determined[i] && var >= 0 ? std::sqrt(var) * model.free[i].scale : kNaN;
+    for (int j = 0; j < n; ++j) {
+      if (determined[i] && determined[j] && cov(i, i) > 0 && cov(j, j) > 0) {
+        result->correlation[i][j] = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
+      }
+    }
+  }
+}
+
+FitProblem::FitProblem(const std::vector<FitTrace>& traces, const VehicleParamsd& start,
+                       const FitOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->Build(traces, start, options);
+}
+
+FitProblem::~FitProblem() = default;
+
+std::vector<FitProblem::CostBlock> FitProblem::CostBlocks() const {
+  std::vector<CostBlock> out;
+  for (const Impl::Block& b : impl_->blocks) out.push_back({b.cost, b.parameters, b.label});
+  return out;
+}
+
+FitResult FitProblem::Solve() {
+  Impl& m = *impl_;
+  FitResult result;
+  result.start_vehicle = m.model.base;
+  result.vehicle = m.model.base;
+  result.friction_coefficient = m.start_mu;
+  result.friction_free = m.model.friction_free >= 0;
+  for (const auto& tr : m.traces) {
+    result.trace_files.push_back(tr->trace->file);
+    result.trace_modes.push_back(tr->torques ? "torques" : "prescribed speed");
+    result.trace_segments.push_back(tr->segments());
+  }
+  for (const FreeParameter& fp : m.model.free) {
+    FitParameterReport p;
+    p.name = fp.name;
+    p.unit = fp.unit;
+    p.start = fp.start;
+    p.estimate = fp.start;
+    p.std_dev = kNaN;
+    p.lower = fp.lower;
+    p.upper = fp.upper;
+    result.parameters.push_back(p);
+  }
+  if (m.problem != nullptr) {
+    ceres::Solver::Options so;
+    so.linear_solver_type = ceres::DENSE_QR;
+    // With bounds, Ceres line-searches along the projected step; the default cubic interpolation
+    // evaluates the gradient (a whole Jacobian) at every trial point, quadratic only the cost.
+    so.line_search_interpolation_type = ceres::QUADRATIC;
+    so.max_num_iterations = m.options.max_iterations;
+    so.num_threads = m.options.num_threads > 0
+                         ? m.options.num_threads
+                         : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    so.minimizer_progress_to_stdout = m.options.verbose;
+    so.logging_type = m.options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    // Continuation on the continuity penalty: a loose one first (the segments may open gaps of a
+    // thousandth of each state's scale, so Levenberg-Marquardt takes long steps), then the tight
+    // one from there (gaps of 1e-5: the result is the single-shooting one).
+    ceres::Solver::Summary summary;
+    bool has_continuity = false;
+    for (const auto& tr : m.traces) has_continuity = has_continuity || tr->segments() > 1;
+    result.iterations = 0;
+    result.solve_time_s = 0;
+    if (has_continuity) {
+      m.model.continuity_tolerance = kContinuityTolerance1;
+      ceres::Solve(so, m.problem.get(), &summary);
+      if (m.options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      result.solve_time_s += summary.total_time_in_seconds;
+    }
+    m.model.continuity_tolerance = kContinuityTolerance;
+    const double loose_initial_cost = summary.initial_cost;
+    ceres::Solve(so, m.problem.get(), &summary);
+    if (m.options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+    result.solved = true;
+    result.converged = summary.termination_type == ceres::CONVERGENCE;
+    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    result.initial_cost = has_continuity ? loose_initial_cost : summary.initial_cost;
+    result.final_cost = summary.final_cost;
+    result.termination = ceres::TerminationTypeToString(summary.termination_type);
+    result.solver_message = summary.message;
+    result.num_residuals = summary.num_residuals;
+    result.num_unknowns = summary.num_parameters;
+    result.solve_time_s += summary.total_time_in_seconds;
+    result.ok = summary.termination_type != ceres::FAILURE;
+    if (!result.converged) {
+      result.warnings.push_back("the solver did not converge: " + summary.message);
+    }
+    double mu = 0;
+    result.vehicle = m.model.Params(m.theta.data(), &mu);
+    if (result.friction_free) result.friction_coefficient = mu;
+    for (size_t j = 0; j < m.model.free.size(); ++j) {
+      FitParameterReport& p = result.parameters[j];
+      p.estimate = m.theta[j] * m.model.free[j].scale;
+      const double tol = 1e-6 * std::max(1.0, std::abs(p.upper - p.lower));
+      p.at_bound = p.estimate <= p.lower + tol || p.estimate >= p.upper - tol;
+    }
+    if (summary.termination_type != ceres::FAILURE) m.Covariance(&result);
+    for (const FitParameterReport& p : result.parameters) {
+      if (p.at_bound) {
+        result.warnings.push_back(p.name + " = " + Format(p.estimate) + " is at its bound [" +
+                                  Format(p.lower) + ", " + Format(p.upper) +
+                                  "]: the data push it further; its standard deviation ignores the "
+                                  "bound");
+      } else if (std::isfinite(p.std_dev) && p.std_dev > kPoorRelativeStd * std::abs(p.estimate)) {
+        result.warnings.push_back(p.name + " is poorly determined: standard deviation " +
+                                  Format(p.std_dev, 3) + " " + p.unit + " (" +
+                                  Format(100.0 * p.std_dev / std::abs(p.estimate), 3) +
+                                  " % of the estimate)");
+      }
+    }
+  }
+
+  // Free simulations: before (start parameters, guessed state) and after (fitted, fitted state).
+  for (size_t t = 0; t < m.traces.size(); ++t) {
+    const PreparedTrace& tr = *m.traces[t];
+    FitCurves curves;
+    curves.file = tr.trace->file;
+    curves.t_s = tr.trace->t_s;
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      const bool used = std::find(tr.channels.begin(), tr.channels.end(), c) != tr.channels.end();
+      if (used) curves.measured[c] = tr.trace->measured[c];
+    }
+    curves.before = m.before[t];
+    if (!m.before_ok[t]) {
+      result.warnings.push_back(tr.trace->file +
+                                ": the simulation with the start parameters diverged");
+    }
+    if (result.solved) {
+      const Stated x0 = StateFromZ(tr, 0, m.z[t][0].data());
+      if (!SimulateTrace(tr, result.vehicle, result.friction_coefficient, x0, &curves.after,
+                         nullptr)) {
+        result.warnings.push_back(tr.trace->file +
+                                  ": the simulation with the fitted parameters diverged");
+        result.ok = false;
+      }
+    } else {
+      curves.after = curves.before;
+    }
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      if (curves.measured[c].empty()) {
+        curves.before[c].clear();
+        curves.after[c].clear();
+      }
+    }
+    for (size_t c = 0; c < tr.channels.size(); ++c) {
+      FitChannelReport ch;
+      ch.trace = static_cast<int>(t);
+      ch.channel = ChannelAt(tr.channels[c]);
+      ch.sigma = tr.sigma[c];
+      ch.sigma_given = tr.sigma_given[c];
+      ch.samples = tr.valid[c];
+      ch.before = Quality(curves.measured[tr.channels[c]], curves.before[tr.channels[c]]);
+      ch.after = Quality(curves.measured[tr.channels[c]], curves.after[tr.channels[c]]);
+      result.channels.push_back(ch);
+    }
+    result.curves.push_back(std::move(curves));
+  }
+  return result;
+}
+
+FitResult FitVehicle(const std::vector<FitTrace>& traces, const VehicleParamsd& start,
+                     const FitOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FitProblem problem(traces, start, options);
+  FitResult result = problem.Solve();
+  result.total_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Reports.
+
+nlohmann::json FitResultJson(const FitResult& r) {
+  using nlohmann::json;
+  const auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+  json out;
+  out["traces"] = json::array();
+  for (size_t t = 0; t < r.trace_files.size(); ++t) {
+    out["traces"].push_back({{"file", r.trace_files[t]},
+                             {"mode", r.trace_modes[t]},
+                             {"segments", r.trace_segments[t]},
+                             {"rows", r.curves[t].t_s.size()}});
+  }
+  out["solved"] = r.solved;
+  out["converged"] = r.converged;
+  out["solver"] = {{"iterations", r.iterations},          {"initial_cost", num(r.initial_cost)},
+                   {"final_cost", num(r.final_cost)},     {"residuals", r.num_residuals},
+                   {"unknowns", r.num_unknowns},          {"solve_time_s", num(r.solve_time_s)},
+                   {"total_time_s", num(r.total_time_s)}, {"termination", r.termination},
+                   {"message", r.solver_message}};
+  out["friction_coefficient"] = {{"value", num(r.friction_coefficient)}, {"free", r.friction_free}};
+  out["rank_deficient"] = r.rank_deficient;
+  out["reduced_chi_square"] = num(r.reduced_chi_square);
+  out["covariance_scale"] = num(r.covariance_scale);
+  out["parameters"] = json::array();
+  for (const FitParameterReport& p : r.parameters) {
+    out["parameters"].push_back({{"name", p.name},
+                                 {"unit", p.unit},
+                                 {"start", num(p.start)},
+                                 {"estimate", num(p.estimate)},
+                                 {"std_dev", num(p.std_dev)},
+                                 {"lower", num(p.lower)},
+                                 {"upper", num(p.upper)},
+                                 {"at_bound", p.at_bound}});
+  }
+  json corr = json::array();
+  for (const auto& row : r.correlation) {
+    json jr = json::array();
+    for (double v : row) jr.push_back(num(v));
+    corr.push_back(jr);
+  }
+  out["correlation"] = corr;
+  out["channels"] = json::array();
+  for (const FitChannelReport& c : r.channels) {
+    const auto q = [&](const FitQuality& x) {
+      return json{{"rms", num(x.rms)}, {"nrmse", num(x.nrmse)}, {"r2", num(x.r2)}};
+    };
+    out["channels"].push_back({{"trace", r.trace_files[c.trace]},
+                               {"channel", FitChannelColumn(c.channel)},
+                               {"unit", FitChannelUnit(c.channel)},
+                               {"sigma", num(c.sigma)},
+                               {"sigma_source", c.sigma_given ? "given" : "estimated"},
+                               {"samples", c.samples},
+                               {"before", q(c.before)},
+                               {"after", q(c.after)}});
+  }
+  out["warnings"] = r.warnings;
+  out["vehicle"] = json::object();
+  r.vehicle.Visit(
+      [&](const char* name, const double& v, const FieldInfo&) { out["vehicle"][name] = v; });
+  return out;
+}
+
+namespace {
+
+std::string ParameterTable(const FitResult& r, bool markdown) {
+  std::ostringstream s;
+  char line[320];
+  if (markdown) {
+    s << "| parameter | unit | start | estimate | std dev | change | bounds |\n"
+         "|---|---|---|---|---|---|---|\n";
+  } else {
+    std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s %9s  %s\n", "parameter", "start",
+                  "estimate", "std dev", "change", "unit");
+    s << line;
+  }
+  for (const FitParameterReport& p : r.parameters) {
+    const std::string change =
+        p.start != 0 ? Format(100.0 * (p.estimate / p.start - 1.0), 3) + " %" : "n/a";
+    const std::string std_dev = std::isfinite(p.std_dev) ? Format(p.std_dev, 3) : "undetermined";
+    if (markdown) {
+      s << "| " << p.name << " | " << p.unit << " | " << Format(p.start) << " | "
+        << Format(p.estimate) << " | " << std_dev << " | " << change << " | [" << Format(p.lower)
+        << ", " << Format(p.upper) << "]" << (p.at_bound ? " (at bound)" : "") << " |\n";
+    } else {
+      std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s %9s  %s%s\n", p.name.c_str(),
+                    Format(p.start).c_str(), Format(p.estimate).c_str(), std_dev.c_str(),
+                    change.c_str(), p.unit.c_str(), p.at_bound ? " (at bound)" : "");
+      s << line;
+    }
+  }
+  return s.str();
+}
+
+std::string CorrelationTable(const FitResult& r, bool markdown) {
+  if (r.parameters.size() < 2) return "";
+  std::ostringstream s;
+  if (markdown) {
+    s << "| |";
+    for (size_t j = 0; j < r.parameters.size(); ++j) s << " " << j + 1 << " |";
+    s << "\n|---|";
+    for (size_t j = 0; j < r.parameters.size(); ++j) s << "---|";
+    s << "\n";
+  }
+  for (size_t i = 0; i < r.parameters.size(); ++i) {
+    s << (markdown ? "| " + std::to_string(i + 1) + " " + r.parameters[i].name + " |"
+                   : "  " + std::to_string(i + 1) + " ");
+    for (size_t j = 0; j < r.parameters.size(); ++j) {
+      char cell[32];
+      const double c = r.correlation.empty() ? kNaN : r.correlation[i][j];
+      if (std::isfinite(c)) {
+        std::snprintf(cell, sizeof cell, " %+6.3f", c);
+      } else {
+        std::snprintf(cell, sizeof cell, " %6s", "n/a");
+      }
+      s << cell << (markdown ? " |" : "");
+    }
+    s << (markdown ? "\n" : "  " + r.parameters[i].name + "\n");
+  }
+  return s.str();
+}
+
+// Per channel: sigma and RMS, NRMSE, R^2 before -> after (or, for a validation, once).
+std::string ChannelTable(const FitResult& r, bool markdown) {
+  std::ostringstream s;
+  char line[400];
+  const bool both = r.solved;
+  if (markdown) {
+    s << (both
+              ? "| trace | channel | sigma | RMS before | RMS after | NRMSE before | NRMSE after | "
+                "R^2 before | R^2 after |\n|---|---|---|---|---|---|---|---|---|\n"
+              : "| trace | channel | sigma | RMS | NRMSE | R^2 |\n|---|---|---|---|---|---|\n");
+  } else if (both) {
+    std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %-23s %-21s %s\n", "trace", "channel",
+                  "sigma", "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
+    s << line;
+  } else {
+    std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s %8s %7s\n", "trace", "channel",
+                  "sigma", "RMS", "NRMSE", "R^2");
+    s << line;
+  }
+  for (const FitChannelReport& c : r.channels) {
+    const std::string trace = FileStem(r.trace_files[c.trace]);
+    const std::string sigma = Format(c.sigma, 3) + (c.sigma_given ? "" : " est");
+    const std::string unit = FitChannelUnit(c.channel);
+    const char* column = FitChannelColumn(c.channel);
+    if (markdown) {
+      s << "| " << trace << " | " << column << " | " << sigma << " " << unit << " | ";
+      if (both) {
+        s << Format(c.before.rms, 4) << " | " << Format(c.after.rms, 4) << " | "
+          << Format(c.before.nrmse, 3) << " | " << Format(c.after.nrmse, 3) << " | "
+          << Format(c.before.r2, 4) << " | " << Format(c.after.r2, 4) << " |\n";
+      } else {
+        s << Format(c.after.rms, 4) << " | " << Format(c.after.nrmse, 3) << " | "
+          << Format(c.after.r2, 4) << " |\n";
+      }
+    } else if (both) {
+      std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s -> %-9s %8s -> %-8s %7s -> %s\n",
+                    trace.c_str(), column, sigma.c_str(), Format(c.before.rms, 4).c_str(),
+                    Format(c.after.rms, 4).c_str(), Format(c.before.nrmse, 3).c_str(),
+                    Format(c.after.nrmse, 3).c_str(), Format(c.before.r2, 4).c_str(),
+                    Format(c.after.r2, 4).c_str());
+      s << line;
+    } else {
+      std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s %8s %7s\n", trace.c_str(), column,
+                    sigma.c_str(), Format(c.after.rms, 4).c_str(), Format(c.after.nrmse, 3).c_str(),
+                    Format(c.after.r2, 4).c_str());
+      s << line;
+    }
+  }
+  return s.str();
+}
+
+}  // namespace
+
+std::string FitSummaryText(const FitResult& r) {
+  std::ostringstream s;
+  for (size_t t = 0; t < r.trace_files.size(); ++t) {
+    s << "trace " << r.trace_files[t] << ": " << r.curves[t].t_s.size() << " rows, "
+      << r.trace_modes[t];
+    if (r.solved) {
+      s << ", " << r.trace_segments[t] << " segment" << (r.trace_segments[t] == 1 ? "" : "s");
+    }
+    s << "\n";
+  }
+  if (r.solved) {
+    s << "solver: " << r.iterations << " Levenberg-Marquardt iterations, cost "
+      << Format(r.initial_cost, 4) << " -> " << Format(r.final_cost, 4) << ", " << r.termination
+      << "\n";
+    s << "parameters (std dev from ceres::Covariance";
+    if (r.covariance_scale != 1.0) s << " x reduced chi-square " << Format(r.covariance_scale, 3);
+    s << "):\n" << ParameterTable(r, false);
+    if (r.parameters.size() > 1) s << "correlation:\n" << CorrelationTable(r, false);
+    if (!r.friction_free) {
+      s << "friction_coefficient " << Format(r.friction_coefficient)
+        << " (fixed; a trace's mu column takes precedence)\n";
+    }
+  } else {
+    s << "no free parameters: model validation only\n";
+  }
+  s << (r.solved ? "fit quality (free simulation of each whole trace):\n"
+                 : "model vs measurement (free simulation of each whole trace):\n")
+    << ChannelTable(r, false);
+  return s.str();
+}
+
+std::string FitReportMarkdown(const FitResult& r, const std::vector<std::string>& plots) {
+  std::ostringstream s;
+  s << "# yawlab fit report\n\n";
+  s << (r.solved ? "Fitted " + std::to_string(r.parameters.size()) + " parameter(s)"
+                 : std::string("Model validation (no free parameters)"))
+    << " on " << r.trace_files.size() << " trace(s).\n\n";
+  s << "| trace | rows | speed input | segments |\n|---|---|---|---|\n";
+  for (size_t t = 0; t < r.trace_files.size(); ++t) {
+    s << "| " << r.trace_files[t] << " | " << r.curves[t].t_s.size() << " | " << r.trace_modes[t]
+      << " | " << r.trace_segments[t] << " |\n";
+  }
+  s << "\n";
+  if (!r.warnings.empty()) {
+    s << "## Warnings\n\n";
+    for (const std::string& w : r.warnings) s << "- " << w << "\n";
+    s << "\n";
+  }
+  if (r.solved) {
+    s << "## Parameters\n\nSolver: " << r.iterations << " Levenberg-Marquardt iterations, cost "
+      << Format(r.initial_cost, 4) << " -> " << Format(r.final_cost, 4) << " in "
+      << Format(r.solve_time_s, 3) << " s (whole fit " << Format(r.total_time_s, 3) << " s); "
+      << r.termination << ": " << r.solver_message << ".\n\n";
+    s << "Standard deviations from `ceres::Covariance` with the residuals divided by each "
+         "channel's noise sigma";
+    if (r.covariance_scale != 1.0) {
+      s << ", times the reduced chi-square " << Format(r.covariance_scale, 4)
+        << " (some sigmas were estimated from the data)";
+    }
+    s << ".\n\n" << ParameterTable(r, true) << "\n";
+    if (r.parameters.size() > 1) s << "Correlation:\n\n" << CorrelationTable(r, true) << "\n";
+  }
+  s << (r.solved ? "## Fit quality\n\n" : "## Model vs measurement\n\n")
+    << "Free simulation of each whole trace from its (fitted) initial state; "
+       "NRMSE = RMS / (max - min of the measured channel).\n\n"
+    << ChannelTable(r, true) << "\n";
+  if (!plots.empty()) {
+    s << "## Measured vs fitted\n\n";
+    for (const std::string& p : plots) s << "![" << p << "](" << p << ")\n\n";
+  }
+  return s.str();
+}
+
+std::string FitCurvesCsv(const FitCurves& curves) {
+  std::string out = "t_s";
+  for (int c = 0; c < kNumFitChannels; ++c) {
+    if (curves.measured[c].empty()) continue;
+    for (const char* prefix : {"measured_", "before_", "fitted_"}) {
+      out += std::string(",") + prefix + kChannels[c].column;
+    }
+  }
+  out += "\n";
+  for (size_t k = 0; k < curves.t_s.size(); ++k) {
+    out += FormatCsvNumber(curves.t_s[k]);
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      if (curves.measured[c].empty()) continue;
+      for (const std::vector<double>* v :
+           {&curves.measured[c], &curves.before[c], &curves.after[c]}) {
+        out += "," + FormatCsvNumber(k < v->size() ? (*v)[k] : kNaN);
+      }
+    }
+    out += "\n";
+  }
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Synthetic traces.
+
+SteeringProfile ChirpSteering(double amplitude_deg, double f0_hz, double f1_hz, double start_s,
+                              double end_s, double dt_s) {
+  SteeringProfile s;
+  s.kind = SteeringProfile::Kind::kTable;
+  const long n = std::lround(end_s / dt_s);
+  const double length_s = end_s - start_s;
+  for (long k = 0; k <= n; ++k) {
+    const double t = k * dt_s;
+    const double tau = t - start_s;
+    double v = 0.0;
+    if (tau > 0) {
+      v = amplitude_deg *
+          std::sin(2.0 * kPi * (f0_hz * tau + (f1_hz - f0_hz) * tau * tau / (2.0 * length_s)));
+    }
+    s.table_time_s.push_back(t);
+    s.table_steer_deg.push_back(v);
+  }
+  return s;
+}
+
+CsvTable MakeSyntheticTrace(const SyntheticTraceSpec& spec) {
+  SimulationResult run = Simulate(spec.scenario, spec.controller);
+  if (run.status != RunStatus::kCompleted) {
+    throw std::runtime_error("synthetic trace: the run did not complete: " + run.message);
+  }
+  CsvTable table;
+  table.file = spec.scenario.name;
+  table.columns.push_back("t_s");
+  for (const std::string& c : spec.columns) table.columns.push_back(c);
+  std::mt19937_64 rng(spec.seed);
+  const auto uniform = [&]() {  // in (0, 1]
+    return 1.0 - static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
+  };
+  const auto gaussian = [&]() {
+    const double u1 = uniform(), u2 = uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
+  };
+  for (const TraceRow& row : run.trace) {
+    std::map<std::string, double> values;
+    row.VisitColumns([&](const char* name, double v) { values[name] = v; });
+    std::vector<double> out = {row.t_s};
+    for (const std::string& c : spec.columns) {
+      const auto it = values.find(c);
+      if (it == values.end()) throw std::runtime_error("synthetic trace: no column '" + c + "'");
+      double v = it->second;
+      const auto noise = spec.noise.find(c);
+      if (noise != spec.noise.end() && noise->second > 0) v += noise->second * gaussian();
+      out.push_back(v);
+    }
+    table.rows.push_back(out);
+  }
+  return table;
+}
+
+std::string CsvTableText(const CsvTable& table) {
+  std::string out;
+  for (size_t j = 0; j < table.columns.size(); ++j) out += (j ? "," : "") + table.columns[j];
+  out += "\n";
+  for (const std::vector<double>& row : table.rows) {
+    for (size_t j = 0; j < row.size(); ++j) out += (j ? "," : "") + FormatCsvNumber(row[j]);
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace yawlab
