@@ -1,3 +1,4 @@
+#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <thread>
@@ -14,7 +15,8 @@ namespace {
 const char kTuneHelp[] =
     "usage: yawlab tune --out FILE [--controller FILE] [--scenarios FILE,...]\n"
     "                   [--uncertainty FILE|none] [--algorithm GLOBAL[+LOCAL]] [--max-evals N]\n"
-    "                   [--time-budget-s S] [--seed N] [--jobs N] [--require-verified]\n"
+    "                   [--time-budget-s S] [--seed N] [--jobs N] [--weights TERM=W,...]\n"
+    "                   [--require-verified]\n"
     "                   [--quiet]\n"
     "Searches the controller's gains (NLopt) against the scenario set on every corner of the\n"
     "uncertainty set and writes the tuned controller file (same format, with a provenance block).\n"
@@ -23,7 +25,8 @@ const char kTuneHelp[] =
     "`yawlab verify` (sampled states, no trajectories) as constraints.\n"
     "Defaults: controller DATA/controllers/msmc_default.json, the paper's three scenarios,\n"
     "uncertainty DATA/uncertainty/paper_corners.json, GN_ISRES+LN_BOBYQA, 1000 evaluations,\n"
-    "seed 1, jobs = all cores.\n"
+    "seed 1, jobs = all cores; weights yaw_rate_rms=1, sideslip_violation=1, brake_effort=0.05,\n"
+    "afs_effort=0.05, chattering=0.05, speed_loss=0.05 (tuning/cost.h: each term normalised).\n"
     "Exit code: 0 finished with a feasible point, 1 interrupted, infeasible or an error inside\n"
     "the objective (the best point so far is still written), 2 bad usage or input.\n";
 
@@ -34,7 +37,7 @@ extern "C" void OnSigint(int) { g_stop.store(true); }
 int Tune(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"controller", "scenarios", "uncertainty", "algorithm", "max-evals",
-                   "time-budget-s", "seed", "jobs", "out"},
+                   "time-budget-s", "seed", "jobs", "out", "weights"},
                   {"quiet", "require-verified"});
   if (args.help()) {
     std::cout << kTuneHelp;
@@ -99,7 +102,30 @@ int Tune(const std::vector<std::string>& argv) {
     }
     options.gain_bounds = [bounds](const ControllerSpec&) { return bounds; };
   }
-  const CostFunction cost(scenarios, uncertainty, CostWeights(), jobs);
+  CostWeights weights;
+  for (const std::string& item : SplitList(args.Get("weights", ""))) {
+    const size_t eq = item.find('=');
+    const std::string term = item.substr(0, eq);
+    double* w = term == "yaw_rate_rms"         ? &weights.yaw_rate_rms
+                : term == "sideslip_violation" ? &weights.sideslip_violation
+                : term == "brake_effort"       ? &weights.brake_effort
+                : term == "afs_effort"         ? &weights.afs_effort
+                : term == "chattering"         ? &weights.chattering
+                : term == "speed_loss"         ? &weights.speed_loss
+                                               : nullptr;
+    char* end = nullptr;
+    const std::string value = eq == std::string::npos ? "" : item.substr(eq + 1);
+    const double v = std::strtod(value.c_str(), &end);
+    if (w == nullptr || value.empty() || *end != '\0' || !(v >= 0.0) || !std::isfinite(v)) {
+      throw UsageError(
+          "--weights expects TERM=W with W >= 0 and TERM one of yaw_rate_rms, "
+          "sideslip_violation, brake_effort, afs_effort, chattering, speed_loss; "
+          "got '" +
+          item + "'");
+    }
+    *w = v;
+  }
+  const CostFunction cost(scenarios, uncertainty, weights, jobs);
   std::signal(SIGINT, OnSigint);
   std::cerr << "tune: " << cost.runs_per_evaluation() << " runs per evaluation on " << jobs
             << " thread(s); Ctrl-C stops and keeps the best so far in " << options.out_file << "\n";
