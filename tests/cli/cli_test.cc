@@ -11,38 +11,19 @@
 #include <string>
 #include <vector>
 
+#include "tests/run_yawlab.h"
+
 namespace {
 
 const std::string kSourceDir = std::string(YAWLAB_TEST_DIR) + "/..";
 
-struct Outcome {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using yawlab::test::RunYawlab;
+using yawlab::test::Slurp;
+using yawlab::test::YawlabRun;
 
 bool Exists(const std::string& path) {
   struct stat st;
   return ::stat(path.c_str(), &st) == 0;
-}
-
-// Runs `yawlab ARGS` in `cwd`, capturing stdout and stderr.
-Outcome Yawlab(const std::string& args, const std::string& cwd) {
-  const std::string out = cwd + "/.stdout", err = cwd + "/.stderr";
-  const std::string cmd =
-      "cd '" + cwd + "' && '" + YAWLAB_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
-  const int status = std::system(cmd.c_str());
-  Outcome r{WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadFile(out), ReadFile(err)};
-  std::remove(out.c_str());
-  std::remove(err.c_str());
-  return r;
 }
 
 // A scratch folder with `data` linked to the repository's, so README commands run as written
@@ -62,7 +43,7 @@ struct Example {
   std::vector<std::string> output;
 };
 std::vector<Example> ReadmeExamples(const std::string& verb) {
-  std::istringstream in(ReadFile(kSourceDir + "/README.md"));
+  std::istringstream in(Slurp(kSourceDir + "/README.md"));
   std::vector<Example> examples;
   std::string line;
   const std::string prefix = "    $ build/cli/yawlab " + verb;
@@ -86,7 +67,7 @@ void ExpectReadmeOutput(const std::string& verb) {
   const std::vector<Example> examples = ReadmeExamples(verb);
   ASSERT_FALSE(examples.empty()) << "no README example of yawlab " << verb;
   for (const Example& e : examples) {
-    const Outcome r = Yawlab(e.args, Scratch(verb));
+    const YawlabRun r = RunYawlab(e.args, Scratch(verb));
     EXPECT_EQ(r.exit_code, 0) << e.args << "\n" << r.err;
     std::vector<std::string> lines;
     std::istringstream out(r.out);
@@ -102,7 +83,7 @@ TEST(Cli, ReadmeCompareExampleReproducesItsOutput) { ExpectReadmeOutput("compare
 // Every malformed scenario and vehicle file of the corpus, through the command: exit 2, the
 // message on stderr, and no output folder.
 TEST(Cli, MalformedInputsExitTwoWithTheMessageAndWriteNothing) {
-  std::istringstream expect(ReadFile(kSourceDir + "/tests/data/malformed/expect.txt"));
+  std::istringstream expect(Slurp(kSourceDir + "/tests/data/malformed/expect.txt"));
   const std::string dir = Scratch("malformed");
   int checked = 0;
   for (std::string line; std::getline(expect, line);) {
@@ -120,7 +101,7 @@ TEST(Cli, MalformedInputsExitTwoWithTheMessageAndWriteNothing) {
     } else {
       continue;  // traces: read by `yawlab fit` (tests/tuning/fit_test.cc)
     }
-    const Outcome r = Yawlab(args, dir);
+    const YawlabRun r = RunYawlab(args, dir);
     EXPECT_EQ(r.exit_code, 2) << file;
     EXPECT_NE(r.err.find(file), std::string::npos) << file << ": " << r.err;
     EXPECT_NE(r.err.find(substring), std::string::npos) << file << ": " << r.err;
@@ -132,21 +113,21 @@ TEST(Cli, MalformedInputsExitTwoWithTheMessageAndWriteNothing) {
 
 TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
   const std::string dir = Scratch("usage");
-  EXPECT_EQ(Yawlab("frobnicate", dir).exit_code, 2);
-  const Outcome bad = Yawlab("simulate --scenaro x.json", dir);
+  EXPECT_EQ(RunYawlab("frobnicate", dir).exit_code, 2);
+  const YawlabRun bad = RunYawlab("simulate --scenaro x.json", dir);
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("unknown option '--scenaro'"), std::string::npos) << bad.err;
-  EXPECT_EQ(Yawlab("simulate --help", dir).exit_code, 0);
-  EXPECT_EQ(Yawlab("compare --help", dir).exit_code, 0);
-  EXPECT_EQ(Yawlab("tune --help", dir).exit_code, 0);
-  EXPECT_EQ(Yawlab("--version", dir).exit_code, 0);
-  EXPECT_EQ(Yawlab("simulate --controller data/controllers/nope.json", dir).exit_code, 2);
+  EXPECT_EQ(RunYawlab("simulate --help", dir).exit_code, 0);
+  EXPECT_EQ(RunYawlab("compare --help", dir).exit_code, 0);
+  EXPECT_EQ(RunYawlab("tune --help", dir).exit_code, 0);
+  EXPECT_EQ(RunYawlab("--version", dir).exit_code, 0);
+  EXPECT_EQ(RunYawlab("simulate --controller data/controllers/nope.json", dir).exit_code, 2);
 }
 
 TEST(Cli, AnUnwritableOutputFolderIsAClearErrorAndLeavesNoFile) {
   const std::string dir = Scratch("unwritable");
   std::ofstream(dir + "/blocker") << "a file where the output folder should go\n";
-  const Outcome r = Yawlab("simulate --out blocker/run", dir);
+  const YawlabRun r = RunYawlab("simulate --out blocker/run", dir);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("blocker/run"), std::string::npos) << r.err;
   EXPECT_FALSE(Exists(dir + "/blocker/run"));
@@ -157,11 +138,11 @@ TEST(Cli, SimulateIsByteForByteReproducible) {
   const std::string args =
       "simulate --scenario data/scenarios/dlc_gravel.json --controller "
       "data/controllers/msmc_default.json --out ";
-  ASSERT_EQ(Yawlab(args + "a", dir).exit_code, 0);
-  ASSERT_EQ(Yawlab(args + "b", dir).exit_code, 0);
-  EXPECT_EQ(ReadFile(dir + "/a/trace.csv"), ReadFile(dir + "/b/trace.csv"));
-  EXPECT_EQ(ReadFile(dir + "/a/metrics.json"), ReadFile(dir + "/b/metrics.json"));
-  EXPECT_GT(ReadFile(dir + "/a/trace.csv").size(), 10000u);
+  ASSERT_EQ(RunYawlab(args + "a", dir).exit_code, 0);
+  ASSERT_EQ(RunYawlab(args + "b", dir).exit_code, 0);
+  EXPECT_EQ(Slurp(dir + "/a/trace.csv"), Slurp(dir + "/b/trace.csv"));
+  EXPECT_EQ(Slurp(dir + "/a/metrics.json"), Slurp(dir + "/b/metrics.json"));
+  EXPECT_GT(Slurp(dir + "/a/trace.csv").size(), 10000u);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@
 #include "model/io/atomic_file.h"
 #include "model/io/json_reader.h"
 #include "model/io/vehicle_io.h"
+#include "tests/run_yawlab.h"
 
 namespace yawlab {
 namespace {
@@ -613,35 +614,19 @@ TEST(FitInputs, ColumnMapRenamesALogsColumnsIncludingTime) {
 // ---------------------------------------------------------------------------------------------
 // The command line.
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun RunYawlab(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/fit_cli_out.txt", err = dir + "/fit_cli_err.txt";
-  const std::string cmd = std::string(YAWLAB_BINARY) + " " + args + " >" + out + " 2>" + err;
-  const int status = std::system(cmd.c_str());
-  const auto slurp = [](const std::string& path) {
-    std::ifstream in(path);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  };
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-}
+using test::RunYawlab;
+using test::YawlabRun;
 
 TEST(FitCli, BadFreeNameExitsTwoWithTheNearestName) {
-  const CliRun r = RunYawlab("fit --free cornering_stifness,yaw_inertia_kgm2");
-  EXPECT_EQ(r.code, 2) << r.err;
+  const YawlabRun r = RunYawlab("fit --free cornering_stifness,yaw_inertia_kgm2");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
   EXPECT_NE(r.err.find("unknown parameter 'cornering_stifness'"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("did you mean 'cornering_stiffness_N_per_rad'"), std::string::npos) << r.err;
-  const CliRun missing = RunYawlab("fit --trace " + kTraceDir + "/no_such.csv");
-  EXPECT_EQ(missing.code, 2);
+  const YawlabRun missing = RunYawlab("fit --trace " + kTraceDir + "/no_such.csv");
+  EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("no_such.csv"), std::string::npos) << missing.err;
-  const CliRun loss = RunYawlab("fit --loss cauchy");
-  EXPECT_EQ(loss.code, 2);
+  const YawlabRun loss = RunYawlab("fit --loss cauchy");
+  EXPECT_EQ(loss.exit_code, 2);
   EXPECT_NE(loss.err.find("huber or none"), std::string::npos) << loss.err;
 }
 
@@ -652,11 +637,11 @@ TEST(FitCli, FittedVehicleFileRoundTripsThroughLoadVehicle) {
   std::filesystem::remove_all(dir);
   EnsureDirectory(dir);
   const std::string out = dir + "/fitted.json";
-  const CliRun r = RunYawlab("fit --trace " + kTraceDir +
-                             "/chirp_20mps_linear.csv --free cornering_stiffness_N_per_rad,"
-                             "yaw_inertia_kgm2 --mu 0.8 --out " +
-                             out + " --report " + dir + "/report");
-  ASSERT_EQ(r.code, 0) << r.err;
+  const YawlabRun r = RunYawlab("fit --trace " + kTraceDir +
+                                "/chirp_20mps_linear.csv --free cornering_stiffness_N_per_rad,"
+                                "yaw_inertia_kgm2 --mu 0.8 --out " +
+                                out + " --report " + dir + "/report");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("cornering_stiffness_N_per_rad"), std::string::npos) << r.out;
   const NamedVehicle fitted = LoadNamedVehicle(out);
   EXPECT_EQ(fitted.name, "paper_sedan_fit");
@@ -692,10 +677,10 @@ TEST(FitCli, MalformedTracesExitTwoWithTheLineAndWriteNothing) {
     std::string file, substring;
     std::getline(fields, file, '\t');
     std::getline(fields, substring, '\t');
-    const CliRun r =
+    const YawlabRun r =
         RunYawlab("fit --trace " + corpus + "/" + file + " --free yaw_inertia_kgm2 --out " + dir +
                   "/v.json --report " + dir + "/report");
-    EXPECT_EQ(r.code, 2) << file;
+    EXPECT_EQ(r.exit_code, 2) << file;
     EXPECT_NE(r.err.find(substring), std::string::npos) << file << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/v.json")) << file;
     EXPECT_FALSE(std::filesystem::exists(dir + "/report")) << file;
@@ -730,12 +715,9 @@ TEST(FitCli, ReadmeExamplesReproduceTheirOutput) {
     std::filesystem::remove_all(dir);
     EnsureDirectory(dir);
     std::filesystem::create_directory_symlink(source + "/data", dir + "/data");
-    const std::string out = dir + "/stdout.txt";
-    const int status = std::system(
-        ("cd '" + dir + "' && '" + YAWLAB_BINARY + "' " + args + " >'" + out + "' 2>/dev/null")
-            .c_str());
-    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << args;
-    std::ifstream printed(out);
+    const YawlabRun run = RunYawlab(args, dir);
+    EXPECT_EQ(run.exit_code, 0) << args << ": " << run.err;
+    std::istringstream printed(run.out);
     std::vector<std::string> lines;
     for (std::string l; std::getline(printed, l);) lines.push_back(l);
     EXPECT_EQ(lines, expected) << "README example 'yawlab " << args

@@ -18,6 +18,7 @@
 #include "model/io/errors.h"
 #include "model/io/json_reader.h"
 #include "model/io/scenario_io.h"
+#include "tests/run_yawlab.h"
 
 namespace yawlab {
 namespace {
@@ -48,19 +49,11 @@ const char kNominalOnly[] =
 const char kStiffnessOnly[] = R"({"name": "stiffness", "corners": [{"name": "tire_stiffness-15%",
     "plant_factors": {"cornering_stiffness_N_per_rad": 0.85, "longitudinal_stiffness_N": 0.85}}]})";
 
-// Runs the binary; returns its exit code, stdout in *out.
+// Runs `yawlab verify ARGUMENTS`; returns its exit code, stdout then stderr in *out.
 int RunVerify(const std::string& arguments, std::string* out) {
-  const std::string log =
-      ::testing::TempDir() + "verify_out_" + std::to_string(::getpid()) + ".txt";
-  const std::string command =
-      std::string(YAWLAB_BINARY) + " verify " + arguments + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  *out = ss.str();
-  std::remove(log.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const test::YawlabRun run = test::RunYawlab("verify " + arguments);
+  *out = run.out + run.err;
+  return run.exit_code;
 }
 
 // A copy of msmc_start.json with the three gains replaced, written to a temporary file.

@@ -12,21 +12,13 @@
 #include <fstream>
 #include <sstream>
 
+#include "tests/run_yawlab.h"
+
 namespace yawlab {
 namespace {
 
-std::string Slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-int RunYawlab(const std::string& args) {
-  const std::string cmd = std::string(YAWLAB_BINARY) + " " + args + " >/dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
+using test::RunYawlab;
+using test::Slurp;
 
 std::string TempDir(const char* tag) {
   std::string dir = ::testing::TempDir() + "yawlab_suite_" + tag + "_" + std::to_string(getpid());
@@ -44,8 +36,12 @@ int CountLines(const std::string& text, const std::string& needle) {
 TEST(Suite, WritesOneConsistentReportWhateverTheThreadCount) {
   const std::string one = TempDir("j1"), two = TempDir("j2");
   const std::string controller = std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json";
-  ASSERT_EQ(RunYawlab("suite --controller " + controller + " --no-plots --jobs 2 --out " + two), 0);
-  ASSERT_EQ(RunYawlab("suite --controller " + controller + " --no-plots --jobs 1 --out " + one), 0);
+  ASSERT_EQ(
+      RunYawlab("suite --controller " + controller + " --no-plots --jobs 2 --out " + two).exit_code,
+      0);
+  ASSERT_EQ(
+      RunYawlab("suite --controller " + controller + " --no-plots --jobs 1 --out " + one).exit_code,
+      0);
 
   const std::string report = Slurp(two + "/report.md");
   ASSERT_FALSE(report.empty());
@@ -102,11 +98,12 @@ TEST(Suite, WritesOneConsistentReportWhateverTheThreadCount) {
 }
 
 TEST(Suite, BadUsageExitsWithTwo) {
-  EXPECT_EQ(RunYawlab("suite --help"), 0);
-  EXPECT_EQ(RunYawlab("suite --jobs 0 --out " + TempDir("bad")), 2);
-  EXPECT_EQ(RunYawlab("suite --jobs two --out " + TempDir("bad")), 2);
-  EXPECT_EQ(RunYawlab("suite --frobnicate"), 2);
-  EXPECT_EQ(RunYawlab("suite --controller /nonexistent/controller.json --out " + TempDir("bad")),
+  EXPECT_EQ(RunYawlab("suite --help").exit_code, 0);
+  EXPECT_EQ(RunYawlab("suite --jobs 0 --out " + TempDir("bad")).exit_code, 2);
+  EXPECT_EQ(RunYawlab("suite --jobs two --out " + TempDir("bad")).exit_code, 2);
+  EXPECT_EQ(RunYawlab("suite --frobnicate").exit_code, 2);
+  EXPECT_EQ(RunYawlab("suite --controller /nonexistent/controller.json --out " + TempDir("bad"))
+                .exit_code,
             2);
 }
 

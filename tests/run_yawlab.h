@@ -1,0 +1,53 @@
+// Running the yawlab command from a test. stdout and stderr go to files in a fresh folder of this
+// call's own: ctest runs the cases of one test executable as parallel processes, and a fixed
+// capture name let one case read another's half-written output (a CI failure that showed NUL
+// bytes).
+#pragma once
+
+#include <gtest/gtest.h>
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace yawlab::test {
+
+inline std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+struct YawlabRun {
+  int exit_code;  // -1 when the process did not exit normally
+  std::string out, err;
+};
+
+// `yawlab ARGS`, run in `cwd` when given (else in the test's working folder).
+inline YawlabRun RunYawlab(const std::string& args, const std::string& cwd = "") {
+  std::string pattern = ::testing::TempDir() + "yawlab_run_XXXXXX";
+  std::vector<char> buffer(pattern.begin(), pattern.end());
+  buffer.push_back('\0');
+  if (::mkdtemp(buffer.data()) == nullptr) {
+    ADD_FAILURE() << "cannot make a capture folder from " << pattern;
+    return {-1, "", ""};
+  }
+  const std::string capture(buffer.data());
+  const std::string out = capture + "/stdout", err = capture + "/stderr";
+  const std::string cd = cwd.empty() ? "" : "cd '" + cwd + "' && ";
+  const std::string command =
+      cd + "'" + YAWLAB_BINARY + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(command.c_str());
+  YawlabRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(out), Slurp(err)};
+  std::error_code ignored;
+  std::filesystem::remove_all(capture, ignored);
+  return run;
+}
+
+}  // namespace yawlab::test
