@@ -3,6 +3,7 @@ add_executable(yawlab
   args.cc
   compare_command.cc
   fit_command.cc
+  interrupt.cc
   main.cc
   simulate_command.cc
   suite_command.cc

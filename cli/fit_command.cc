@@ -9,6 +9,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/interrupt.h"
 #include "model/io/atomic_file.h"
 #include "model/io/vehicle_io.h"
 #include "tuning/fit.h"
@@ -46,8 +47,10 @@ const char kFitHelp[] =
     "                    brake_*_Nm columns, else the measured speed prescribed), prescribed,\n"
     "                    torques\n"
     "  --verbose         Ceres' iteration log\n"
+    "Ctrl-C ends the solve at the next iteration and writes the best iterate (marked "
+    "interrupted).\n"
     "Exit code: 0 done (warnings such as a rank-deficient covariance go to stderr), 1 the solver\n"
-    "failed or the fitted model diverged, 2 bad usage or input.\n";
+    "failed, the fitted model diverged or the fit was interrupted, 2 bad usage or input.\n";
 
 double ParseNumber(const std::string& option, const std::string& text) {
   char* end = nullptr;
@@ -174,9 +177,22 @@ int Fit(const std::vector<std::string>& argv) {
   const std::string vehicle_file = args.Get("vehicle", DataDir() + "/vehicles/paper_sedan.json");
   const NamedVehicle start = LoadNamedVehicle(vehicle_file);
 
-  const FitResult result = FitVehicle(traces, start.params, options);
+  // The destinations are checked (and their folders made) before the fit, not after it.
+  if (args.Has("out") && !options.free.empty()) PrepareOutputFile(args.Get("out", ""));
+  if (args.Has("report")) PrepareOutputFile(args.Get("report", "") + "/report.md");
+
+  // Ctrl-C ends the solve at the next iteration; the best iterate is written like a finished fit
+  // (marked interrupted, exit code 1), so an hour of fitting is never lost.
+  options.stop_requested = [](int) { return InterruptScope::requested(); };
+  const FitResult result = [&] {
+    const InterruptScope interrupt;
+    return FitVehicle(traces, start.params, options);
+  }();
   std::cout << FitSummaryText(result) << std::flush;
   for (const std::string& w : result.warnings) std::cerr << "yawlab fit: warning: " << w << "\n";
+  // Timings go to stderr only: stdout and the files are the same bytes on every run.
+  std::cerr << "yawlab fit: Ceres solve " << result.solve_time_s << " s, whole fit "
+            << result.total_time_s << " s\n";
 
   if (args.Has("out") && result.solved) {
     const std::string out = args.Get("out", "");
@@ -191,6 +207,7 @@ int Fit(const std::vector<std::string>& argv) {
     for (const std::string& f : files) description += " " + f;
     description += "; free:";
     for (const std::string& n : options.free) description += " " + n;
+    if (result.interrupted) description += "; INTERRUPTED: the best iterate, not converged";
     if (result.friction_free) {
       description += "; the road's friction_coefficient (not a vehicle field) = " +
                      std::to_string(result.friction_coefficient);
@@ -205,7 +222,7 @@ int Fit(const std::vector<std::string>& argv) {
     WriteReport(dir, result);
     std::cout << "wrote " << dir << "/report.md, " << dir << "/fit.json\n";
   }
-  return result.ok ? 0 : 1;
+  return result.ok && !result.interrupted ? 0 : 1;
 }
 
 }  // namespace yawlab::cli

@@ -1,10 +1,11 @@
 #include <cmath>
-#include <csignal>
 #include <iostream>
 #include <thread>
 
 #include "cli/args.h"
 #include "cli/commands.h"
+#include "cli/interrupt.h"
+#include "model/io/atomic_file.h"
 #include "model/io/scenario_io.h"
 #include "tuning/tune.h"
 #include "tuning/verify.h"
@@ -30,8 +31,6 @@ const char kTuneHelp[] =
     "Exit code: 0 finished with a feasible point, 1 interrupted, infeasible or an error inside\n"
     "the objective (the best point so far is still written), 2 bad usage or input.\n";
 
-std::atomic<bool> g_stop{false};
-extern "C" void OnSigint(int) { g_stop.store(true); }
 }  // namespace
 
 int Tune(const std::vector<std::string>& argv) {
@@ -89,8 +88,16 @@ int Tune(const std::vector<std::string>& argv) {
   }
   options.out_file = args.Get("out", "");
   options.progress = !args.Flag("quiet");
+  // The command in the provenance leaves out what cannot change the result (the thread count,
+  // progress output), so that the same tune gives the same bytes however it was run.
   options.command_line = "yawlab tune";
-  for (const std::string& a : argv) options.command_line += " " + a;
+  for (std::size_t i = 0; i < argv.size(); ++i) {
+    if (argv[i] == "--jobs") {
+      ++i;
+    } else if (argv[i] != "--quiet") {
+      options.command_line += " " + argv[i];
+    }
+  }
 
   if (args.Flag("require-verified")) {
     VerifyOptions verify;
@@ -126,14 +133,16 @@ int Tune(const std::vector<std::string>& argv) {
     *w = v;
   }
   const CostFunction cost(scenarios, uncertainty, weights, jobs);
-  std::signal(SIGINT, OnSigint);
+  PrepareOutputFile(options.out_file);  // fail now, not at the first improvement
   std::cerr << "tune: " << cost.runs_per_evaluation() << " runs per evaluation on " << jobs
             << " thread(s); Ctrl-C stops and keeps the best so far in " << options.out_file << "\n";
-  const TuneResult r = Tune(start, cost, options, &g_stop);
-  std::signal(SIGINT, SIG_DFL);
+  const TuneResult r = [&] {
+    const InterruptScope interrupt;
+    return Tune(start, cost, options, &InterruptScope::flag());
+  }();
 
   std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations, "
-            << r.provenance["wall_time_s"].get<double>() << " s\n";
+            << r.wall_time_s << " s\n";
   std::cout << "cost before " << r.start_cost.total << "  after " << r.best_cost.total
             << (r.best_feasible ? "" : "  (INFEASIBLE: a constraint is violated)") << "\n";
   r.start_cost.VisitTerms([&](const char* name, double before) {

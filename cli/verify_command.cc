@@ -117,6 +117,7 @@ int Verify(const std::vector<std::string>& argv) {
   options.fhat_beta = beta == "truth" ? FhatBeta::kTruth : FhatBeta::kController;
   options.trajectories = !args.Flag("no-trajectories");
 
+  if (args.Has("json")) PrepareOutputFile(args.Get("json", ""));
   const VerifyReport report = VerifyGains(spec, scenarios, uncertainty, options);
   std::cout << VerifyReportText(report);
   if (args.Has("json")) {

@@ -50,4 +50,15 @@ inline YawlabRun RunYawlab(const std::string& args, const std::string& cwd = "")
   return run;
 }
 
+// A fresh, empty folder TempDir()/<name> with `data` linked to the repository's, so that commands
+// run as the README writes them (relative data/ paths) without writing into the source tree.
+inline std::string ScratchWithData(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + "yawlab_" + name;
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::filesystem::create_directory_symlink(std::string(YAWLAB_TEST_DIR) + "/../data",
+                                            dir + "/data");
+  return dir;
+}
+
 }  // namespace yawlab::test

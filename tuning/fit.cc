@@ -1161,6 +1161,20 @@ FitResult FitProblem::Solve() {
                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     so.minimizer_progress_to_stdout = m.options.verbose;
     so.logging_type = m.options.verbose ? ceres::PER_MINIMIZER_ITERATION : ceres::SILENT;
+    // The stop request, polled by Ceres after every iteration of either stage.
+    struct StopCallback : ceres::IterationCallback {
+      const std::function<bool(int)>* stop;
+      const int* done_before;  // iterations of the stages already finished
+      bool fired = false;
+      ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+        if (!(*stop) || !(*stop)(*done_before + it.iteration)) return ceres::SOLVER_CONTINUE;
+        fired = true;
+        return ceres::SOLVER_TERMINATE_SUCCESSFULLY;
+      }
+    } stop_callback;
+    stop_callback.stop = &m.options.stop_requested;
+    stop_callback.done_before = &result.iterations;
+    so.callbacks.push_back(&stop_callback);
     // Continuation on the continuity penalty: a loose one first (the segments may open gaps of a
     // thousandth of each state's scale, so Levenberg-Marquardt takes long steps), then the tight
     // one from there (gaps of 1e-5: the result is the single-shooting one).
@@ -1176,22 +1190,29 @@ FitResult FitProblem::Solve() {
       result.iterations += static_cast<int>(summary.iterations.size()) - 1;
       result.solve_time_s += summary.total_time_in_seconds;
     }
-    m.model.continuity_tolerance = kContinuityTolerance;
     const double loose_initial_cost = summary.initial_cost;
-    ceres::Solve(so, m.problem.get(), &summary);
-    if (m.options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+    m.model.continuity_tolerance = kContinuityTolerance;  // the problem the report describes
+    if (!stop_callback.fired) {
+      ceres::Solve(so, m.problem.get(), &summary);
+      if (m.options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+      result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+      result.solve_time_s += summary.total_time_in_seconds;
+    }
     result.solved = true;
-    result.converged = summary.termination_type == ceres::CONVERGENCE;
-    result.iterations += static_cast<int>(summary.iterations.size()) - 1;
+    result.interrupted = stop_callback.fired;
+    result.converged = !result.interrupted && summary.termination_type == ceres::CONVERGENCE;
     result.initial_cost = has_continuity ? loose_initial_cost : summary.initial_cost;
     result.final_cost = summary.final_cost;
     result.termination = ceres::TerminationTypeToString(summary.termination_type);
     result.solver_message = summary.message;
     result.num_residuals = summary.num_residuals;
     result.num_unknowns = summary.num_parameters;
-    result.solve_time_s += summary.total_time_in_seconds;
     result.ok = summary.termination_type != ceres::FAILURE;
-    if (!result.converged) {
+    if (result.interrupted) {
+      result.warnings.push_back("interrupted after " + std::to_string(result.iterations) +
+                                " iterations: the estimates are the best iterate so far, not "
+                                "converged");
+    } else if (!result.converged) {
       result.warnings.push_back("the solver did not converge: " + summary.message);
     }
     double mu = 0;
@@ -1293,10 +1314,10 @@ nlohmann::json FitResultJson(const FitResult& r) {
   }
   out["solved"] = r.solved;
   out["converged"] = r.converged;
-  out["solver"] = {{"iterations", r.iterations},          {"initial_cost", num(r.initial_cost)},
-                   {"final_cost", num(r.final_cost)},     {"residuals", r.num_residuals},
-                   {"unknowns", r.num_unknowns},          {"solve_time_s", num(r.solve_time_s)},
-                   {"total_time_s", num(r.total_time_s)}, {"termination", r.termination},
+  out["interrupted"] = r.interrupted;
+  out["solver"] = {{"iterations", r.iterations},      {"initial_cost", num(r.initial_cost)},
+                   {"final_cost", num(r.final_cost)}, {"residuals", r.num_residuals},
+                   {"unknowns", r.num_unknowns},      {"termination", r.termination},
                    {"message", r.solver_message}};
   out["friction_coefficient"] = {{"value", num(r.friction_coefficient)}, {"free", r.friction_free}};
   out["rank_deficient"] = r.rank_deficient;
@@ -1503,9 +1524,8 @@ std::string FitReportMarkdown(const FitResult& r, const std::vector<std::string>
   }
   if (r.solved) {
     s << "## Parameters\n\nSolver: " << r.iterations << " Levenberg-Marquardt iterations, cost "
-      << Format(r.initial_cost, 4) << " -> " << Format(r.final_cost, 4) << " in "
-      << Format(r.solve_time_s, 3) << " s (whole fit " << Format(r.total_time_s, 3) << " s); "
-      << r.termination << ": " << r.solver_message << ".\n\n";
+      << Format(r.initial_cost, 4) << " -> " << Format(r.final_cost, 4) << "; " << r.termination
+      << ": " << r.solver_message << ".\n\n";
     s << "Standard deviations from `ceres::Covariance` with the residuals divided by each "
          "channel's noise sigma";
     if (r.covariance_scale != 1.0) {

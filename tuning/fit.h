@@ -98,6 +98,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -203,6 +204,10 @@ struct FitOptions {
   int max_iterations = 50;
   int num_threads = 0;   // 0 = all cores
   bool verbose = false;  // Ceres' per-iteration log on stdout
+  // Asked after every solver iteration (its number, counted over both continuation stages); true
+  // ends the solve there with the best iterate so far (Levenberg-Marquardt only accepts steps that
+  // lower the cost). The command wires it to Ctrl-C. Empty: never stop early.
+  std::function<bool(int iterations)> stop_requested;
 };
 
 struct FitQuality {
@@ -245,9 +250,10 @@ struct FitResult {
   bool friction_free = false;
   std::vector<FitParameterReport> parameters;    // FitOptions::free order
   std::vector<std::vector<double>> correlation;  // parameters x parameters (NaN: undetermined)
-  bool ok = true;          // false: the solver failed or a fitted simulation diverged
-  bool solved = false;     // false: no free parameters (model validation only)
-  bool converged = false;  // Ceres reported CONVERGENCE
+  bool ok = true;            // false: the solver failed or a fitted simulation diverged
+  bool solved = false;       // false: no free parameters (model validation only)
+  bool converged = false;    // Ceres reported CONVERGENCE
+  bool interrupted = false;  // FitOptions::stop_requested ended the solve: best so far, unconverged
   bool rank_deficient = false;
   double covariance_scale = 1.0;  // reduced chi-square applied to the covariance (or 1)
   double reduced_chi_square = 0.0;

@@ -173,7 +173,6 @@ class Search {
     p["seed"] = options_.seed;
     p["evaluations"] = evaluations_;
     p["max_evaluations"] = options_.max_evaluations;
-    p["wall_time_s"] = std::round(Seconds() * 10.0) / 10.0;
     p["stop_reason"] = !result_->stop_reason.empty() ? result_->stop_reason
                        : stop_reason_.empty()        ? "running"
                                                      : stop_reason_;

@@ -65,8 +65,8 @@ struct TuneResult {
   CostTerms best_cost;
   bool best_feasible = false;
   int evaluations = 0;
-  double wall_time_s = 0.0;
-  std::string stop_reason;          // "max evaluations", "time budget", "interrupted", ...
+  double wall_time_s = 0.0;  // printed by the command, never written to the file (determinism)
+  std::string stop_reason;   // "max evaluations", "time budget", "interrupted", ...
   std::vector<std::string> errors;  // exceptions caught inside the objective
   nlohmann::json provenance;
 };

@@ -1267,7 +1267,6 @@ nlohmann::json VerifyReportToJson(const VerifyReport& r) {
                        {"gap_max_radps2", r.dyc_gap_max_radps2},
                        {"gap_rms_radps2", r.dyc_gap_rms_radps2}};
   j["pass"] = r.pass;
-  j["wall_time_s"] = r.wall_time_s;
   j["notes"] = {
       "K_min, L_f and D are maxima over the states evaluated: estimates of a supremum, not bounds",
       "with tanh(S/phi) the guarantee is convergence to the band |S_j| <= phi_j*atanh(K_min_j/K_j) "

@@ -208,7 +208,7 @@ struct VerifyReport {
   long dyc_points = 0;
   double dyc_gap_max_radps2 = 0.0, dyc_gap_rms_radps2 = 0.0;
   bool pass = false;
-  double wall_time_s = 0.0;
+  double wall_time_s = 0.0;  // in the text report only: the JSON is the same bytes every run
 };
 
 // Evaluates the bounds for an MSMC spec on the scenarios x corners (an empty set of corners: each

@@ -89,4 +89,20 @@ void EnsureDirectory(const std::string& dir) {
   }
 }
 
+void PrepareOutputFile(const std::string& path) {
+  if (path.empty()) throw std::runtime_error("cannot write a file with an empty path");
+  if (path.back() == '/')
+    throw std::runtime_error("cannot write '" + path + "': it names a folder");
+  struct stat info;
+  if (::stat(path.c_str(), &info) == 0 && S_ISDIR(info.st_mode)) {
+    throw std::runtime_error("cannot write '" + path + "': it is a folder");
+  }
+  EnsureDirectory(DirectoryOf(path));
+  const std::string probe = path + ".probe." + std::to_string(::getpid());
+  const int fd = ::open(probe.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) Throw("cannot write", path, errno);
+  ::close(fd);
+  ::unlink(probe.c_str());
+}
+
 }  // namespace yawlab

@@ -16,4 +16,10 @@ void WriteFileAtomic(const std::string& path, const std::string& content);
 // throws std::runtime_error naming the path and the reason otherwise (e.g. a component is a file).
 void EnsureDirectory(const std::string& dir);
 
+// Makes sure a later WriteFileAtomic(path, ...) can succeed before anything long is computed:
+// creates the missing parent folders and creates and removes a probe file next to `path`. Throws
+// std::runtime_error naming the path and the reason (unwritable folder, `path` is a folder, ...),
+// so that a command fails in its first second instead of after an hour of fitting or tuning.
+void PrepareOutputFile(const std::string& path);
+
 }  // namespace yawlab

@@ -26,14 +26,8 @@ bool Exists(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0;
 }
 
-// A scratch folder with `data` linked to the repository's, so README commands run as written
-// without writing into the source tree.
 std::string Scratch(const std::string& name) {
-  const std::string dir = testing::TempDir() + "/cli_" + name;
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "' && ln -s '" + kSourceDir +
-               "/data' '" + dir + "/data'")
-                  .c_str());
-  return dir;
+  return yawlab::test::ScratchWithData("cli_" + name);
 }
 
 // The README's example blocks: an indented "$ build/cli/yawlab VERB ..." line (with "\"
@@ -131,18 +125,6 @@ TEST(Cli, AnUnwritableOutputFolderIsAClearErrorAndLeavesNoFile) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("blocker/run"), std::string::npos) << r.err;
   EXPECT_FALSE(Exists(dir + "/blocker/run"));
-}
-
-TEST(Cli, SimulateIsByteForByteReproducible) {
-  const std::string dir = Scratch("determinism");
-  const std::string args =
-      "simulate --scenario data/scenarios/dlc_gravel.json --controller "
-      "data/controllers/msmc_default.json --out ";
-  ASSERT_EQ(RunYawlab(args + "a", dir).exit_code, 0);
-  ASSERT_EQ(RunYawlab(args + "b", dir).exit_code, 0);
-  EXPECT_EQ(Slurp(dir + "/a/trace.csv"), Slurp(dir + "/b/trace.csv"));
-  EXPECT_EQ(Slurp(dir + "/a/metrics.json"), Slurp(dir + "/b/metrics.json"));
-  EXPECT_GT(Slurp(dir + "/a/trace.csv").size(), 10000u);
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 #include "model/io/json_reader.h"
 #include "model/io/vehicle_io.h"
 #include "tests/run_yawlab.h"
+#include "tests/test_support.h"
 
 namespace yawlab {
 namespace {
@@ -278,6 +279,39 @@ TEST(Fit, RecoversStiffnessFrictionAndYawInertiaFromTheNearLimitChirp) {
 }
 
 // Model validation (no free parameters): the true car reproduces its own trace to the noise.
+// A stop request (Ctrl-C in the command) ends the solve after that iteration with the best iterate
+// so far: cheaper than the start, not the converged answer, marked and warned about.
+TEST(Fit, AStopRequestKeepsTheBestIterateSoFar) {
+  FitOptions options;
+  options.free = kAcceptanceFree;
+  int asked = 0;
+  options.stop_requested = [&](int iterations) {
+    ++asked;
+    return iterations >= 2;
+  };
+  const FitResult r = FitVehicle({Shipped("chirp_20mps_limit")}, PaperSedan(), options);
+  EXPECT_TRUE(r.ok);
+  EXPECT_TRUE(r.solved);
+  EXPECT_TRUE(r.interrupted);
+  EXPECT_FALSE(r.converged);
+  EXPECT_EQ(r.iterations, 2);
+  EXPECT_EQ(asked, 3);  // after iterations 0 (the start), 1 and 2
+  EXPECT_LT(r.final_cost, 0.5 * r.initial_cost);
+  ASSERT_EQ(r.parameters.size(), 3u);
+  for (const FitParameterReport& p : r.parameters) EXPECT_NE(p.estimate, p.start) << p.name;
+  ASSERT_FALSE(r.warnings.empty());
+  EXPECT_TRUE(test::Contains(r.warnings.front(), "interrupted after 2 iterations"));
+  EXPECT_EQ(FitResultJson(r)["interrupted"], true);
+
+  const FitResult full = FitVehicle({Shipped("chirp_20mps_limit")}, PaperSedan(), [] {
+    FitOptions o;
+    o.free = kAcceptanceFree;
+    return o;
+  }());
+  EXPECT_GT(full.iterations, r.iterations);
+  EXPECT_FALSE(full.interrupted);
+}
+
 TEST(Fit, WithNoFreeParametersValidatesTheModel) {
   const Truth truth = LoadTruth("chirp_20mps_limit");
   FitOptions options;

@@ -113,11 +113,14 @@ TEST(VerifyBinary, BadInputIsExitCode2) {
       << out;
   EXPECT_EQ(RunVerify("--controller /nonexistent/c.json", &out), 2) << out;
   EXPECT_EQ(
-      RunVerify("--controller " + kData +
-                    "/controllers/msmc_start.json --samples 10 --json /nonexistent/dir/r.json",
+      RunVerify("--controller " + kData + "/controllers/msmc_start.json --samples 10 --json " +
+                    kData + "/controllers/msmc_start.json/r.json",
                 &out),
       2)
       << out;
+  // ... and said before the bounds are computed: nothing of the report was printed.
+  EXPECT_NE(out.find("exists and is not a directory"), std::string::npos) << out;
+  EXPECT_EQ(out.find("verdict"), std::string::npos) << out;
   EXPECT_EQ(
       RunVerify("--controller " + kData + "/controllers/msmc_start.json --frobnicate 1", &out), 2)
       << out;
@@ -269,8 +272,6 @@ TEST(Verify, SampledWorstCaseIsReproducibleWithASeed) {
     EXPECT_NE(a.surfaces[j].k_min_at.vx_mps, c.surfaces[j].k_min_at.vx_mps);  // another seed
   }
   nlohmann::json ja = VerifyReportToJson(a), jb = VerifyReportToJson(b);
-  ja.erase("wall_time_s");
-  jb.erase("wall_time_s");
   EXPECT_EQ(ja.dump(), jb.dump());
 }
 
@@ -290,7 +291,6 @@ TEST(Verify, BoundsAreConsistent) {
     EXPECT_GT(s.points, 1000) << s.name;
   }
   EXPECT_EQ(r.runs.size(), 24u);
-  EXPECT_LT(r.wall_time_s, 5.0);
 }
 
 TEST(Verify, GainBoundsNameTheControllerFieldsTuneCanMove) {

@@ -1,7 +1,7 @@
 // `yawlab suite` (validation/suite.h, cli/suite_command.cc) end to end through the built binary:
-// the report and its tables are written, they agree with each other, the output is the same
-// bytes with one thread and with two, and bad usage exits with 2. Plots are left out (--no-plots)
-// to keep the test fast; they go through the same writers as `yawlab compare`'s.
+// the report and its tables are written, they agree with each other, and bad usage exits with 2
+// (the same bytes with one thread and with two: tests/cli/determinism_test.cc). Plots are left out
+// (--no-plots) to keep the test fast; they go through the same writers as `yawlab compare`'s.
 #include "validation/suite.h"
 
 #include <gtest/gtest.h>
@@ -33,14 +33,11 @@ int CountLines(const std::string& text, const std::string& needle) {
   return n;
 }
 
-TEST(Suite, WritesOneConsistentReportWhateverTheThreadCount) {
-  const std::string one = TempDir("j1"), two = TempDir("j2");
+TEST(Suite, WritesOneConsistentReport) {
+  const std::string two = TempDir("j2");
   const std::string controller = std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json";
   ASSERT_EQ(
       RunYawlab("suite --controller " + controller + " --no-plots --jobs 2 --out " + two).exit_code,
-      0);
-  ASSERT_EQ(
-      RunYawlab("suite --controller " + controller + " --no-plots --jobs 1 --out " + one).exit_code,
       0);
 
   const std::string report = Slurp(two + "/report.md");
@@ -77,24 +74,8 @@ TEST(Suite, WritesOneConsistentReportWhateverTheThreadCount) {
   EXPECT_NE(Slurp(two + "/iso7401/iso7401_step.csv").find("msmc_default"), std::string::npos);
   EXPECT_NE(Slurp(two + "/paper/comparison.csv").find("jturn_slippery"), std::string::npos);
 
-  // Same bytes with one thread (the report names its own folder in the command that reproduces
-  // it, the only difference between the two folders).
-  const auto normalized = [](std::string text, const std::string& dir) {
-    for (size_t at = text.find(dir); at != std::string::npos; at = text.find(dir, at)) {
-      text.replace(at, dir.size(), "OUT");
-    }
-    return text;
-  };
-  EXPECT_EQ(normalized(Slurp(one + "/report.md"), one), normalized(report, two));
-  EXPECT_EQ(normalized(Slurp(one + "/paper/report.md"), one),
-            normalized(Slurp(two + "/paper/report.md"), two));
-  for (const char* file :
-       {"/fmvss126/fmvss126_runs.csv", "/fmvss126/fmvss126_sis.csv", "/iso3888/iso3888_runs.csv",
-        "/iso3888/iso3888_searches.csv", "/iso7401/iso7401_step.csv", "/iso7401/iso4138.csv",
-        "/paper/comparison.csv", "/iso7401/traces/none_step.csv"}) {
-    EXPECT_EQ(Slurp(one + file), Slurp(two + file)) << file;
-  }
-  std::system(("rm -rf '" + one + "' '" + two + "'").c_str());
+  // That the output is the same bytes with one thread: tests/cli/determinism_test.cc.
+  std::system(("rm -rf '" + two + "'").c_str());
 }
 
 TEST(Suite, BadUsageExitsWithTwo) {

@@ -153,5 +153,26 @@ TEST_F(AtomicFileTest, EnsureDirectoryThroughAFileFails) {
   EXPECT_TRUE(Contains(message, "'" + dir_ + "/plain' exists and is not a directory"));
 }
 
+// A destination that will not take the file is an error before anything is computed; a good one
+// gets its folders made and is left exactly as it was (no probe file, no empty output).
+TEST_F(AtomicFileTest, PrepareOutputFileMakesFoldersAndRejectsWhatCannotBeWritten) {
+  PrepareOutputFile(dir_ + "/new/deeper/tuned.json");
+  EXPECT_TRUE(ListDirectory(dir_ + "/new/deeper").empty());
+  WriteFileAtomic(dir_ + "/new/deeper/tuned.json", "{}\n");
+  PrepareOutputFile(dir_ + "/new/deeper/tuned.json");
+  EXPECT_EQ(ReadAll(dir_ + "/new/deeper/tuned.json"), "{}\n");
+
+  EXPECT_TRUE(Contains(RuntimeErrorOf([&] { PrepareOutputFile(dir_ + "/new"); }), "is a folder"));
+  EXPECT_TRUE(Contains(RuntimeErrorOf([&] { PrepareOutputFile(""); }), "empty path"));
+  WriteFileAtomic(dir_ + "/plain", "x");
+  EXPECT_TRUE(Contains(RuntimeErrorOf([&] { PrepareOutputFile(dir_ + "/plain/out.json"); }),
+                       "exists and is not a directory"));
+  if (::geteuid() != 0) {  // root writes into read-only folders
+    ASSERT_EQ(::mkdir((dir_ + "/locked").c_str(), 0500), 0);
+    EXPECT_TRUE(Contains(RuntimeErrorOf([&] { PrepareOutputFile(dir_ + "/locked/out.json"); }),
+                         "cannot write '" + dir_ + "/locked/out.json': Permission denied"));
+  }
+}
+
 }  // namespace
 }  // namespace yawlab
