@@ -53,6 +53,17 @@ void ExpectSameBytes(const Files& a, const Files& b) {
   }
 }
 
+// The same command twice: the same files, bytes and stdout. Returns the first run's files.
+Files RunTwiceExpectingTheSameBytes(const std::string& dir, const std::string& args,
+                                    const std::string& out) {
+  std::string first, second;
+  const Files a = RunAndCollect(dir, args, out, &first);
+  const Files b = RunAndCollect(dir, args, out, &second);
+  ExpectSameBytes(a, b);
+  EXPECT_EQ(first, second) << args;
+  return a;
+}
+
 size_t CountEnding(const Files& files, const std::string& suffix) {
   size_t n = 0;
   for (const auto& [name, bytes] : files) {
@@ -67,11 +78,7 @@ TEST(Determinism, SimulateTwiceWritesTheSameBytes) {
   const std::string args =
       "simulate --scenario data/scenarios/dlc_gravel.json --controller "
       "data/controllers/msmc_default.json --out run";
-  std::string first, second;
-  const Files a = RunAndCollect(dir, args, "run", &first);
-  const Files b = RunAndCollect(dir, args, "run", &second);
-  ExpectSameBytes(a, b);
-  EXPECT_EQ(first, second);
+  const Files a = RunTwiceExpectingTheSameBytes(dir, args, "run");
   ASSERT_EQ(Names(a), "metrics.json trace.csv ");
   EXPECT_GT(a.at("trace.csv").size(), 10000u);
 }
@@ -82,11 +89,7 @@ TEST(Determinism, CompareTwiceWritesTheSameBytesPlotsIncluded) {
       "compare --scenario data/scenarios/jturn_slippery.json,data/scenarios/dlc_gravel.json "
       "--controllers none,data/controllers/mac_default.json,data/controllers/msmc_default.json "
       "--out cmp";
-  std::string first, second;
-  const Files a = RunAndCollect(dir, args, "cmp", &first);
-  const Files b = RunAndCollect(dir, args, "cmp", &second);
-  ExpectSameBytes(a, b);
-  EXPECT_EQ(first, second);
+  const Files a = RunTwiceExpectingTheSameBytes(dir, args, "cmp");
   EXPECT_EQ(CountEnding(a, "/trace.csv"), 6u);  // 2 scenarios x 3 controllers
   EXPECT_EQ(a.count("comparison.csv"), 1u);
 }
@@ -96,12 +99,8 @@ TEST(Determinism, FitTwiceWritesTheSameBytes) {
   const std::string args =
       "fit --trace data/traces/chirp_20mps_limit.csv --free "
       "cornering_stiffness_N_per_rad,friction_coefficient,yaw_inertia_kgm2 --out fit/fitted.json "
-      "--report fit/report";
-  std::string first, second;
-  const Files a = RunAndCollect(dir, args, "fit", &first);
-  const Files b = RunAndCollect(dir, args, "fit", &second);
-  ExpectSameBytes(a, b);
-  EXPECT_EQ(first, second);  // the timings go to stderr
+      "--report fit/report";  // the timings go to stderr
+  const Files a = RunTwiceExpectingTheSameBytes(dir, args, "fit");
   EXPECT_EQ(a.count("fitted.json"), 1u);
   EXPECT_EQ(a.count("report/fit.json"), 1u);
 }
