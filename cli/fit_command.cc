@@ -194,7 +194,10 @@ int Fit(const std::vector<std::string>& argv) {
   std::cerr << "yawlab fit: Ceres solve " << result.solve_time_s << " s, whole fit "
             << result.total_time_s << " s\n";
 
-  if (args.Has("out") && result.solved) {
+  if (args.Has("out") && result.solved && !result.ok) {
+    std::cerr << "yawlab fit: the fit failed (" << result.termination
+              << "), the vehicle file is not written; --report has the details\n";
+  } else if (args.Has("out") && result.solved) {
     const std::string out = args.Get("out", "");
     try {
       CheckVehicle(result.vehicle, out, "params", "the fitted vehicle's");

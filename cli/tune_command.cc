@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <thread>
 
@@ -141,8 +142,10 @@ int Tune(const std::vector<std::string>& argv) {
     return Tune(start, cost, options, &InterruptScope::flag());
   }();
 
-  std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations, "
-            << r.wall_time_s << " s\n";
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.1f s", r.wall_time_s);
+  std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations, " << wall
+            << "\n";
   std::cout << "cost before " << r.start_cost.total << "  after " << r.best_cost.total
             << (r.best_feasible ? "" : "  (INFEASIBLE: a constraint is violated)") << "\n";
   r.start_cost.VisitTerms([&](const char* name, double before) {
@@ -158,6 +161,7 @@ int Tune(const std::vector<std::string>& argv) {
   std::cout << "wrote " << options.out_file << "\n";
   for (const std::string& e : r.errors)
     std::cerr << "tune: error inside the objective: " << e << "\n";
+  for (const std::string& w : r.warnings) std::cerr << "tune: warning: " << w << "\n";
   return (r.errors.empty() && r.best_feasible && r.stop_reason != "interrupted") ? 0 : 1;
 }
 

@@ -200,6 +200,7 @@ class Search {
                         {"max_wheel_lock_s", options_.max_wheel_lock_s}};
     if (!options_.command_line.empty()) p["command"] = options_.command_line;
     if (!result_->errors.empty()) p["errors"] = result_->errors;
+    if (!result_->warnings.empty()) p["warnings"] = result_->warnings;
     return p;
   }
 
@@ -285,6 +286,7 @@ class Search {
   }
 
  public:
+  void Warn(const std::string& message) { result_->warnings.push_back(message); }
   void ClearStageStop() {
     if (stop_reason_ == "stage budget") stop_reason_.clear();
     stage_evaluations_ = 0;
@@ -370,8 +372,10 @@ bool RunStage(Search* search, const std::string& name, int evaluations, std::vec
     outer.optimize(u0, value);
   } catch (const nlopt::forced_stop&) {
   } catch (const nlopt::roundoff_limited&) {
-  } catch (const std::runtime_error&) {
-    // NLopt's generic failure (e.g. a degenerate local stage): the best point is kept.
+  } catch (const std::runtime_error& e) {
+    // NLopt's generic failure (e.g. a degenerate local stage): the best point is kept, and said.
+    search->Warn("NLopt " + name + " stage failed (" + e.what() +
+                 "); the best point so far is kept");
   }
   const bool must_stop = search->stopped() && search->stop_reason() != "stage budget";
   search->ClearStageStop();

@@ -67,7 +67,8 @@ struct TuneResult {
   int evaluations = 0;
   double wall_time_s = 0.0;  // printed by the command, never written to the file (determinism)
   std::string stop_reason;   // "max evaluations", "time budget", "interrupted", ...
-  std::vector<std::string> errors;  // exceptions caught inside the objective
+  std::vector<std::string> errors;    // exceptions caught inside the objective
+  std::vector<std::string> warnings;  // e.g. an NLopt stage that failed (the best point is kept)
   nlohmann::json provenance;
 };
 
