@@ -12,14 +12,13 @@ DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx
 
 BUILD_FUZZ   ?= build-fuzz
 FUZZ_SECONDS ?= 60
+# ... and for make fuzz: clang with libFuzzer and the sanitizer runtimes.
+FUZZ_DEB_PACKAGES = clang libclang-rt-14-dev
 
-.PHONY: all deps configure build test test-sanitize demo bench fuzz format clean
-
-all: build
-
-deps:
-	@missing=""; \
-	for p in $(DEB_PACKAGES); do \
+# $(call install_missing,PACKAGES): apt-get install those of PACKAGES not installed (sudo if not root).
+define install_missing
+@missing=""; \
+	for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -28,6 +27,17 @@ deps:
 	  $$SUDO apt-get update -qq && \
 	  DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	fi
+endef
+
+.PHONY: all deps fuzz-deps configure build test test-sanitize demo bench fuzz format clean
+
+all: build
+
+deps:
+	$(call install_missing,$(DEB_PACKAGES))
+
+fuzz-deps: deps
+	$(call install_missing,$(FUZZ_DEB_PACKAGES))
 
 configure: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
@@ -38,8 +48,11 @@ build: configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# Line tables only (-g1) are enough for the sanitizers' stack traces, and no benchmarks: the build
+# takes 6.5 instead of 8.5 minutes on two cores.
 test-sanitize: deps
-	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON $(CMAKE_ARGS)
+	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON \
+	  -DYAWLAB_BUILD_BENCH=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" $(CMAKE_ARGS)
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS)
 
@@ -53,11 +66,10 @@ bench: build
 	./$(BUILD)/bench/yawlab_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
 
 # libFuzzer targets for every input file kind (clang), each run for FUZZ_SECONDS.
-fuzz: deps
-	@command -v clang++ >/dev/null || { echo "yawlab: make fuzz needs clang (apt-get install clang libclang-rt-dev)"; exit 2; }
+fuzz: fuzz-deps
 	CC=clang CXX=clang++ cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_FUZZ=ON \
 	  -DYAWLAB_BUILD_TESTS=OFF -DYAWLAB_BUILD_BENCH=OFF $(CMAKE_ARGS)
-	cmake --build $(BUILD_FUZZ) -j $(JOBS)
+	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzz-targets
 	FUZZ_SECONDS=$(FUZZ_SECONDS) cmake --build $(BUILD_FUZZ) --target fuzz-run
 
 format:

@@ -12,7 +12,7 @@ endif()
 # that links them (the yawlab command, validation) gets the sanitizer runtime through INTERFACE.
 set(YAWLAB_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all)
 set(YAWLAB_FUZZ_INSTRUMENTED yawlab_model yawlab_model_io yawlab_control yawlab_control_io
-                             yawlab_tuning)
+                             yawlab_uncertainty)
 foreach(lib ${YAWLAB_FUZZ_INSTRUMENTED})
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${YAWLAB_FUZZ_SANITIZERS}
                                         -fno-omit-frame-pointer)
@@ -35,7 +35,7 @@ function(yawlab_fuzz_target name source dict)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${YAWLAB_FUZZ_SANITIZERS}
                                            -fno-omit-frame-pointer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer ${YAWLAB_FUZZ_SANITIZERS})
-  target_link_libraries(${target} PRIVATE yawlab_tuning yawlab_control_io yawlab_control
+  target_link_libraries(${target} PRIVATE yawlab_uncertainty yawlab_control_io yawlab_control
                                           yawlab_model_io yawlab_model)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
@@ -139,6 +139,7 @@ set(fuzz_targets "")
 foreach(name ${YAWLAB_FUZZ_NAMES})
   list(APPEND fuzz_targets fuzz_${name})
 endforeach()
+add_custom_target(fuzz-targets DEPENDS ${fuzz_targets})
 add_custom_target(fuzz-run
   COMMAND sh "${runner}"
   DEPENDS ${fuzz_targets}

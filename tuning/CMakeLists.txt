@@ -2,14 +2,20 @@
 # The only target that links Ceres and NLopt.
 find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
+# Uncertainty sets are a library of their own (no Ceres, no NLopt): the fuzz build instruments
+# their loader without compiling the fitter.
+add_library(yawlab_uncertainty uncertainty.cc)
+target_include_directories(yawlab_uncertainty PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(yawlab_uncertainty PUBLIC yawlab_model_io yawlab_model)
+yawlab_warnings(yawlab_uncertainty)
+
 add_library(yawlab_tuning
   cost.cc
   fit.cc
   tune.cc
-  uncertainty.cc
   verify.cc
 )
 target_include_directories(yawlab_tuning PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(yawlab_tuning PUBLIC yawlab_control_io yawlab_control yawlab_model_io
-                                           yawlab_model Ceres::ceres NLopt::nlopt)
+target_link_libraries(yawlab_tuning PUBLIC yawlab_uncertainty yawlab_control_io yawlab_control
+                                           yawlab_model_io yawlab_model Ceres::ceres NLopt::nlopt)
 yawlab_warnings(yawlab_tuning)
