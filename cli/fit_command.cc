@@ -50,7 +50,8 @@ const char kFitHelp[] =
     "Ctrl-C ends the solve at the next iteration and writes the best iterate (marked "
     "interrupted).\n"
     "Exit code: 0 done (warnings such as a rank-deficient covariance go to stderr), 1 the solver\n"
-    "failed, the fitted model diverged or the fit was interrupted, 2 bad usage or input.\n";
+    "failed, the fitted model diverged or fails the vehicle checks (then --out is not written),\n"
+    "or the fit was interrupted; 2 bad usage or input.\n";
 
 double ParseNumber(const std::string& option, const std::string& text) {
   char* end = nullptr;
@@ -194,38 +195,44 @@ int Fit(const std::vector<std::string>& argv) {
   std::cerr << "yawlab fit: Ceres solve " << result.solve_time_s << " s, whole fit "
             << result.total_time_s << " s\n";
 
-  if (args.Has("out") && result.solved && !result.ok) {
-    std::cerr << "yawlab fit: the fit failed (" << result.termination
-              << "), the vehicle file is not written; --report has the details\n";
-  } else if (args.Has("out") && result.solved) {
-    const std::string out = args.Get("out", "");
+  // Why the fitted vehicle may not be written ("" when it may); the report is written regardless.
+  std::string refused;
+  if (result.solved && !result.ok) {
+    refused = "the fit failed (" + result.termination + ")";
+  } else if (result.solved) {
     try {
-      CheckVehicle(result.vehicle, out, "params", "the fitted vehicle's");
+      CheckVehicle(result.vehicle, args.Get("out", "fitted vehicle"), "params",
+                   "the fitted vehicle's");
     } catch (const InputError& e) {
-      std::cerr << "yawlab fit: the fitted vehicle fails the physics checks, not written: "
-                << e.what() << "\n";
-      return 1;
+      refused = std::string("the fitted vehicle fails the physics checks: ") + e.what();
     }
-    std::string description = "'" + start.name + "' fitted by yawlab fit to";
-    for (const std::string& f : files) description += " " + f;
-    description += "; free:";
-    for (const std::string& n : options.free) description += " " + n;
-    if (result.interrupted) description += "; INTERRUPTED: the best iterate, not converged";
-    if (result.friction_free) {
-      description += "; the road's friction_coefficient (not a vehicle field) = " +
-                     std::to_string(result.friction_coefficient);
+  }
+  if (args.Has("out")) {
+    const std::string out = args.Get("out", "");
+    if (!result.solved) {
+      std::cerr << "yawlab fit: warning: no free parameters, --out not written\n";
+    } else if (!refused.empty()) {
+      std::cerr << "yawlab fit: " << refused << "; " << out << " not written\n";
+    } else {
+      std::string description = "'" + start.name + "' fitted by yawlab fit to";
+      for (const std::string& f : files) description += " " + f;
+      description += "; free:";
+      for (const std::string& n : options.free) description += " " + n;
+      if (result.interrupted) description += "; INTERRUPTED: the best iterate, not converged";
+      if (result.friction_free) {
+        description += "; the road's friction_coefficient (not a vehicle field) = " +
+                       std::to_string(result.friction_coefficient);
+      }
+      WriteFileAtomic(out, VehicleToJson(result.vehicle, start.name + "_fit", description));
+      std::cout << "wrote " << out << "\n";
     }
-    WriteFileAtomic(out, VehicleToJson(result.vehicle, start.name + "_fit", description));
-    std::cout << "wrote " << out << "\n";
-  } else if (args.Has("out")) {
-    std::cerr << "yawlab fit: warning: no free parameters, --out not written\n";
   }
   if (args.Has("report")) {
     const std::string dir = args.Get("report", "");
     WriteReport(dir, result);
     std::cout << "wrote " << dir << "/report.md, " << dir << "/fit.json\n";
   }
-  return result.ok && !result.interrupted ? 0 : 1;
+  return result.ok && !result.interrupted && refused.empty() ? 0 : 1;
 }
 
 }  // namespace yawlab::cli
