@@ -139,6 +139,26 @@ TEST(Simulator, ControllerRunsAtItsSampleTimeAndActuatorsLimitRangeAndRate) {
   EXPECT_GT(r.final_state[kR], 0.0);  // braking the right rear wheel yaws the car right
 }
 
+// The right rear wheel braked with 2000 N*m on mu = 0.4 (the road can take about 0.4 * 3.5 kN *
+// 0.3 m, some 400 N*m, at that wheel): it locks within the brake's 0.1 s ramp, stops at zero
+// speed instead of spinning backwards, and the metrics time the lock; the free wheels never lock.
+TEST(Simulator, AWheelBrakedBeyondTheRoadsGripLocksStopsAtZeroSpeedAndIsTimed) {
+  Scenario s = Shipped("jturn_slippery");
+  s.steering.amplitude_deg = 0.0;
+  s.duration_s = 3.0;
+  RecordingController c;
+  const SimulationResult r = Simulate(s, &c);
+  EXPECT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  for (const TraceRow& p : r.trace) {
+    ASSERT_GE(p.omega_radps[kRr], 0.0) << "t = " << p.t_s;
+    for (int w : {kFl, kFr, kRl}) ASSERT_GT(p.slip_ratio[w], -0.95) << "t = " << p.t_s;
+  }
+  EXPECT_EQ(r.trace.back().omega_radps[kRr], 0.0);
+  EXPECT_LE(r.trace.back().slip_ratio[kRr], -0.95);
+  EXPECT_GT(r.metrics.longest_wheel_lock_s, 2.5);
+  EXPECT_LE(r.metrics.longest_wheel_lock_s, 3.0);
+}
+
 TEST(Simulator, TraceHasTheInterfaceColumnsAndRunsAreBitReproducible) {
   const Scenario s = Shipped("dlc_gravel");
   const std::string a = TraceCsv(Simulate(s, nullptr));
