@@ -3,14 +3,15 @@
 #pragma once
 
 #include "control/controller.h"
+#include "model/units.h"
 
 namespace yawlab {
 
 struct ActuatorLimits {
-  double afs_max_rad = 5.0 * 3.14159265358979323846 / 180.0;  // |AFS correction|, road wheel
-  double afs_rate_max_radps = 40.0 * 3.14159265358979323846 / 180.0;  // AFS slew rate
-  double brake_max_Nm = 2000.0;                                       // per wheel
-  double brake_rate_max_Nm_per_s = 20000.0;                           // per wheel
+  double afs_max_rad = 5.0 * kDegToRad;          // |AFS correction|, road wheel
+  double afs_rate_max_radps = 40.0 * kDegToRad;  // AFS slew rate
+  double brake_max_Nm = 2000.0;                  // per wheel
+  double brake_rate_max_Nm_per_s = 20000.0;      // per wheel
 };
 
 class ActuatorModel {

@@ -7,11 +7,11 @@
 #include "model/dynamics.h"
 #include "model/integrator.h"
 #include "model/reference_model.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kStopSpeed_mps = 1.0;
 
 long StepsPer(double interval_s, double dt_s) {

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "model/units.h"
+
 namespace yawlab {
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}
+namespace {}
 
 double SteeringProfile::SteerSwDeg(double t_s) const {
   const double t = t_s - start_s;

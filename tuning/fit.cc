@@ -20,11 +20,11 @@
 #include "model/dynamics.h"
 #include "model/integrator.h"
 #include "model/io/json_reader.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // FitOptions::segments = 0: one segment per started 8 s. Segments cost Jacobian work (each adds
 // an initial state, and the continuation a second solve): the 8 s acceptance fit takes 6 Jacobians

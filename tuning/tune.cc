@@ -11,12 +11,12 @@
 
 #include "model/io/atomic_file.h"
 #include "model/io/errors.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 double* FieldPointer(ControllerSpec* spec, const std::string& path) {
   for (SpecField& f : NumericFields(spec)) {

@@ -15,12 +15,12 @@
 #include "model/io/errors.h"
 #include "model/reference_model.h"
 #include "model/tire.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kS1 = 0, kS2 = 1, kS3 = 2;
 // The eq. 36 target counts as realised by the upper layer when G_hat U is within this share of it.
 constexpr double kRealisedTolerance = 0.05;

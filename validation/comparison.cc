@@ -12,13 +12,6 @@
 namespace yawlab {
 namespace {
 
-std::string Fixed(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 std::string Verdict(const ComparisonRun& r) {
   if (r.status == RunStatus::kDiverged) return "diverged";
   return r.metrics.spun ? "spun" : "stable";
@@ -87,12 +80,13 @@ std::string ComparisonTable(const ComparisonResult& result) {
   out += line;
   for (const ComparisonRun& r : result.runs) {
     const Metrics& m = r.metrics;
-    std::snprintf(line, sizeof line, "%-16s %-15s %-9s %-8s %9s %10s %8s %10s %8s %7s\n",
-                  r.scenario.c_str(), r.controller.c_str(), RunStatusName(r.status),
-                  Verdict(r).c_str(), Fixed(m.peak_abs_beta_rad, 4).c_str(),
-                  Fixed(m.yaw_rate_rms_error_radps, 4).c_str(),
-                  Fixed(m.peak_abs_ay_mps2, 2).c_str(), Fixed(m.brake_effort_Nms, 0).c_str(),
-                  Fixed(m.afs_effort_rad_s, 4).c_str(), Fixed(m.speed_loss_mps, 2).c_str());
+    std::snprintf(
+        line, sizeof line, "%-16s %-15s %-9s %-8s %9s %10s %8s %10s %8s %7s\n", r.scenario.c_str(),
+        r.controller.c_str(), RunStatusName(r.status), Verdict(r).c_str(),
+        FixedOrDash(m.peak_abs_beta_rad, 4).c_str(),
+        FixedOrDash(m.yaw_rate_rms_error_radps, 4).c_str(),
+        FixedOrDash(m.peak_abs_ay_mps2, 2).c_str(), FixedOrDash(m.brake_effort_Nms, 0).c_str(),
+        FixedOrDash(m.afs_effort_rad_s, 4).c_str(), FixedOrDash(m.speed_loss_mps, 2).c_str());
     out += line;
   }
   return out;

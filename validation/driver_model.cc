@@ -5,10 +5,10 @@
 #include <stdexcept>
 #include <utility>
 
+#include "model/units.h"
+
 namespace yawlab {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 // Segments searched around the hint: 40 back, 160 ahead (10 m and 40 m at 0.25 m spacing).
 constexpr int kWindowBack = 40;
 constexpr int kWindowAhead = 160;

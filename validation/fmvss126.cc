@@ -7,13 +7,12 @@
 #include <stdexcept>
 
 #include "model/io/csv.h"
+#include "model/units.h"
 #include "validation/driver_model.h"
+#include "validation/report.h"
 
 namespace yawlab {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 
 struct Biquad {
   double b0, b1, b2, a1, a2;
@@ -90,13 +89,6 @@ size_t FirstIndexAtOrAfter(const std::vector<double>& t, double t_s) {
 }
 
 double RoundTo(double value, double step) { return std::round(value / step) * step; }
-
-std::string Num(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 const char* DirectionName(int direction) { return direction < 0 ? "left" : "right"; }
 
@@ -603,14 +595,16 @@ std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config
     const Fmvss126Figures& f = r.figures;
     const std::string mark_1000 = f.pass_1000 ? "" : " **x**";
     const std::string mark_1750 = f.pass_1750 ? "" : " **x**";
-    const std::string disp = f.displacement_applies ? Num(f.lateral_displacement_m, 2) +
-                                                          (f.pass_displacement ? "" : " **x**")
-                                                    : "(" + Num(f.lateral_displacement_m, 2) + ")";
-    out += std::string("| ") + DirectionName(r.direction) + " | " + Num(r.multiple, 2) + " | " +
-           Num(r.amplitude_deg, 1) + " | " + RunStatusName(r.status) + " | " +
-           Num(f.events.bos_s, 3) + " | " + Num(f.events.cos_s, 3) + " | " + Num(f.peak.value, 2) +
-           " | " + Num(100.0 * f.ratio_1000, 1) + mark_1000 + " | " + Num(100.0 * f.ratio_1750, 1) +
-           mark_1750 + " | " + disp + " | " + Num(f.ground_lateral_displacement_m, 2) + " | " +
+    const std::string disp =
+        f.displacement_applies
+            ? FixedOrDash(f.lateral_displacement_m, 2) + (f.pass_displacement ? "" : " **x**")
+            : "(" + FixedOrDash(f.lateral_displacement_m, 2) + ")";
+    out += std::string("| ") + DirectionName(r.direction) + " | " + FixedOrDash(r.multiple, 2) +
+           " | " + FixedOrDash(r.amplitude_deg, 1) + " | " + RunStatusName(r.status) + " | " +
+           FixedOrDash(f.events.bos_s, 3) + " | " + FixedOrDash(f.events.cos_s, 3) + " | " +
+           FixedOrDash(f.peak.value, 2) + " | " + FixedOrDash(100.0 * f.ratio_1000, 1) + mark_1000 +
+           " | " + FixedOrDash(100.0 * f.ratio_1750, 1) + mark_1750 + " | " + disp + " | " +
+           FixedOrDash(f.ground_lateral_displacement_m, 2) + " | " +
            (f.pass ? "PASS" : "**FAIL**") + " | " + f.note + " |\n";
   }
   char line[256];
@@ -634,13 +628,15 @@ std::string Fmvss126SisMarkdown(const std::vector<Fmvss126Result>& results) {
     for (const SisRun& r : res.sis) {
       const SisFigures& f = r.figures;
       out += "| " + res.controller + " | " + DirectionName(f.direction) + " | " +
-             RunStatusName(r.status) + " | " + (f.ok ? Num(f.a_deg, 1) : "- (" + f.error + ")") +
-             " | " + Num(f.fit.slope, 4) + " | " + Num(f.fit.intercept, 4) + " | " +
-             Num(f.fit.r_squared, 5) + " | " + std::to_string(f.fit.n) + " | " +
-             Num(f.window_from_s, 2) + " - " + Num(f.window_to_s, 2) + " | " +
-             Num(f.min_speed_kmh, 2) + " - " + Num(f.max_speed_kmh, 2) + " |\n";
+             RunStatusName(r.status) + " | " +
+             (f.ok ? FixedOrDash(f.a_deg, 1) : "- (" + f.error + ")") + " | " +
+             FixedOrDash(f.fit.slope, 4) + " | " + FixedOrDash(f.fit.intercept, 4) + " | " +
+             FixedOrDash(f.fit.r_squared, 5) + " | " + std::to_string(f.fit.n) + " | " +
+             FixedOrDash(f.window_from_s, 2) + " - " + FixedOrDash(f.window_to_s, 2) + " | " +
+             FixedOrDash(f.min_speed_kmh, 2) + " - " + FixedOrDash(f.max_speed_kmh, 2) + " |\n";
     }
-    out += "| " + res.controller + " | **A** | | **" + Num(res.a_deg, 1) + "** | | | | | | |\n";
+    out += "| " + res.controller + " | **A** | | **" + FixedOrDash(res.a_deg, 1) +
+           "** | | | | | | |\n";
   }
   return out;
 }

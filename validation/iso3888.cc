@@ -6,21 +6,14 @@
 #include <memory>
 
 #include "model/io/csv.h"
+#include "model/units.h"
 #include "validation/fmvss126.h"
+#include "validation/report.h"
 
 namespace yawlab {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 constexpr double kMaxConeSpacing_m = 3.0;
 constexpr double kPathSpacing_m = 0.25;
-
-std::string Num(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 TrackSection Gated(int number, double start_x_m, double length_m, double left_y_m,
                    double right_y_m) {
@@ -359,11 +352,12 @@ std::string TrackMarkdown(const Track& track) {
       "| section | x from (m) | x to (m) | length (m) | lane width (m) | left boundary y (m) | "
       "right boundary y (m) | centre y (m) |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const TrackSection& s : track.sections) {
-    out += "| " + std::to_string(s.number) + " | " + Num(s.start_x_m, 2) + " | " +
-           Num(s.end_x_m(), 2) + " | " + Num(s.length_m, 2) + " | " +
-           (s.gated ? Num(s.width_m(), 3) : "(free)") + " | " +
-           (s.gated ? Num(s.left_y_m, 3) : "") + " | " + (s.gated ? Num(s.right_y_m, 3) : "") +
-           " | " + (s.gated ? Num(s.centre_y_m(), 3) : "") + " |\n";
+    out += "| " + std::to_string(s.number) + " | " + FixedOrDash(s.start_x_m, 2) + " | " +
+           FixedOrDash(s.end_x_m(), 2) + " | " + FixedOrDash(s.length_m, 2) + " | " +
+           (s.gated ? FixedOrDash(s.width_m(), 3) : "(free)") + " | " +
+           (s.gated ? FixedOrDash(s.left_y_m, 3) : "") + " | " +
+           (s.gated ? FixedOrDash(s.right_y_m, 3) : "") + " | " +
+           (s.gated ? FixedOrDash(s.centre_y_m(), 3) : "") + " |\n";
   }
   out += "\n(y is SAE ground y, positive to the right; the lane change goes to the left.)\n";
   return out;

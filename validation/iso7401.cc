@@ -5,12 +5,11 @@
 #include <cstdio>
 #include <memory>
 
+#include "model/units.h"
 #include "validation/driver_model.h"
 
 namespace yawlab {
 namespace {
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kRadToDeg = 180.0 / kPi;
 
 double Mean(const std::vector<double>& t, const std::vector<double>& v, double from_s, double to_s,
             int* n_out) {

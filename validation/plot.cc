@@ -6,10 +6,10 @@
 #include <cstdlib>
 
 #include "model/io/atomic_file.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
-constexpr double kRadToDeg = 57.29577951308232;
 
 std::string Quote(const std::string& s) {
   std::string out = "'";

@@ -5,10 +5,10 @@
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 nlohmann::json NumberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -88,6 +88,13 @@ void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
   EnsureDirectory(dir);
   WriteFileAtomic(dir + "/trace.csv", TraceCsv(result));
   WriteFileAtomic(dir + "/metrics.json", MetricsJson(result, scenario).dump(2) + "\n");
+}
+
+std::string FixedOrDash(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
 }
 
 }  // namespace yawlab

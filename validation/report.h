@@ -15,6 +15,9 @@ std::string TraceCsv(const SimulationResult& result);
 nlohmann::json MetricsJson(const SimulationResult& result, const Scenario& scenario);
 std::string SummaryText(const SimulationResult& result, const Scenario& scenario);
 
+// `v` with `digits` decimals, "-" when it is not finite: the cell format of every report table.
+std::string FixedOrDash(double v, int digits);
+
 // Writes DIR/trace.csv and DIR/metrics.json, each atomically; creates DIR.
 void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
                      const Scenario& scenario);

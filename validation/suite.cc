@@ -10,20 +10,12 @@
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
 #include "model/io/scenario_io.h"
+#include "model/units.h"
 #include "validation/plot.h"
 #include "validation/report.h"
 
 namespace yawlab {
 namespace {
-
-constexpr double kRadToDeg = 57.29577951308232;
-
-std::string Num(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 std::string CsvText(std::string s) {
   for (char& c : s) {
@@ -52,9 +44,9 @@ std::string MuTag(double mu) {
 std::string Cones(int n) { return std::to_string(n) + (n == 1 ? " cone" : " cones"); }
 
 std::string SpeedText(const SpeedSearch& s, const LaneChangeConfig& c) {
-  if (s.passed_at_max) return ">= " + Num(c.max_speed_kmh, 0);
-  if (!std::isfinite(s.highest_passed_kmh)) return "< " + Num(c.min_speed_kmh, 0);
-  return Num(s.highest_passed_kmh, 0);
+  if (s.passed_at_max) return ">= " + FixedOrDash(c.max_speed_kmh, 0);
+  if (!std::isfinite(s.highest_passed_kmh)) return "< " + FixedOrDash(c.min_speed_kmh, 0);
+  return FixedOrDash(s.highest_passed_kmh, 0);
 }
 
 // One plot to draw in the last stage.
@@ -357,8 +349,8 @@ SuiteResult RunSuite(const SuiteOptions& options) {
           const SpeedSearch& s = c.lane_change[part * n_mu + mi];
           std::string tried;
           for (const LaneChangeRun& r : s.runs) {
-            tried +=
-                (tried.empty() ? "" : " ") + Num(r.entry_speed_kmh, 0) + (r.passed ? "+" : "-");
+            tried += (tried.empty() ? "" : " ") + FixedOrDash(r.entry_speed_kmh, 0) +
+                     (r.passed ? "+" : "-");
             runs +=
                 std::string(PartTag(s.part)) + "," + FormatCsvNumber(s.mu) + "," + c.label + "," +
                 FormatCsvNumber(r.entry_speed_kmh) + "," +
@@ -385,13 +377,13 @@ SuiteResult RunSuite(const SuiteOptions& options) {
         const std::string stem = std::string(PartTag(s.part)) + "_" + MuTag(s.mu) + "_" + c.label;
         PlotJob job;
         job.path = ldir + "/" + stem + ".png";
-        job.spec.title = std::string(PartShort(s.part)) + ", mu = " + Num(s.mu, 2) + ", " +
+        job.spec.title = std::string(PartShort(s.part)) + ", mu = " + FixedOrDash(s.mu, 2) + ", " +
                          c.label + ": highest pass and first fail";
         job.spec.x_label = "x (m)";
         job.spec.y_label = "lateral position (m, positive to the left)";
         const Track& track = tracks[part];
-        job.spec.extra_commands = {"set xrange [" + Num(track.start_x_m - 10.0, 0) + ":" +
-                                       Num(track.end_x_m() + 30.0, 0) + "]",
+        job.spec.extra_commands = {"set xrange [" + FixedOrDash(track.start_x_m - 10.0, 0) + ":" +
+                                       FixedOrDash(track.end_x_m() + 30.0, 0) + "]",
                                    "set yrange [-2.5:6.5]"};
         job.spec.series.push_back({ldir + "/cones_" + PartTag(s.part) + ".csv", "x_m", "y_m",
                                    "cones", -1.0, "points pt 7 ps 0.8 lc rgb 'orange'"});
@@ -399,11 +391,11 @@ SuiteResult RunSuite(const SuiteOptions& options) {
           if (r->trace.empty()) continue;
           const bool pass = r == &s.best;
           const std::string path =
-              ldir + "/paths/" + stem + "_" + Num(r->entry_speed_kmh, 0) + "kmh.csv";
+              ldir + "/paths/" + stem + "_" + FixedOrDash(r->entry_speed_kmh, 0) + "kmh.csv";
           write(path, BodyPathCsv(r->trace, plant, body));
           r->trace.clear();
           const std::string color = pass ? "lc rgb '#1f77b4'" : "lc rgb '#d62728'";
-          const std::string what = Num(r->entry_speed_kmh, 0) + " km/h " +
+          const std::string what = FixedOrDash(r->entry_speed_kmh, 0) + " km/h " +
                                    (pass ? "pass" : "fail (" + Cones(r->cones.cones_hit) + ")");
           job.spec.series.push_back(
               {path, "x_m", "y_m", "CG " + what, -1.0, "lines lw 2 " + color});
@@ -535,9 +527,10 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   md +=
       ".\n\nThe standard tests run on the base scenario's plant (its nominal vehicle with the "
       "plant factors";
-  for (const auto& [field, factor] : base.plant_factors) md += " " + field + " x" + Num(factor, 2);
-  md += "), integration step " + Num(base.dt_s * 1000.0, 2) + " ms, controller step " +
-        Num(base.controller_dt_s * 1000.0, 2) +
+  for (const auto& [field, factor] : base.plant_factors)
+    md += " " + field + " x" + FixedOrDash(factor, 2);
+  md += "), integration step " + FixedOrDash(base.dt_s * 1000.0, 2) + " ms, controller step " +
+        FixedOrDash(base.controller_dt_s * 1000.0, 2) +
         " ms. Every figure below is what this build "
         "measured; the definitions and simplifications are those of validation/fmvss126.h, "
         "iso3888.h, iso7401.h and driver_model.h, summarised in each section.\n\n";
@@ -557,22 +550,23 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   // 2. FMVSS 126.
   const Fmvss126Config& fc = options.fmvss126;
   md += "## 2. FMVSS 126 / UN GTR 8 sine with dwell\n\n";
-  md += "Slowly increasing steer at " + Num(fc.speed_kmh, 0) +
+  md += "Slowly increasing steer at " + FixedOrDash(fc.speed_kmh, 0) +
         " km/h held by the PI speed "
         "holder, " +
-        Num(fc.sis_rate_deg_per_s, 1) +
+        FixedOrDash(fc.sis_rate_deg_per_s, 1) +
         " deg/s, one run per direction; A = the "
         "steering-wheel angle at |ay| = " +
-        Num(fc.target_g, 2) +
+        FixedOrDash(fc.target_g, 2) +
         " g of the least-squares line "
         "of ay against steering over " +
-        Num(fc.regression_low_g, 3) + " g <= |ay| <= " + Num(fc.regression_high_g, 3) +
+        FixedOrDash(fc.regression_low_g, 3) +
+        " g <= |ay| <= " + FixedOrDash(fc.regression_high_g, 3) +
         " g (before |ay| first exceeds the upper end), each "
         "direction rounded to 0.1 deg, A their mean magnitude. Sine with dwell: " +
-        Num(fc.frequency_hz, 1) + " Hz, " + Num(fc.dwell_s * 1000.0, 0) +
+        FixedOrDash(fc.frequency_hz, 1) + " Hz, " + FixedOrDash(fc.dwell_s * 1000.0, 0) +
         " ms dwell, coasting "
         "from " +
-        Num(fc.speed_kmh, 0) + " km/h on mu = " + Num(base.friction.mu, 2) +
+        FixedOrDash(fc.speed_kmh, 0) + " km/h on mu = " + FixedOrDash(base.friction.mu, 2) +
         ", amplitudes 1.5A, 2A, ... up to max(6.5A, 270 deg) (300 deg cap), left "
         "(counter-clockwise) first, then right. Processing (S7.11): 200 Hz trace; 12-pole "
         "phaseless Butterworth at 10 Hz (steering) and 6 Hz (yaw rate, ay); zeroing over the 1 s "
@@ -591,10 +585,10 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     std::string failing;
     for (const SwdRun& r : c.fmvss126.runs) {
       if (r.figures.pass) continue;
-      failing +=
-          (failing.empty() ? "" : ", ") + Num(r.multiple, 2) + "A " + (r.direction < 0 ? "L" : "R");
+      failing += (failing.empty() ? "" : ", ") + FixedOrDash(r.multiple, 2) + "A " +
+                 (r.direction < 0 ? "L" : "R");
     }
-    md += "| " + c.label + " | " + Num(c.fmvss126.a_deg, 1) + " | " +
+    md += "| " + c.label + " | " + FixedOrDash(c.fmvss126.a_deg, 1) + " | " +
           std::to_string(c.fmvss126.runs.size()) + " | " + std::to_string(c.fmvss126.passed()) +
           " | " + std::to_string(c.fmvss126.failed()) + " | " +
           (c.fmvss126.error.empty() ? failing : c.fmvss126.error) + " |\n";
@@ -605,7 +599,8 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   md += plot_link(ratio_plot.path) + plot_link(disp_plot.path) + plot_link(swd_yaw_plot.path) +
         plot_link(swd_steer_plot.path);
   for (const SuiteControllerResult& c : result.controllers) {
-    md += "### FMVSS 126 runs: " + c.label + " (A = " + Num(c.fmvss126.a_deg, 1) + " deg)\n\n";
+    md += "### FMVSS 126 runs: " + c.label + " (A = " + FixedOrDash(c.fmvss126.a_deg, 1) +
+          " deg)\n\n";
     md += Fmvss126RunsMarkdown(c.fmvss126, fc) + "\n";
   }
 
@@ -614,25 +609,25 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   const PreviewDriverConfig& dc = lc.driver;
   md += "## 3. ISO 3888-1 double lane change and ISO 3888-2 obstacle avoidance\n\n";
   md += "Body (our assumption; Table 1 gives only the track): width W = track + 0.30 m = " +
-        Num(body.width_m, 2) + " m, overhangs " + Num(body.front_overhang_m, 2) +
+        FixedOrDash(body.width_m, 2) + " m, overhangs " + FixedOrDash(body.front_overhang_m, 2) +
         " m ahead of "
         "the front axle and " +
-        Num(body.rear_overhang_m, 2) + " m behind the rear axle (length " +
-        Num(plant.wheelbase_m() + body.front_overhang_m + body.rear_overhang_m, 2) +
+        FixedOrDash(body.rear_overhang_m, 2) + " m behind the rear axle (length " +
+        FixedOrDash(plant.wheelbase_m() + body.front_overhang_m + body.rear_overhang_m, 2) +
         " m). A cone is hit when a body corner, within a gated section, is beyond that section's "
         "boundary in that cone's share of it (cones every <= 3 m). ISO 3888-1: speed held "
         "throughout; ISO 3888-2: speed held up to the entry, then coasting. Driver: single-point "
         "preview (preview time " +
-        Num(dc.preview_time_s, 2) + " s, at least " + Num(dc.min_preview_m, 1) +
-        " m), path-curvature feed-forward " + Num(dc.feedforward_time_s, 2) +
-        " s ahead, course damping k_h = " + Num(dc.heading_gain, 2) +
-        ", inner yaw-rate loop k_r = " + Num(dc.yaw_rate_gain_s, 2) + " s, steering lag " +
-        Num(dc.steer_lag_s, 2) +
+        FixedOrDash(dc.preview_time_s, 2) + " s, at least " + FixedOrDash(dc.min_preview_m, 1) +
+        " m), path-curvature feed-forward " + FixedOrDash(dc.feedforward_time_s, 2) +
+        " s ahead, course damping k_h = " + FixedOrDash(dc.heading_gain, 2) +
+        ", inner yaw-rate loop k_r = " + FixedOrDash(dc.yaw_rate_gain_s, 2) + " s, steering lag " +
+        FixedOrDash(dc.steer_lag_s, 2) +
         " s, following the lane centres joined by "
         "half-cosine blends across the free sections; it starts " +
-        Num(lc.run_up_m, 0) +
+        FixedOrDash(lc.run_up_m, 0) +
         " m before section 1. Highest entry speed passed: bisection on whole km/h between " +
-        Num(lc.min_speed_kmh, 0) + " and " + Num(lc.max_speed_kmh, 0) +
+        FixedOrDash(lc.min_speed_kmh, 0) + " and " + FixedOrDash(lc.max_speed_kmh, 0) +
         " km/h (every speed "
         "tried is listed: + pass, - fail). The numbers rate the car, its controller and this one "
         "fixed driver together; they are not a professional driver's figures.\n\n";
@@ -646,7 +641,7 @@ SuiteResult RunSuite(const SuiteOptions& options) {
         const SpeedSearch& s = c.lane_change[part * n_mu + mi];
         std::string tried;
         for (const LaneChangeRun& r : s.runs) {
-          tried += (tried.empty() ? "" : ", ") + Num(r.entry_speed_kmh, 0) +
+          tried += (tried.empty() ? "" : ", ") + FixedOrDash(r.entry_speed_kmh, 0) +
                    (r.passed ? " +"
                              : " - (" + Cones(r.cones.cones_hit) +
                                    (r.status == RunStatus::kCompleted
@@ -654,8 +649,8 @@ SuiteResult RunSuite(const SuiteOptions& options) {
                                         : std::string(", ") + RunStatusName(r.status)) +
                                    ")");
         }
-        md += std::string("| ") + PartShort(s.part) + " | " + Num(s.mu, 2) + " | " + c.label +
-              " | **" + SpeedText(s, lc) + "** | " + tried + " |\n";
+        md += std::string("| ") + PartShort(s.part) + " | " + FixedOrDash(s.mu, 2) + " | " +
+              c.label + " | **" + SpeedText(s, lc) + "** | " + tried + " |\n";
       }
     }
   }
@@ -670,20 +665,21 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   const Iso7401Config& sc = options.iso7401;
   const Iso4138Config& rc = options.iso4138;
   md += "## 4. ISO 7401 step steer and ISO 4138 understeer gradient\n\n";
-  md += "ISO 4138: " + Num(rc.speed_kmh, 0) + " km/h held, steering ramped at " +
-        Num(rc.rate_deg_per_s, 2) +
+  md += "ISO 4138: " + FixedOrDash(rc.speed_kmh, 0) + " km/h held, steering ramped at " +
+        FixedOrDash(rc.rate_deg_per_s, 2) +
         " deg/s up to 2A; the steering-wheel angle gradient is the slope of "
         "steering against ay over " +
-        Num(rc.fit_low_mps2, 1) + " to " + Num(rc.fit_high_mps2, 1) +
+        FixedOrDash(rc.fit_low_mps2, 1) + " to " + FixedOrDash(rc.fit_high_mps2, 1) +
         " m/s^2; U = gradient / i_s - l / v^2 (deg of road-wheel angle per g; negative = "
         "oversteer). ISO 7401: " +
-        Num(sc.speed_kmh, 0) + " km/h held, steering ramped in " + Num(sc.rise_s, 2) +
-        " s to the angle that gives a steady-state ay of " + Num(sc.target_ay_mps2, 1) +
-        " m/s^2 (within " + Num(sc.ay_tolerance_mps2, 2) +
-        " m/s^2, rescaled from the ISO 4138 ramp's angle), held " + Num(sc.hold_s, 1) +
+        FixedOrDash(sc.speed_kmh, 0) + " km/h held, steering ramped in " +
+        FixedOrDash(sc.rise_s, 2) + " s to the angle that gives a steady-state ay of " +
+        FixedOrDash(sc.target_ay_mps2, 1) + " m/s^2 (within " +
+        FixedOrDash(sc.ay_tolerance_mps2, 2) +
+        " m/s^2, rescaled from the ISO 4138 ramp's angle), held " + FixedOrDash(sc.hold_s, 1) +
         " s; steady state = mean over "
         "the last " +
-        Num(sc.steady_window_s, 1) +
+        FixedOrDash(sc.steady_window_s, 1) +
         " s; times from the instant the steering "
         "reaches 50 % (response time: to 90 % of the steady state; peak time: to the first peak "
         "above it); drift = change of the response across the steady window, in % of it.\n\n";
@@ -693,10 +689,11 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   for (const SuiteControllerResult& c : result.controllers) {
     for (const Iso4138Result& r : c.iso4138) {
       md += "| " + c.label + " | " + (r.direction < 0 ? "left" : "right") + " | " +
-            (r.ok ? Num(r.understeer_gradient_deg_per_g, 3) : "- (" + r.error + ")") + " | " +
-            Num(r.steer_gradient_deg_per_g, 2) + " | " + Num(r.ackermann_gradient_deg_per_g, 2) +
-            " | " + Num(r.fit.r_squared, 5) + " | " + Num(r.mean_speed_mps * 3.6, 1) + " | " +
-            Num(r.max_ay_mps2, 2) + " |\n";
+            (r.ok ? FixedOrDash(r.understeer_gradient_deg_per_g, 3) : "- (" + r.error + ")") +
+            " | " + FixedOrDash(r.steer_gradient_deg_per_g, 2) + " | " +
+            FixedOrDash(r.ackermann_gradient_deg_per_g, 2) + " | " +
+            FixedOrDash(r.fit.r_squared, 5) + " | " + FixedOrDash(r.mean_speed_mps * 3.6, 1) +
+            " | " + FixedOrDash(r.max_ay_mps2, 2) + " |\n";
     }
   }
   md +=
@@ -707,13 +704,16 @@ SuiteResult RunSuite(const SuiteOptions& options) {
       "(%) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const SuiteControllerResult& c : result.controllers) {
     const Iso7401Result& s = c.iso7401;
-    md += "| " + c.label + " | " + Num(s.amplitude_deg, 2) + " | " + std::to_string(s.runs) +
-          " | " + Num(s.yaw_rate.steady_value, 3) + " | " + Num(s.yaw_rate.gain, 4) + " | " +
-          Num(s.yaw_rate.response_time_s, 3) + " | " + Num(s.yaw_rate.peak_time_s, 3) + " | " +
-          Num(100.0 * s.yaw_rate.overshoot, 1) + " | " + Num(100.0 * s.yaw_rate.steady_drift, 2) +
-          " | " + Num(s.ay.steady_value, 3) + " | " + Num(s.ay.gain, 4) + " | " +
-          Num(s.ay.response_time_s, 3) + " | " + Num(s.ay.peak_time_s, 3) + " | " +
-          Num(100.0 * s.ay.overshoot, 1) + " | " + Num(100.0 * s.ay.steady_drift, 2) + " |\n";
+    md += "| " + c.label + " | " + FixedOrDash(s.amplitude_deg, 2) + " | " +
+          std::to_string(s.runs) + " | " + FixedOrDash(s.yaw_rate.steady_value, 3) + " | " +
+          FixedOrDash(s.yaw_rate.gain, 4) + " | " + FixedOrDash(s.yaw_rate.response_time_s, 3) +
+          " | " + FixedOrDash(s.yaw_rate.peak_time_s, 3) + " | " +
+          FixedOrDash(100.0 * s.yaw_rate.overshoot, 1) + " | " +
+          FixedOrDash(100.0 * s.yaw_rate.steady_drift, 2) + " | " +
+          FixedOrDash(s.ay.steady_value, 3) + " | " + FixedOrDash(s.ay.gain, 4) + " | " +
+          FixedOrDash(s.ay.response_time_s, 3) + " | " + FixedOrDash(s.ay.peak_time_s, 3) + " | " +
+          FixedOrDash(100.0 * s.ay.overshoot, 1) + " | " +
+          FixedOrDash(100.0 * s.ay.steady_drift, 2) + " |\n";
     if (!s.yaw_rate.ok && !s.yaw_rate.error.empty()) {
       md += "| " + c.label + ": " + s.yaw_rate.error + " | | | | | | | | | | | | | | |\n";
     }

@@ -4,11 +4,10 @@
 
 #include "model/io/errors.h"
 #include "model/io/json_reader.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
-
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 // The optional sections of a controller file. Their numeric keys come from NumericFields; the
 // booleans, enums and degree-valued limits are read by hand below.
@@ -184,11 +183,12 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
   }
   if (JsonObjectReader* s = section("actuators")) {
     spec.limits.afs_max_rad =
-        s->NumberOr("afs_max_deg", spec.limits.afs_max_rad / kDeg, 0.0, 45.0, "deg") * kDeg;
+        s->NumberOr("afs_max_deg", spec.limits.afs_max_rad / kDegToRad, 0.0, 45.0, "deg") *
+        kDegToRad;
     spec.limits.afs_rate_max_radps =
-        s->NumberOr("afs_rate_max_deg_per_s", spec.limits.afs_rate_max_radps / kDeg, 0.1, 10000.0,
-                    "deg/s") *
-        kDeg;
+        s->NumberOr("afs_rate_max_deg_per_s", spec.limits.afs_rate_max_radps / kDegToRad, 0.1,
+                    10000.0, "deg/s") *
+        kDegToRad;
   }
   spec.msmc.limits = spec.limits;
   spec.mac.limits = spec.limits;
@@ -233,8 +233,8 @@ nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
       msmc ? spec.msmc.observer.saturation_weighting : spec.mac.observer.saturation_weighting;
   j["observer"]["beta_source"] =
       (msmc ? spec.msmc.use_true_beta : spec.mac.use_true_beta) ? "truth" : "observer";
-  j["actuators"]["afs_max_deg"] = spec.limits.afs_max_rad / kDeg;
-  j["actuators"]["afs_rate_max_deg_per_s"] = spec.limits.afs_rate_max_radps / kDeg;
+  j["actuators"]["afs_max_deg"] = spec.limits.afs_max_rad / kDegToRad;
+  j["actuators"]["afs_rate_max_deg_per_s"] = spec.limits.afs_rate_max_radps / kDegToRad;
   if (!spec.provenance.is_null()) j["provenance"] = spec.provenance;
   return j;
 }
