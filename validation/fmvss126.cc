@@ -446,21 +446,30 @@ std::vector<SwdAmplitude> SwdAmplitudes(double a_deg, const Fmvss126Config& conf
   return out;
 }
 
-Scenario SlowlyIncreasingSteerScenario(const Scenario& base, int direction,
-                                       const Fmvss126Config& config) {
+Scenario IncreasingSteerScenario(const Scenario& base, double speed_kmh, double start_s,
+                                 double signed_rate_deg_per_s, double max_steer_deg,
+                                 double log_dt_s) {
   Scenario s = base;
-  s.name = std::string("fmvss126_sis_") + DirectionName(direction);
-  s.description = "FMVSS 126 slowly increasing steer, speed held";
-  s.initial_speed_mps = config.speed_kmh / 3.6;
+  s.initial_speed_mps = speed_kmh / 3.6;
   s.steering = SteeringProfile();
   s.steering.kind = SteeringProfile::Kind::kIncreasing;
-  s.steering.start_s = config.sis_start_s;
-  s.steering.rate_deg_per_s = direction * config.sis_rate_deg_per_s;
-  s.steering.amplitude_deg = config.sis_max_steer_deg;
-  s.duration_s = config.sis_start_s + config.sis_max_steer_deg / config.sis_rate_deg_per_s + 0.5;
-  s.log_dt_s = config.log_dt_s;
-  s.score_from_s = config.sis_start_s;
+  s.steering.start_s = start_s;
+  s.steering.rate_deg_per_s = signed_rate_deg_per_s;
+  s.steering.amplitude_deg = max_steer_deg;
+  s.duration_s = start_s + max_steer_deg / std::abs(signed_rate_deg_per_s) + 0.5;
+  s.log_dt_s = log_dt_s;
+  s.score_from_s = start_s;
   s.drive_torque_Nm = 0.0;
+  return s;
+}
+
+Scenario SlowlyIncreasingSteerScenario(const Scenario& base, int direction,
+                                       const Fmvss126Config& config) {
+  Scenario s = IncreasingSteerScenario(base, config.speed_kmh, config.sis_start_s,
+                                       direction * config.sis_rate_deg_per_s,
+                                       config.sis_max_steer_deg, config.log_dt_s);
+  s.name = std::string("fmvss126_sis_") + DirectionName(direction);
+  s.description = "FMVSS 126 slowly increasing steer, speed held";
   return s;
 }
 

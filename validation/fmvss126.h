@@ -202,6 +202,13 @@ struct SwdAmplitude {
 };
 std::vector<SwdAmplitude> SwdAmplitudes(double a_deg, const Fmvss126Config& config);
 
+// A slowly increasing steer at constant speed, built from `base` (vehicle, plant, road): from
+// start_s at signed_rate_deg_per_s up to max_steer_deg, then 0.5 s more; no drive torque, scored
+// from start_s. FMVSS 126's SIS and ISO 4138's ramp are both this run.
+Scenario IncreasingSteerScenario(const Scenario& base, double speed_kmh, double start_s,
+                                 double signed_rate_deg_per_s, double max_steer_deg,
+                                 double log_dt_s);
+
 // The runs' scenarios, built from `base` (vehicle, plant, road): the SIS with the ramp in
 // `direction`, and the SWD of signed amplitude (negative: counter-clockwise first).
 Scenario SlowlyIncreasingSteerScenario(const Scenario& base, int direction,

@@ -160,19 +160,11 @@ Iso7401Result RunStepSteerAtTargetAy(const Scenario& base, const ControllerSpec&
 }
 
 Scenario SteadyStateRampScenario(const Scenario& base, int direction, const Iso4138Config& config) {
-  Scenario s = base;
+  Scenario s = IncreasingSteerScenario(base, config.speed_kmh, config.start_s,
+                                       direction * config.rate_deg_per_s, config.max_steer_deg,
+                                       config.log_dt_s);
   s.name = direction < 0 ? "iso4138_ramp_left" : "iso4138_ramp_right";
   s.description = "ISO 4138 constant speed, slowly increasing steer";
-  s.initial_speed_mps = config.speed_kmh / 3.6;
-  s.steering = SteeringProfile();
-  s.steering.kind = SteeringProfile::Kind::kIncreasing;
-  s.steering.start_s = config.start_s;
-  s.steering.rate_deg_per_s = direction * config.rate_deg_per_s;
-  s.steering.amplitude_deg = config.max_steer_deg;
-  s.duration_s = config.start_s + config.max_steer_deg / config.rate_deg_per_s + 0.5;
-  s.log_dt_s = config.log_dt_s;
-  s.score_from_s = config.start_s;
-  s.drive_torque_Nm = 0.0;
   return s;
 }
 

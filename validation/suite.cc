@@ -55,6 +55,15 @@ struct PlotJob {
   std::string path;
 };
 
+PlotJob MakePlotJob(std::string path, std::string title, std::string x_label, std::string y_label) {
+  PlotJob job;
+  job.path = std::move(path);
+  job.spec.title = std::move(title);
+  job.spec.x_label = std::move(x_label);
+  job.spec.y_label = std::move(y_label);
+  return job;
+}
+
 std::string Relative(const std::string& path, const std::string& out_dir) {
   return path.compare(0, out_dir.size() + 1, out_dir + "/") == 0 ? path.substr(out_dir.size() + 1)
                                                                  : path;
@@ -252,34 +261,31 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     }
     write(fdir + "/fmvss126_sis.csv", sis);
   }
-  PlotJob ratio_plot, disp_plot, swd_yaw_plot, swd_steer_plot;
-  ratio_plot.path = fdir + "/fmvss126_yaw_rate_ratios.png";
-  ratio_plot.spec.title =
-      "FMVSS 126: yaw rate after COS as a share of the first peak after reversal";
-  ratio_plot.spec.x_label = "steering-wheel amplitude (deg)";
-  ratio_plot.spec.y_label = "yaw-rate ratio (%)";
+  PlotJob ratio_plot =
+      MakePlotJob(fdir + "/fmvss126_yaw_rate_ratios.png",
+                  "FMVSS 126: yaw rate after COS as a share of the first peak after reversal",
+                  "steering-wheel amplitude (deg)", "yaw-rate ratio (%)");
   ratio_plot.spec.extra_commands = {
       "set yrange [-20:120]",
       "set arrow from graph 0, first 35 to graph 1, first 35 nohead dt 2 lc rgb 'black'",
       "set arrow from graph 0, first 20 to graph 1, first 20 nohead dt 3 lc rgb 'black'",
       "set label 'limit COS+1.000 s (35 %)' at graph 0.01, first 38",
       "set label 'limit COS+1.750 s (20 %)' at graph 0.01, first 16"};
-  disp_plot.path = fdir + "/fmvss126_lateral_displacement.png";
-  disp_plot.spec.title = "FMVSS 126: lateral displacement at BOS + 1.07 s (double integral of ay)";
-  disp_plot.spec.x_label = "amplitude (multiples of A)";
-  disp_plot.spec.y_label = "lateral displacement (m)";
+  PlotJob disp_plot =
+      MakePlotJob(fdir + "/fmvss126_lateral_displacement.png",
+                  "FMVSS 126: lateral displacement at BOS + 1.07 s (double integral of ay)",
+                  "amplitude (multiples of A)", "lateral displacement (m)");
   disp_plot.spec.extra_commands = {
       "set arrow from graph 0, first 1.83 to graph 1, first 1.83 nohead dt 2 lc rgb 'black'",
       "set arrow from first 5, graph 0 to first 5, graph 1 nohead dt 3 lc rgb 'black'",
       "set label '1.83 m from 5A' at first 5.1, first 1.9"};
-  swd_yaw_plot.path = fdir + "/fmvss126_yaw_rate_traces.png";
-  swd_yaw_plot.spec.title = "FMVSS 126: yaw rate of left runs near 5A and at the final amplitude";
-  swd_yaw_plot.spec.x_label = "t (s)";
-  swd_yaw_plot.spec.y_label = "yaw rate (deg/s)";
-  swd_steer_plot.path = fdir + "/fmvss126_steering_traces.png";
-  swd_steer_plot.spec.title = "FMVSS 126: steering-wheel angle of the same runs";
-  swd_steer_plot.spec.x_label = "t (s)";
-  swd_steer_plot.spec.y_label = "steering-wheel angle (deg)";
+  PlotJob swd_yaw_plot =
+      MakePlotJob(fdir + "/fmvss126_yaw_rate_traces.png",
+                  "FMVSS 126: yaw rate of left runs near 5A and at the final amplitude", "t (s)",
+                  "yaw rate (deg/s)");
+  PlotJob swd_steer_plot = MakePlotJob(fdir + "/fmvss126_steering_traces.png",
+                                       "FMVSS 126: steering-wheel angle of the same runs", "t (s)",
+                                       "steering-wheel angle (deg)");
   for (SuiteControllerResult& c : result.controllers) {
     for (int direction : {-1, 1}) {
       const std::string name = c.label + (direction < 0 ? "_left" : "_right");
@@ -375,12 +381,11 @@ SuiteResult RunSuite(const SuiteOptions& options) {
       for (SuiteControllerResult& c : result.controllers) {
         SpeedSearch& s = c.lane_change[part * n_mu + mi];
         const std::string stem = std::string(PartTag(s.part)) + "_" + MuTag(s.mu) + "_" + c.label;
-        PlotJob job;
-        job.path = ldir + "/" + stem + ".png";
-        job.spec.title = std::string(PartShort(s.part)) + ", mu = " + FixedOrDash(s.mu, 2) + ", " +
-                         c.label + ": highest pass and first fail";
-        job.spec.x_label = "x (m)";
-        job.spec.y_label = "lateral position (m, positive to the left)";
+        PlotJob job =
+            MakePlotJob(ldir + "/" + stem + ".png",
+                        std::string(PartShort(s.part)) + ", mu = " + FixedOrDash(s.mu, 2) + ", " +
+                            c.label + ": highest pass and first fail",
+                        "x (m)", "lateral position (m, positive to the left)");
         const Track& track = tracks[part];
         job.spec.extra_commands = {"set xrange [" + FixedOrDash(track.start_x_m - 10.0, 0) + ":" +
                                        FixedOrDash(track.end_x_m() + 30.0, 0) + "]",
@@ -451,19 +456,13 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     write(sdir + "/iso7401_step.csv", step);
     write(sdir + "/iso4138.csv", ramp);
   }
-  PlotJob step_yaw, step_ay, ramp_plot;
-  step_yaw.path = sdir + "/iso7401_yaw_rate.png";
-  step_yaw.spec.title = "ISO 7401 step steer: yaw rate";
-  step_yaw.spec.x_label = "t (s)";
-  step_yaw.spec.y_label = "yaw rate (deg/s)";
-  step_ay.path = sdir + "/iso7401_lateral_acceleration.png";
-  step_ay.spec.title = "ISO 7401 step steer: lateral acceleration";
-  step_ay.spec.x_label = "t (s)";
-  step_ay.spec.y_label = "ay (m/s^2)";
-  ramp_plot.path = sdir + "/iso4138_steer_vs_ay.png";
-  ramp_plot.spec.title = "ISO 4138 slow ramp at 80 km/h: steering-wheel angle against ay";
-  ramp_plot.spec.x_label = "ay (m/s^2)";
-  ramp_plot.spec.y_label = "steering-wheel angle (deg)";
+  PlotJob step_yaw = MakePlotJob(sdir + "/iso7401_yaw_rate.png", "ISO 7401 step steer: yaw rate",
+                                 "t (s)", "yaw rate (deg/s)");
+  PlotJob step_ay = MakePlotJob(sdir + "/iso7401_lateral_acceleration.png",
+                                "ISO 7401 step steer: lateral acceleration", "t (s)", "ay (m/s^2)");
+  PlotJob ramp_plot = MakePlotJob(sdir + "/iso4138_steer_vs_ay.png",
+                                  "ISO 4138 slow ramp at 80 km/h: steering-wheel angle against ay",
+                                  "ay (m/s^2)", "steering-wheel angle (deg)");
   for (SuiteControllerResult& c : result.controllers) {
     if (!c.iso7401.trace.empty()) {
       SimulationResult sim;
