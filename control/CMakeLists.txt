@@ -3,6 +3,7 @@
 # coordination, the slip-controller lower layer, and the MAC baseline.
 add_library(yawlab_control
   actuators.cc
+  friction_estimator.cc
   mac.cc
   metrics.cc
   msmc.cc

@@ -63,6 +63,8 @@ struct ControllerDiagnostics {
                                           kNotApplicable};  // desired slip per braked wheel
   double beta_est_rad = kNotApplicable;                     // observer's sideslip
   double beta_dot_est_radps = kNotApplicable;
+  double mu_belief = kNotApplicable;              // the friction the controller believes
+  double yaw_rate_target_radps = kNotApplicable;  // what S2 tracks (r_d, less the sideslip term)
 };
 
 class Controller {

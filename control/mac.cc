@@ -107,6 +107,7 @@ void MacController::Reset(const Scenario& scenario) {
   observer_ = std::make_unique<SideslipObserver>(p_, config_.observer);
   slip_ = std::make_unique<SlipController>(p_, config_.slip);
   estimator_ = std::make_unique<AxleStiffnessEstimator>(p_, config_);
+  friction_ = std::make_unique<FrictionBelief>(p_, config_.friction);
   commanded_ = applied_ = ActuatorCommand{};
   saturated_ = false;
   filter_started_ = false;
@@ -128,9 +129,11 @@ void MacController::Applied(const ActuatorCommand& applied) {
 }
 
 ActuatorCommand MacController::Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) {
-  const double mu = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
   const double mz_brake = YawMomentOfBrakes(p_, applied_);
-  const ObserverOutput est = observer_->Update(m, mz_brake, mu, dt_s);
+  const ObserverOutput est = observer_->Update(m, mz_brake, friction_->Before(m), dt_s);
+  const double mu = friction_->After(
+      m, {est.beta_rad, est.fy_front_N, est.fy_rear_N, m.delta_driver_rad + applied_.afs_rad},
+      dt_s);
   const double vx = m.vx_mps, r = m.yaw_rate_radps;
   const double a = p_.cg_to_front_axle_m, b = p_.cg_to_rear_axle_m, l = a + b;
   const double ms_hs = p_.sprung_mass_kg * p_.roll_arm_m;
@@ -234,7 +237,8 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
       MakeModelFollowingDemand(model, target, config_.k_beta_per_s, config_.k_r_per_s);
 
   // 3. Coordination.
-  const double chi = config_.coordination.Chi(beta, beta_dot);
+  const double chi = CoordinationConfig::Chi(
+      config_.coordination.Coefficients(p_, mu, std::max(vx, p_.min_speed_mps)), beta, beta_dot);
   const double rho = config_.coordination.Rho(chi);
   ModelFollowingInput u{0.0, 0.0};  // the upper layer's input (before the paper split)
   double afs = 0.0, mz = 0.0;       // what goes to the actuators
@@ -287,6 +291,8 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
     d->mz_cmd_Nm = mz;
     d->beta_est_rad = beta_est;
     d->beta_dot_est_radps = beta_dot_est;
+    d->mu_belief = mu;
+    d->yaw_rate_target_radps = ref.yaw_rate_radps;
   }
   return command;
 }

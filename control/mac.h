@@ -108,6 +108,7 @@
 #include "control/actuators.h"
 #include "control/controller.h"
 #include "control/coordination.h"
+#include "control/friction_estimator.h"
 #include "control/observer.h"
 #include "control/slip_controller.h"
 #include "model/first_order_filter.h"
@@ -153,8 +154,8 @@ struct MacConfig {
   CoordinationConfig coordination;
   SlipControllerConfig slip;
   ObserverConfig observer;
-  bool use_true_beta = false;     // ablation: truth.beta_rad, truth.beta_dot_radps
-  double friction_belief = -1.0;  // < 0: the true mu under the front-left wheel, else this value
+  bool use_true_beta = false;  // ablation: truth.beta_rad, truth.beta_dot_radps
+  FrictionBeliefConfig friction;
 };
 
 // The linear bicycle model of section 2 above at stiffnesses (cf, cr) and speed vx, with the rear
@@ -244,6 +245,7 @@ class MacController final : public Controller {
   std::unique_ptr<SideslipObserver> observer_;
   std::unique_ptr<SlipController> slip_;
   std::unique_ptr<AxleStiffnessEstimator> estimator_;
+  std::unique_ptr<FrictionBelief> friction_;
   ActuatorCommand commanded_;  // the last command (to detect saturation in Applied())
   ActuatorCommand applied_;    // what the actuators applied over the last sample
   bool saturated_ = false;     // the last sample's command was not reached

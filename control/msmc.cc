@@ -24,6 +24,10 @@ const char* GainPlacementName(GainPlacement placement) {
   return placement == GainPlacement::kInside ? "inside" : "outside";
 }
 
+const char* SideslipChannelName(SideslipChannel channel) {
+  return channel == SideslipChannel::kYawRate ? "yaw_rate" : "lateral_force";
+}
+
 void SolveAllocation(const AllocationProblem& q, double* u1, double* u2) {
   // Normal equations of the stacked problem.
   const double a11 = q.ws1 * q.g11, a21 = q.ws2 * q.g21, a22 = q.ws2 * q.g22;
@@ -72,16 +76,22 @@ MsmcController::MsmcController(const MsmcConfig& config, std::string name)
 
 void MsmcController::Reset(const Scenario& scenario) {
   p_ = scenario.vehicle;
-  reference_ = std::make_unique<ReferenceModel>(p_, config_.reference_time_constant_s);
+  reference_ = std::make_unique<ReferenceModel>(p_, config_.reference_time_constant_s,
+                                                config_.reference_roll_steer);
   observer_ = std::make_unique<SideslipObserver>(p_, config_.observer);
   slip_ = std::make_unique<SlipController>(p_, config_.slip);
+  friction_ = std::make_unique<FrictionBelief>(p_, config_.friction);
   applied_ = ActuatorCommand();
   yaw_rate_filtered_ = 0.0;
+  brakes_engaged_ = config_.brake_engage_radps <= 0.0;
 }
 
 ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) {
-  const double mu = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
-  const ObserverOutput est = observer_->Update(m, YawMomentOfBrakes(p_, applied_), mu, dt_s);
+  const ObserverOutput est =
+      observer_->Update(m, YawMomentOfBrakes(p_, applied_), friction_->Before(m), dt_s);
+  const double delta_front = m.delta_driver_rad + applied_.afs_rad;
+  const double mu =
+      friction_->After(m, {est.beta_rad, est.fy_front_N, est.fy_rear_N, delta_front}, dt_s);
   const double beta = config_.use_true_beta ? m.truth.beta_rad : est.beta_rad;
   const double beta_dot = config_.use_true_beta ? m.truth.beta_dot_radps : est.beta_dot_radps;
   const double vx = std::max(m.vx_mps, p_.min_speed_mps);
@@ -92,30 +102,49 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   const BicycleForces f = NominalBicycleForces(p_, beta, r, vx, m.delta_driver_rad, m.ax_mps2, mu);
 
   const bool bounded = config_.mode == CoordinationMode::kBoundedBeta;
+  const bool yaw_channel = bounded && config_.sideslip_channel == SideslipChannel::kYawRate;
   const double bound = ref.beta_bound_rad;
   const double s1 = bounded ? beta - std::clamp(beta, -bound, bound) : beta - ref.beta_rad;
+  const bool outside = bounded && s1 != 0.0;
   const double zeta1 = bounded ? 0.0 : ref.beta_dot_radps;
-  const double s2 = r - ref.yaw_rate_radps;
+  const double t1 = std::tanh(s1 / config_.phi1_rad);
+  // The yaw-rate channel lowers the tracked yaw rate by K1*tanh(S1/phi1): with beta_dot = ay/vx - r
+  // that makes S1 decay at K1 (its derivative is left out of zeta2).
+  const double r_target = ref.yaw_rate_radps + (yaw_channel ? config_.k1_radps * t1 : 0.0);
+  const double error = r - r_target;
+  const double db = config_.yaw_rate_deadband_radps;
+  const double s2 = error - std::clamp(error, -db, db);
   const double zeta2 = ref.yaw_rate_dot_radps2;
-  const double t1 = std::tanh(s1 / config_.phi1_rad), t2 = std::tanh(s2 / config_.phi2_radps);
-  const double v1 = zeta1 - f.f1_radps - config_.k1_radps * t1;
+  const double t2 = std::tanh(s2 / config_.phi2_radps);
+  const double v1 = zeta1 - f.f1_radps - (yaw_channel ? 0.0 : config_.k1_radps * t1);
   const double v2 = zeta2 - f.f2_radps2 - config_.k2_radps2 * t2;
 
   const double m_vx = p_.mass_kg * vx, izz = p_.yaw_inertia_kgm2, a = p_.cg_to_front_axle_m;
-  const double chi = config_.coordination.Chi(beta, beta_dot);
+  const double chi =
+      CoordinationConfig::Chi(config_.coordination.Coefficients(p_, mu, vx), beta, beta_dot);
   const double rho = config_.coordination.Rho(chi);
   const bool afs_only = config_.coordination.rho_fixed && rho <= 0.0;
   const bool dyc_only = config_.coordination.rho_fixed && rho >= 1.0;
+  // Brake engagement with hysteresis on the yaw-rate error (header).
+  if (config_.brake_engage_radps > 0.0) {
+    if (std::abs(error) > config_.brake_engage_radps || outside) {
+      brakes_engaged_ = true;
+    } else if (std::abs(error) < config_.brake_release_ratio * config_.brake_engage_radps) {
+      brakes_engaged_ = false;
+    }
+  }
   const double c_axle = 2.0 * p_.cornering_stiffness_N_per_rad;
   const double u1_max = dyc_only ? 0.0 : c_axle * config_.limits.afs_max_rad;
   const double u2_max =
-      afs_only ? 0.0 : 0.5 * p_.track_width_m * config_.limits.brake_max_Nm / p_.wheel_radius_m;
+      afs_only || !brakes_engaged_
+          ? 0.0
+          : 0.5 * p_.track_width_m * config_.limits.brake_max_Nm / p_.wheel_radius_m;
 
   double u1 = 0, u2 = 0;         // the upper layer's U
   double afs_force = 0, mz = 0;  // what goes to the actuators
   if (bounded) {
     AllocationProblem q;
-    q.ws1 = (std::abs(beta) > bound ? config_.beta_weight : 0.0) * m_vx;
+    q.ws1 = (outside && !yaw_channel ? config_.beta_weight : 0.0) * m_vx;
     q.ws2 = izz;
     q.g11 = 1.0 / m_vx;
     q.g21 = a / izz;
@@ -128,6 +157,21 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
     q.u1_max = u1_max;
     q.u2_max = u2_max;
     SolveAllocation(q, &u1, &u2);
+    // Beyond the sideslip bound nothing yaws the car into the spin: a moment out of it has the
+    // sign of S1 (Mz > 0 raises r, and beta_dot = ay/vx - r falls). The brakes' moment is cut to
+    // zero, and the AFS's a*U1 to at most cancelling the brakes'.
+    if (outside) {
+      if (u2 * s1 < 0.0) u2 = 0.0;
+      if ((a * u1 + u2) * s1 < 0.0) u1 = -u2 / a;
+    }
+    // Within the yaw-rate deadband the car is left alone: the whole upper layer (its equivalent
+    // control included) fades in over a second band width, and acts fully beyond the sideslip
+    // bound.
+    if (db > 0.0 && !outside) {
+      const double w = std::clamp((std::abs(error) - db) / db, 0.0, 1.0);
+      u1 *= w;
+      u2 *= w;
+    }
     afs_force = u1;
     mz = u2;
   } else {
@@ -148,7 +192,7 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   command.afs_rad = afs_force / c_axle;
   LowerLayerContext context;
   context.beta_rad = beta;
-  context.delta_front_rad = m.delta_driver_rad + applied_.afs_rad;
+  context.delta_front_rad = delta_front;
   context.mu = mu;
   command.brake_torque_Nm = slip_->Step(mz, m, context, dt_s, d);
 
@@ -162,6 +206,8 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
     d->mz_cmd_Nm = mz;
     d->beta_est_rad = est.beta_rad;
     d->beta_dot_est_radps = est.beta_dot_radps;
+    d->mu_belief = mu;
+    d->yaw_rate_target_radps = r_target;
   }
   return command;
 }

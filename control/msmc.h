@@ -32,6 +32,7 @@
 #include "control/actuators.h"
 #include "control/controller.h"
 #include "control/coordination.h"
+#include "control/friction_estimator.h"
 #include "control/observer.h"
 #include "control/slip_controller.h"
 #include "model/first_order_filter.h"
@@ -42,8 +43,14 @@ namespace yawlab {
 
 enum class CoordinationMode { kPaper, kBoundedBeta, kFull };
 enum class GainPlacement { kInside, kOutside };
+// How bounded_beta acts on a sideslip beyond its bound: through the paper's G row (a front
+// lateral force U1, eq. 30's first row), or [decision] through the yaw-rate target (the
+// kinematics beta_dot = ay/vx - r: lowering the tracked yaw rate by K1*tanh(S1/phi1) makes S1
+// decay at the rate K1), so that the sideslip channel only ever asks for a moment out of the spin.
+enum class SideslipChannel { kLateralForce, kYawRate };
 const char* CoordinationModeName(CoordinationMode mode);
 const char* GainPlacementName(GainPlacement placement);
+const char* SideslipChannelName(SideslipChannel channel);
 
 struct MsmcConfig {
   CoordinationMode mode = CoordinationMode::kBoundedBeta;
@@ -57,11 +64,25 @@ struct MsmcConfig {
   double beta_weight = 1.0;               // w_beta outside the bound
   double allocation_epsilon = 1e-4;       // eps in W_u
   double dyc_reference_force_N = 3000.0;  // F_ref in W_u
+  SideslipChannel sideslip_channel = SideslipChannel::kYawRate;
+  // Brake engagement with hysteresis (0: always engaged, as in the paper): the brakes join the
+  // allocation when |S2| exceeds brake_engage_radps or the sideslip leaves its bound, and leave it
+  // when |S2| falls below brake_release_ratio * brake_engage_radps inside the bound. It ends the
+  // self-sustained brake oscillation of a high-gain yaw loop around a small yaw-rate error.
+  double brake_engage_radps = 0.0;
+  double brake_release_ratio = 0.5;
+  // bounded_beta: yaw-rate errors within +-yaw_rate_deadband_radps are the car's own (0: none):
+  // inside the band U = 0, the law fades in over the next band width (S2 measured from the band's
+  // edge), and beyond the sideslip bound it always acts in full.
+  double yaw_rate_deadband_radps = 0.0;
   SlipControllerConfig slip;
   ObserverConfig observer;
-  bool use_true_beta = false;     // ablation: the plant's beta instead of the observer's
-  double friction_belief = -1.0;  // < 0: the true mu (as in the paper), else a fixed value
+  bool use_true_beta = false;  // ablation: the plant's beta instead of the observer's
+  FrictionBeliefConfig friction;
   double reference_time_constant_s = 0.05;
+  // The reference's K_US holds the nominal vehicle's roll steer (model/reference_model.h): the
+  // car's own linear response is the target, not a neutral car's.
+  bool reference_roll_steer = false;
   // First-order filter on the measured yaw rate before the upper layer's surface S2 (0 = none):
   // the boundary layer turns K2/phi2 into a high-gain loop that amplifies gyro noise into AFS and
   // brake chattering.
@@ -85,7 +106,9 @@ class MsmcController final : public Controller {
   std::unique_ptr<ReferenceModel> reference_;
   std::unique_ptr<SideslipObserver> observer_;
   std::unique_ptr<SlipController> slip_;
+  std::unique_ptr<FrictionBelief> friction_;
   ActuatorCommand applied_;
+  bool brakes_engaged_ = false;
   double yaw_rate_filtered_ = 0.0;
   FirstOrderBlend yaw_rate_blend_;  // tau = 0 passes the measurement through
 };

@@ -120,6 +120,8 @@ void TraceRow::VisitColumns(V&& v) const {
   v("beta_est_error_rad",
     std::isfinite(diagnostics.beta_est_rad) ? diagnostics.beta_est_rad - beta_rad : kNotApplicable);
   v("beta_dot_est_radps", diagnostics.beta_dot_est_radps);
+  v("mu_belief", diagnostics.mu_belief);
+  v("yaw_rate_target_radps", diagnostics.yaw_rate_target_radps);
 }
 
 }  // namespace yawlab

@@ -25,12 +25,9 @@ std::array<double, kNumWheels> SlipController::Step(double mz_Nm, const Measurem
   if (std::abs(mz_Nm) >= config_.min_yaw_moment_Nm) {
     const bool right = mz_Nm > 0.0;  // a moment toward a right turn brakes the right side
     const int rear = right ? kRr : kRl, front = right ? kFr : kFl;
-    share[rear] = 1.0;
-    if (config_.four_wheel) {
-      const AxleLoads loads = NominalAxleLoads(p_, m.ax_mps2);
-      share[front] = loads.front_N / (loads.front_N + loads.rear_N);
-      share[rear] = 1.0 - share[front];
-    }
+    const bool oversteer = mz_Nm * m.yaw_rate_radps <= 0.0;
+    share[front] = oversteer ? config_.front_share_oversteer : config_.front_share_understeer;
+    share[rear] = 1.0 - share[front];
   }
 
   const double vx = std::max(m.vx_mps, p_.min_speed_mps);
@@ -61,7 +58,7 @@ std::array<double, kNumWheels> SlipController::Step(double mz_Nm, const Measurem
     const double force = share[i] * std::abs(mz_Nm) / half_t;  // eq. 52: |Fx_d| = 2|Mz|/T
 
     lambda_d_raw_[i] = DugoffBrakingSlipFor(p_, force, load, tan_alpha, context.mu, vx,
-                                            config_.max_brake_slip, lambda_d_raw_[i]);
+                                            config_.MaxSlip(i), lambda_d_raw_[i]);
     // Measured slip (eq. 15).
     const double rim = p_.wheel_radius_m * m.omega_radps[i];
     const double lambda = rim < v ? rim / v - 1.0 : 1.0 - v / std::max(rim, p_.min_speed_mps);

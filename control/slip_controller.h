@@ -1,10 +1,13 @@
 // Lower layer: the corrective yaw moment becomes brake torques through a wheel-slip sliding-mode
 // controller (paper eqs. 52-62, CONTROL.md).
 //
-// Wheel selection: M_z > 0 (toward a right turn) brakes the right rear wheel, M_z < 0 the left
-// rear; desired force F_x,d = -2*|M_z|/T on it (eq. 52). With `four_wheel` (an extension beyond
-// the paper, off by default) the front wheel on the same side shares the moment in proportion to
-// its load.
+// Wheel selection: M_z > 0 (toward a right turn) brakes the right side, M_z < 0 the left side;
+// desired force F_x,d = -2*|M_z|/T (eq. 52), shared between that side's wheels. The paper brakes
+// the rear wheel only (both shares 0). [decision] Four-wheel braking: a moment against the yaw rate
+// (M_z*r <= 0: an oversteer correction, on the outer side) puts front_share_oversteer of it on the
+// front wheel, a moment with the yaw rate (understeer, inner side) front_share_understeer; a
+// braked front wheel loses lateral force too, which is benign there (the car understeers), so it
+// has its own slip cap max_front_brake_slip.
 // Desired slip: the nominal Dugoff model inverted at the wheel's estimated slip angle, load and
 // friction belief (nominal_model.h), capped at max_brake_slip [decision]: Dugoff's F_x keeps
 // growing with |lambda| while the lateral force collapses, so without a cap the braked rear wheel
@@ -29,12 +32,15 @@
 namespace yawlab {
 
 struct SlipControllerConfig {
-  double k3_per_s = 40.0;        // K3 (lambda per second)
-  double phi3 = 0.02;            // boundary layer of S3
-  double max_brake_slip = 0.08;  // cap on |lambda_d|
+  double k3_per_s = 40.0;              // K3 (lambda per second)
+  double phi3 = 0.02;                  // boundary layer of S3
+  double max_brake_slip = 0.08;        // cap on |lambda_d| of a rear wheel
+  double max_front_brake_slip = 0.08;  // cap on |lambda_d| of a front wheel
   double slip_filter_time_constant_s = 0.02;
-  double min_yaw_moment_Nm = 10.0;  // below this no wheel is braked
-  bool four_wheel = false;
+  double min_yaw_moment_Nm = 10.0;      // below this no wheel is braked
+  double front_share_oversteer = 0.0;   // share of the moment on the outer front wheel
+  double front_share_understeer = 0.0;  // share of the moment on the inner front wheel
+  double MaxSlip(int wheel) const { return IsFront(wheel) ? max_front_brake_slip : max_brake_slip; }
 };
 
 // What the lower layer needs besides the measurements: the upper layer's sideslip estimate and

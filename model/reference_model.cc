@@ -11,24 +11,34 @@ double SignedMin(double value, double limit) {
 }
 }  // namespace
 
-ReferenceModel::ReferenceModel(const VehicleParamsd& nominal, double time_constant_s)
+ReferenceModel::ReferenceModel(const VehicleParamsd& nominal, double time_constant_s,
+                               bool include_roll_steer)
     : nominal_(nominal), time_constant_s_(time_constant_s) {
   if (!(time_constant_s > 0.0)) {
     throw std::invalid_argument("reference_time_constant_s must be > 0");
+  }
+  const VehicleParamsd& p = nominal_;
+  const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m, l = a + b;
+  const double m = p.mass_kg;
+  const double c = p.cornering_stiffness_N_per_rad;  // per tire, front = rear
+  k_us_ = m * (b * c - a * c) / (2.0 * l * c * c);
+  beta_k_ = a / l * m / (2.0 * c);
+  if (include_roll_steer) {
+    const double ms_hc = p.sprung_mass_kg * p.roll_arm_m;
+    const double k_phi = ms_hc / (p.roll_stiffness_Nm_per_rad - ms_hc * p.gravity_mps2);
+    k_us_ += (p.front_roll_steer_rad_per_rad - p.rear_roll_steer_rad_per_rad) * k_phi;
+    beta_k_ += p.rear_roll_steer_rad_per_rad * k_phi;
   }
 }
 
 ReferenceOutput ReferenceModel::Targets(double delta_rw_rad, double vx_mps, double mu) const {
   const VehicleParamsd& p = nominal_;
-  const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m, l = a + b;
-  const double m = p.mass_kg;
-  const double c = p.cornering_stiffness_N_per_rad;  // per tire, front = rear
+  const double b = p.cg_to_rear_axle_m, l = p.wheelbase_m();
   const double vx = std::max(std::abs(vx_mps), p.min_speed_mps);
-  const double k_us = m * (b * c - a * c) / (2.0 * l * c * c);
-  const double denom = l + k_us * vx * vx;
+  const double denom = std::max(l + k_us_ * vx * vx, 0.5 * l);
   ReferenceOutput out;
   out.yaw_rate_ss_radps = vx / denom * delta_rw_rad;
-  out.beta_ss_rad = (b - a / l * m / (2.0 * c) * vx * vx) / denom * delta_rw_rad;
+  out.beta_ss_rad = (b - beta_k_ * vx * vx) / denom * delta_rw_rad;
   const double g = p.gravity_mps2;
   if (mu != cached_mu_) {  // atan only when the friction belief changes
     cached_mu_ = mu;

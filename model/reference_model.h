@@ -6,6 +6,13 @@
 // with per-tire stiffness C_alpha (hence the factors 2), saturated at the adhesion limits
 //   r_d     = sign(r_ss) * min(|r_ss|, 0.85*mu*g/vx)                          (23)
 //   beta_d  = sign(beta_ss) * min(|beta_ss|, atan(0.02*mu*g))                 (24)
+// [decision] With include_roll_steer (a controller option; the scoring reference never uses it)
+// K_US also holds the nominal vehicle's roll steer, so that the target is the car's own linear
+// response:
+//   K_US += (K_rsf - K_rsr) * k_phi,   beta_ss's a*m/(2*l*C_alpha) term += K_rsr * k_phi,
+//   k_phi = m_s*h_c / (K_theta - m_s*g*h_c)      (steady roll phi = -k_phi*ay, eqs. 4, 10, 11)
+// and the denominator l + K_US*vx^2 is kept >= l/2 (an oversteering car has a critical speed, where
+// the linear model's yaw gain is infinite; the target keeps the gain of twice a neutral car's).
 // [decision] (MODEL.md) both targets pass a first-order filter (time constant
 // reference_time_constant_s, default 0.05 s), so the derivatives that eq. 32 needs exist and are
 // computed analytically ((target - filtered) / tau), never by differencing. mu is the friction
@@ -31,7 +38,8 @@ struct ReferenceOutput {
 
 class ReferenceModel {
  public:
-  ReferenceModel(const VehicleParamsd& nominal, double time_constant_s);
+  ReferenceModel(const VehicleParamsd& nominal, double time_constant_s,
+                 bool include_roll_steer = false);
 
   // Steady-state targets and the bound at road-wheel angle delta_rw_rad, speed vx_mps, friction mu.
   ReferenceOutput Targets(double delta_rw_rad, double vx_mps, double mu) const;
@@ -46,6 +54,8 @@ class ReferenceModel {
  private:
   VehicleParamsd nominal_;
   double time_constant_s_;
+  double k_us_;    // understeer gradient, rad per m/s^2
+  double beta_k_;  // the v^2 coefficient of beta_ss's numerator
   double yaw_rate_state_ = 0.0;
   double beta_state_ = 0.0;
   FirstOrderBlend blend_;

@@ -460,7 +460,8 @@ class Probe final : public Controller {
         context_(context),
         config_(context->spec->msmc),
         run_(run),
-        reference_(scenario.vehicle, config_.reference_time_constant_s) {}
+        reference_(scenario.vehicle, config_.reference_time_constant_s,
+                   config_.reference_roll_steer) {}
 
   std::string Name() const override { return inner_->Name(); }
   void Reset(const Scenario& scenario) override {
@@ -472,11 +473,13 @@ class Probe final : public Controller {
   ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override {
     const VehicleParamsd& n = scenario_.vehicle;
     const double vx = std::max(m.vx_mps, n.min_speed_mps);
-    const double mu = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
-    reference_output_ = reference_.Step(m.delta_driver_rad, vx, mu, dt_s);
     ControllerDiagnostics local;
     ControllerDiagnostics* diagnostics = d != nullptr ? d : &local;
     command_ = inner_->Step(m, dt_s, diagnostics);
+    // The reference as the controller saw it: at its own friction belief.
+    const double mu =
+        std::isfinite(diagnostics->mu_belief) ? diagnostics->mu_belief : m.truth.mu[kFl];
+    reference_output_ = reference_.Step(m.delta_driver_rad, vx, mu, dt_s);
     measurement_ = m;
     diagnostics_ = *diagnostics;
     dt_s_ = dt_s;
@@ -538,10 +541,15 @@ void Probe::Evaluate(const ActuatorCommand& applied) {
 
   // The controller's view.
   const double vx_c = std::max(m.vx_mps, n.min_speed_mps);
-  const double mu_c = config_.friction_belief < 0.0 ? m.truth.mu[kFl] : config_.friction_belief;
+  const double mu_c =
+      std::isfinite(diagnostics_.mu_belief) ? diagnostics_.mu_belief : m.truth.mu[kFl];
   const double beta_ctrl = config_.use_true_beta ? m.truth.beta_rad : diagnostics_.beta_est_rad;
   const double beta_f = o.fhat_beta == FhatBeta::kTruth ? m.truth.beta_rad : beta_ctrl;
-  const double r_c = diagnostics_.s2 + reference_output_.yaw_rate_radps;  // after its pre-filter
+  // The yaw rate the controller used: measured, or after its pre-filter (recovered from S2 and
+  // the target it tracked; exact without a deadband).
+  const double r_c = config_.yaw_rate_filter_time_constant_s > 0.0
+                         ? diagnostics_.s2 + diagnostics_.yaw_rate_target_radps
+                         : m.yaw_rate_radps;
   const bool bounded = config_.mode == CoordinationMode::kBoundedBeta;
 
   UpperInputs in;
@@ -584,8 +592,8 @@ void Probe::Evaluate(const ActuatorCommand& applied) {
   }
   for (int i = 0; i < kNumWheels; ++i) {
     const double lambda_d = diagnostics_.lambda_d[i];
-    saturated = saturated || (std::isfinite(lambda_d) &&
-                              -lambda_d >= (1.0 - 1e-3) * config_.slip.max_brake_slip);
+    saturated = saturated ||
+                (std::isfinite(lambda_d) && -lambda_d >= (1.0 - 1e-3) * config_.slip.MaxSlip(i));
   }
   if (saturated) ++report.saturated_points;
   if (std::isfinite(diagnostics_.s1) && std::isfinite(diagnostics_.mz_cmd_Nm)) {
@@ -749,7 +757,9 @@ void EvaluateSamples(Context* c, const std::vector<Scenario>& scenarios, const C
       double beta_true = 0.0, beta_dot = 0.0;
       BetaAndRate(x, xd, &beta_true, &beta_dot);
       const double vx_c = std::max(vx, n.min_speed_mps);
-      const double mu_c = config.friction_belief < 0.0 ? mu : config.friction_belief;
+      // An estimated belief is taken as converged on the sampled state's friction.
+      const double mu_c =
+          config.friction.source == FrictionSource::kFixed ? config.friction.fixed_mu : mu;
       UpperInputs in;
       in.beta_dot_radps = beta_dot;
       in.yaw_accel_radps2 = xd[kR];
@@ -969,7 +979,9 @@ VerifyReport VerifyGains(const ControllerSpec& spec, const std::vector<Scenario>
     context.acc[j].s = &s;
   }
   context.brakeable_wheels =
-      m.slip.four_wheel ? std::vector<int>{kFl, kFr, kRl, kRr} : std::vector<int>{kRl, kRr};
+      m.slip.front_share_oversteer > 0.0 || m.slip.front_share_understeer > 0.0
+          ? std::vector<int>{kFl, kFr, kRl, kRr}
+          : std::vector<int>{kRl, kRr};
 
   if (options.trajectories) {
     for (const Scenario& scenario : scenarios) {

@@ -11,12 +11,13 @@ namespace {
 
 // The optional sections of a controller file. Their numeric keys come from NumericFields; the
 // booleans, enums and degree-valued limits are read by hand below.
-const std::vector<std::string> kSections = {"phase_plane", "slip_controller", "observer",
-                                            "upper_layer", "allocation",      "adaptation",
-                                            "actuators"};
+const std::vector<std::string> kSections = {"phase_plane", "slip_controller",   "observer",
+                                            "upper_layer", "allocation",        "adaptation",
+                                            "actuators",   "friction_estimator"};
 
 void AddCommonFields(ControllerSpec* s, CoordinationConfig* c, SlipControllerConfig* slip,
-                     ObserverConfig* o, double* reference_tau, std::vector<SpecField>* f) {
+                     ObserverConfig* o, FrictionBeliefConfig* mu, double* reference_tau,
+                     std::vector<SpecField>* f) {
   f->push_back({"reference_time_constant_s", reference_tau, 0.001, 2.0, "s"});
   f->push_back({"phase_plane.beta_dot_coefficient_s", &c->beta_dot_coefficient_s, 0.0, 100.0, "s"});
   f->push_back({"phase_plane.beta_coefficient", &c->beta_coefficient, 0.0, 1000.0, ""});
@@ -25,6 +26,12 @@ void AddCommonFields(ControllerSpec* s, CoordinationConfig* c, SlipControllerCon
   f->push_back({"slip_controller.k3_per_s", &slip->k3_per_s, 0.0, 10000.0, "1/s"});
   f->push_back({"slip_controller.phi3", &slip->phi3, 1e-5, 1.0, ""});
   f->push_back({"slip_controller.max_brake_slip", &slip->max_brake_slip, 0.005, 0.9, ""});
+  f->push_back(
+      {"slip_controller.max_front_brake_slip", &slip->max_front_brake_slip, 0.005, 0.9, ""});
+  f->push_back(
+      {"slip_controller.front_share_oversteer", &slip->front_share_oversteer, 0.0, 1.0, ""});
+  f->push_back(
+      {"slip_controller.front_share_understeer", &slip->front_share_understeer, 0.0, 1.0, ""});
   f->push_back({"slip_controller.slip_filter_time_constant_s", &slip->slip_filter_time_constant_s,
                 1e-4, 1.0, "s"});
   f->push_back(
@@ -33,6 +40,18 @@ void AddCommonFields(ControllerSpec* s, CoordinationConfig* c, SlipControllerCon
   f->push_back(
       {"observer.yaw_accel_time_constant_s", &o->yaw_accel_time_constant_s, 1e-4, 1.0, "s"});
   f->push_back({"observer.min_speed_mps", &o->min_speed_mps, 0.0, 30.0, "m/s"});
+  FrictionEstimatorConfig& e = mu->estimator;
+  f->push_back({"friction_estimator.initial_mu", &e.initial_mu, 0.05, 1.5, ""});
+  f->push_back({"friction_estimator.max_mu", &e.max_mu, 0.05, 1.5, ""});
+  f->push_back({"friction_estimator.min_mu", &e.min_mu, 0.01, 1.5, ""});
+  f->push_back({"friction_estimator.saturation_share", &e.saturation_share, 0.05, 0.99, ""});
+  f->push_back({"friction_estimator.min_slip_angle_rad", &e.min_slip_angle_rad, 1e-4, 0.5, "rad"});
+  f->push_back({"friction_estimator.tracking_time_constant_s", &e.tracking_time_constant_s, 1e-3,
+                10.0, "s"});
+  f->push_back(
+      {"friction_estimator.rise_time_constant_s", &e.rise_time_constant_s, 1e-3, 100.0, "s"});
+  f->push_back({"friction_estimator.used_friction_time_constant_s",
+                &e.used_friction_time_constant_s, 1e-3, 10.0, "s"});
   f->push_back({"actuators.brake_max_Nm", &s->limits.brake_max_Nm, 0.0, 20000.0, "N*m"});
   f->push_back(
       {"actuators.brake_rate_max_Nm_per_s", &s->limits.brake_rate_max_Nm_per_s, 1.0, 1e7, "N*m/s"});
@@ -50,10 +69,15 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
     f.push_back({"upper_layer.phi2_radps", &m.phi2_radps, 1e-6, 10.0, "rad/s"});
     f.push_back({"upper_layer.yaw_rate_filter_time_constant_s", &m.yaw_rate_filter_time_constant_s,
                  0.0, 1.0, "s"});
+    f.push_back(
+        {"upper_layer.yaw_rate_deadband_radps", &m.yaw_rate_deadband_radps, 0.0, 1.0, "rad/s"});
+    f.push_back({"upper_layer.brake_engage_radps", &m.brake_engage_radps, 0.0, 2.0, "rad/s"});
+    f.push_back({"upper_layer.brake_release_ratio", &m.brake_release_ratio, 0.0, 1.0, ""});
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
     f.push_back({"allocation.epsilon", &m.allocation_epsilon, 1e-12, 1.0, ""});
     f.push_back({"allocation.dyc_reference_force_N", &m.dyc_reference_force_N, 1.0, 1e6, "N"});
-    AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.reference_time_constant_s, &f);
+    AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.friction,
+                    &m.reference_time_constant_s, &f);
   } else if (s->type == "mac") {
     MacConfig& m = s->mac;
     f.push_back({"adaptation.gamma_front_per_rad2_s", &m.gamma_front_per_rad2_s, 0.0, 1e9, ""});
@@ -69,7 +93,8 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
     f.push_back({"allocation.epsilon", &m.allocation_epsilon, 1e-12, 1.0, ""});
     f.push_back({"allocation.dyc_reference_force_N", &m.dyc_reference_force_N, 1.0, 1e6, "N"});
-    AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.reference_time_constant_s, &f);
+    AddCommonFields(s, &m.coordination, &m.slip, &m.observer, &m.friction,
+                    &m.reference_time_constant_s, &f);
   }
   return f;
 }
@@ -89,14 +114,17 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
       throw InputError(name_or_path + ": key 'provenance': expected an object");
     }
   }
-  // friction_belief: "true" or a number.
-  double belief = -1.0;
+  // friction_belief: "estimated" (default), "true" or a number.
+  FrictionBeliefConfig belief;
   if (r.Has("friction_belief")) {
     const nlohmann::json& b = r.Get("friction_belief");
-    if (b.is_string() && b.get<std::string>() == "true") {
-      belief = -1.0;
+    if (b.is_string()) {
+      belief.source = r.String("friction_belief", {"estimated", "true"}) == "true"
+                          ? FrictionSource::kTrue
+                          : FrictionSource::kEstimated;
     } else {
-      belief = r.Number("friction_belief", 0.05, 1.5);
+      belief.source = FrictionSource::kFixed;
+      belief.fixed_mu = r.Number("friction_belief", 0.05, 1.5);
     }
   }
   // Sections: each optional; its numeric keys come from the field list.
@@ -125,7 +153,9 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
                                       : std::string("inside");
     spec.msmc.gain_placement =
         placement == "outside" ? GainPlacement::kOutside : GainPlacement::kInside;
-    spec.msmc.friction_belief = belief;
+    spec.msmc.reference_roll_steer = r.BoolOr("reference_roll_steer", false);
+    spec.msmc.friction.source = belief.source;
+    spec.msmc.friction.fixed_mu = belief.fixed_mu;
   } else {
     for (const char* only_msmc : {"upper_layer"}) {
       if (section(only_msmc))
@@ -138,7 +168,8 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
                             : mode == "paper" ? MacAllocation::kPaper
                                               : MacAllocation::kWeighted;
     }
-    spec.mac.friction_belief = belief;
+    spec.mac.friction.source = belief.source;
+    spec.mac.friction.fixed_mu = belief.fixed_mu;
   }
   for (SpecField& f : NumericFields(&spec)) {
     const std::string path = f.path;
@@ -152,10 +183,14 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
   // The rest by hand: booleans, degrees, the rho ablation, the beta source.
   CoordinationConfig& coordination =
       spec.type == "msmc" ? spec.msmc.coordination : spec.mac.coordination;
-  SlipControllerConfig& slip = spec.type == "msmc" ? spec.msmc.slip : spec.mac.slip;
   ObserverConfig& observer = spec.type == "msmc" ? spec.msmc.observer : spec.mac.observer;
   bool& true_beta = spec.type == "msmc" ? spec.msmc.use_true_beta : spec.mac.use_true_beta;
   if (JsonObjectReader* s = section("phase_plane")) {
+    if (s->Has("boundary")) {
+      coordination.boundary = s->String("boundary", {"vehicle", "fixed"}) == "fixed"
+                                  ? PhasePlaneBoundary::kFixed
+                                  : PhasePlaneBoundary::kVehicle;
+    }
     if (s->Has("rho_fixed") && !s->Get("rho_fixed").is_null()) {
       coordination.rho_fixed = true;
       coordination.rho_fixed_value = s->Number("rho_fixed", 0.0, 1.0);
@@ -172,8 +207,23 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
                      FormatNumberForMessage(coordination.chi_low) + "), got " +
                      FormatNumberForMessage(coordination.chi_high));
   }
-  if (JsonObjectReader* s = section("slip_controller")) {
-    slip.four_wheel = s->BoolOr("four_wheel", slip.four_wheel);
+  if (spec.type == "msmc") {
+    if (JsonObjectReader* s = section("upper_layer"); s != nullptr && s->Has("sideslip_channel")) {
+      spec.msmc.sideslip_channel =
+          s->String("sideslip_channel", {"yaw_rate", "lateral_force"}) == "lateral_force"
+              ? SideslipChannel::kLateralForce
+              : SideslipChannel::kYawRate;
+    }
+  }
+  {
+    const FrictionEstimatorConfig& e =
+        (spec.type == "msmc" ? spec.msmc.friction : spec.mac.friction).estimator;
+    if (!(e.min_mu <= e.initial_mu && e.initial_mu <= e.max_mu)) {
+      throw InputError(name_or_path +
+                       ": key 'friction_estimator.initial_mu': must lie in [min_mu, max_mu] (" +
+                       FormatNumberForMessage(e.min_mu) + ", " + FormatNumberForMessage(e.max_mu) +
+                       "), got " + FormatNumberForMessage(e.initial_mu));
+    }
   }
   if (JsonObjectReader* s = section("observer")) {
     observer.saturation_weighting =
@@ -211,11 +261,14 @@ nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
   if (msmc) {
     j["coordination"] = CoordinationModeName(spec.msmc.mode);
     j["gain_placement"] = GainPlacementName(spec.msmc.gain_placement);
+    j["reference_roll_steer"] = spec.msmc.reference_roll_steer;
   } else {
     j["allocation_mode"] = MacAllocationName(spec.mac.allocation);
   }
-  const double belief = msmc ? spec.msmc.friction_belief : spec.mac.friction_belief;
-  j["friction_belief"] = belief < 0 ? nlohmann::json("true") : nlohmann::json(belief);
+  const FrictionBeliefConfig& belief = msmc ? spec.msmc.friction : spec.mac.friction;
+  j["friction_belief"] = belief.source == FrictionSource::kFixed
+                             ? nlohmann::json(belief.fixed_mu)
+                             : nlohmann::json(FrictionSourceName(belief.source));
   for (const SpecField& f : NumericFields(&spec)) {
     const std::string path = f.path;
     const size_t dot = path.find('.');
@@ -228,7 +281,8 @@ nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
   const CoordinationConfig& c = msmc ? spec.msmc.coordination : spec.mac.coordination;
   j["phase_plane"]["rho_fixed"] =
       c.rho_fixed ? nlohmann::json(c.rho_fixed_value) : nlohmann::json(nullptr);
-  j["slip_controller"]["four_wheel"] = msmc ? spec.msmc.slip.four_wheel : spec.mac.slip.four_wheel;
+  j["phase_plane"]["boundary"] = PhasePlaneBoundaryName(c.boundary);
+  if (msmc) j["upper_layer"]["sideslip_channel"] = SideslipChannelName(spec.msmc.sideslip_channel);
   j["observer"]["saturation_weighting"] =
       msmc ? spec.msmc.observer.saturation_weighting : spec.mac.observer.saturation_weighting;
   j["observer"]["beta_source"] =

@@ -5,18 +5,27 @@
 //
 //   type                 "msmc" | "mac"
 //   name, description    strings
-//   friction_belief      "true" (the scenario's mu, as in the paper) or a number in [0.05, 1.5]
+//   friction_belief      "estimated" (default: control/friction_estimator.h), "true" (the
+//                        scenario's mu, as in the paper) or a fixed number in [0.05, 1.5]
+//   friction_estimator   {initial_mu, max_mu, min_mu, saturation_share, min_slip_angle_rad,
+//                         fall_time_constant_s, rise_time_constant_s,
+//                         used_friction_time_constant_s}
 //   reference_time_constant_s
 //   actuators            {afs_max_deg, afs_rate_max_deg_per_s, brake_max_Nm,
 //                         brake_rate_max_Nm_per_s}
-//   phase_plane          {beta_dot_coefficient_s, beta_coefficient, chi_low, chi_high,
+//   phase_plane          {boundary ("vehicle" | "fixed"), beta_dot_coefficient_s,
+//                         beta_coefficient (used when "fixed"), chi_low, chi_high,
 //                         rho_fixed (absent/null, 0 = AFS only, 1 = DYC only)}
 //   slip_controller      {k3_per_s, phi3, max_brake_slip, slip_filter_time_constant_s,
-//                         min_yaw_moment_Nm, four_wheel}
+//                         min_yaw_moment_Nm, max_front_brake_slip, front_share_oversteer,
+//                         front_share_understeer}
 //   observer             {beta_source ("observer" | "truth"), blend_time_constant_s,
 //                         yaw_accel_time_constant_s, min_speed_mps, saturation_weighting}
-//   msmc only:  coordination ("paper" | "bounded_beta" | "full"), gain_placement ("inside" |
-//               "outside"), upper_layer {k1_radps, k2_radps2, phi1_rad, phi2_radps},
+//   msmc only:  reference_roll_steer (bool, default false: model/reference_model.h),
+//               coordination ("paper" | "bounded_beta" | "full"), gain_placement ("inside" |
+//               "outside"), upper_layer {k1_radps, k2_radps2, phi1_rad, phi2_radps,
+//               sideslip_channel ("yaw_rate" | "lateral_force"), yaw_rate_deadband_radps,
+//               brake_engage_radps, brake_release_ratio, yaw_rate_filter_time_constant_s},
 //               allocation {beta_weight, epsilon, dyc_reference_force_N}
 //   mac only:   allocation_mode ("weighted" | "paper" | "full"), adaptation
 //   {gamma_front_per_rad2_s,

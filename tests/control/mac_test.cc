@@ -234,6 +234,8 @@ TEST(MacController, OversteerInARightTurnBrakesTheRearLeftWheelAndTheMirrorTheRe
       c.adaptation = false;         // the nominal model, whose steady state this is
       c.roll_compensation = false;  // no roll steer in that steady state
       c.allocation = allocation;
+      c.friction.source = FrictionSource::kTrue;             // the steady state's mu = 0.4
+      c.coordination.boundary = PhasePlaneBoundary::kFixed;  // the paper's chi
       MacController mac(c);
       Scenario scenario;
       scenario.vehicle = p;

@@ -83,6 +83,7 @@ TEST(Msmc, OversteerInARightTurnBrakesTheLeftRearAndSteersLeft) {
     MsmcConfig c;
     c.mode = mode;
     c.use_true_beta = true;
+    c.friction.source = FrictionSource::kTrue;
     MsmcController ctl(c);
     ctl.Reset(s);
     Measurement m;
@@ -117,6 +118,7 @@ TEST(Msmc, DrivesTheYawSurfaceIntoTheBoundaryLayerOnTheNominalModel) {
   s.duration_s = 5.0;
   MsmcConfig c;
   c.use_true_beta = true;
+  c.friction.source = FrictionSource::kTrue;
   c.limits.afs_max_rad = 0.5;
   c.limits.brake_max_Nm = 1e5;
   c.slip.max_brake_slip = 0.3;

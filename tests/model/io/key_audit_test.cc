@@ -470,6 +470,7 @@ std::vector<Edit> ControllerEdits(const std::string& type) {
   AddString(&edits, "description");
   edits.push_back({"provenance", "12"});
   edits.push_back({"friction_belief", "12"});
+  edits.push_back({"friction_belief", "estimate"});
   edits.push_back({"friction_belief", false});
   edits.push_back({"friction_belief", std::nextafter(0.05, -kInf)});
   edits.push_back({"friction_belief", std::nextafter(1.5, kInf)});
@@ -479,9 +480,12 @@ std::vector<Edit> ControllerEdits(const std::string& type) {
                      : std::vector<std::string>{"phase_plane", "slip_controller", "observer",
                                                 "adaptation",  "allocation",      "actuators"};
   for (const std::string& section : sections) edits.push_back({section, "12"});
+  edits.push_back({"friction_estimator", "12"});
   if (type == "msmc") {
     AddString(&edits, "coordination", /*enumerated=*/true);
     AddString(&edits, "gain_placement", /*enumerated=*/true);
+    edits.push_back({"reference_roll_steer", "12"});
+    AddString(&edits, "upper_layer.sideslip_channel", /*enumerated=*/true);
   } else {
     AddString(&edits, "allocation_mode", /*enumerated=*/true);
   }
@@ -493,7 +497,8 @@ std::vector<Edit> ControllerEdits(const std::string& type) {
   AddNumber(&edits, "phase_plane.rho_fixed", 0, 1);
   edits.push_back({"phase_plane.rho_fixed", 0.5});  // 0 (AFS only) or 1 (DYC only)
   edits.push_back({"phase_plane.chi_high", 0.0});   // not above chi_low
-  edits.push_back({"slip_controller.four_wheel", "12"});
+  AddString(&edits, "phase_plane.boundary", /*enumerated=*/true);
+  edits.push_back({"friction_estimator.initial_mu", 0.05});  // below min_mu
   edits.push_back({"observer.saturation_weighting", "12"});
   AddString(&edits, "observer.beta_source", /*enumerated=*/true);
   return edits;
