@@ -5,6 +5,8 @@
 #include <mutex>
 #include <thread>
 
+#include "model/io/vehicle_io.h"
+
 namespace yawlab {
 
 CostFunction::CostFunction(std::vector<Scenario> scenarios, UncertaintySet uncertainty,
@@ -22,22 +24,24 @@ CostFunction::CostFunction(std::vector<Scenario> scenarios, UncertaintySet uncer
   }
 }
 
+CostFunction::CaseResult CostFunction::RunCase(const ControllerSpec& spec, size_t i) const {
+  SimulationOptions options;
+  options.record_trace = false;
+  options.actuator_limits = spec.limits;
+  const std::unique_ptr<Controller> controller = MakeController(spec);
+  const SimulationResult r = Simulate(cases_.at(i), controller.get(), options);
+  return {r.metrics, r.status};
+}
+
 CostTerms CostFunction::Evaluate(const ControllerSpec& spec) const {
   const size_t n = cases_.size();
-  std::vector<Metrics> metrics(n);
-  std::vector<RunStatus> status(n);
+  std::vector<CaseResult> results(n);
   std::exception_ptr failure;
   std::mutex failure_mutex;
   const auto run = [&](size_t worker) {
     for (size_t i = worker; i < n; i += static_cast<size_t>(jobs_)) {
       try {
-        SimulationOptions options;
-        options.record_trace = false;
-        options.actuator_limits = spec.limits;
-        const std::unique_ptr<Controller> controller = MakeController(spec);
-        const SimulationResult r = Simulate(cases_[i], controller.get(), options);
-        metrics[i] = r.metrics;
-        status[i] = r.status;
+        results[i] = RunCase(spec, i);
       } catch (...) {
         std::lock_guard<std::mutex> lock(failure_mutex);
         if (!failure) failure = std::current_exception();
@@ -52,11 +56,15 @@ CostTerms CostFunction::Evaluate(const ControllerSpec& spec) const {
     for (std::thread& t : workers) t.join();
   }
   if (failure) std::rethrow_exception(failure);
+  return Sum(results);
+}
 
+CostTerms CostFunction::Sum(const std::vector<CaseResult>& results) const {
+  const size_t n = results.size();
   CostTerms c;
   c.runs = static_cast<int>(n);
   for (size_t i = 0; i < n; ++i) {  // fixed order: the sum does not depend on the threads
-    const Metrics& m = metrics[i];
+    const Metrics& m = results[i].metrics;
     c.yaw_rate_rms += m.yaw_rate_rms_error_radps / 0.02;
     c.sideslip_violation += std::min(m.beta_bound_violation_rad_s, 0.2) / 0.01;
     c.brake_effort += m.brake_effort_Nms / 2000.0;
@@ -67,7 +75,7 @@ CostTerms CostFunction::Evaluate(const ControllerSpec& spec) const {
     c.peak_beta_rad.push_back(m.peak_abs_beta_rad);
     c.max_wheel_lock_s = std::max(c.max_wheel_lock_s, m.longest_wheel_lock_s);
     if (m.spun) ++c.spun_runs;
-    if (status[i] == RunStatus::kDiverged) ++c.diverged_runs;
+    if (results[i].status == RunStatus::kDiverged) ++c.diverged_runs;
   }
   const double inv = n > 0 ? 1.0 / static_cast<double>(n) : 0.0;
   c.yaw_rate_rms *= inv;
@@ -81,6 +89,15 @@ CostTerms CostFunction::Evaluate(const ControllerSpec& spec) const {
             w.brake_effort * c.brake_effort + w.afs_effort * c.afs_effort +
             w.chattering * c.chattering + w.speed_loss * c.speed_loss;
   return c;
+}
+
+Scenario WithVehicle(const Scenario& scenario, const VehicleParamsd& vehicle,
+                     const std::string& vehicle_file) {
+  Scenario s = scenario;
+  s.vehicle = vehicle;
+  CheckVehicle(s.Plant(), vehicle_file, "params",
+               "the plant's (on scenario " + scenario.name + ", its plant_factors applied)");
+  return s;
 }
 
 }  // namespace yawlab

@@ -64,6 +64,14 @@ class CostFunction {
   // Runs every scenario on every corner with a fresh controller from `spec`.
   CostTerms Evaluate(const ControllerSpec& spec) const;
   int runs_per_evaluation() const { return static_cast<int>(cases_.size()); }
+  // The same evaluation in two parts, for callers that schedule the runs themselves: run case i
+  // (scenario-major, corners inner), then sum every case's result in order.
+  struct CaseResult {
+    Metrics metrics;
+    RunStatus status = RunStatus::kCompleted;
+  };
+  CaseResult RunCase(const ControllerSpec& spec, size_t i) const;
+  CostTerms Sum(const std::vector<CaseResult>& results) const;
   const std::vector<Scenario>& scenarios() const { return scenarios_; }
   const UncertaintySet& uncertainty() const { return uncertainty_; }
   const CostWeights& weights() const { return weights_; }
@@ -76,5 +84,11 @@ class CostFunction {
   int jobs_;
   std::vector<Scenario> cases_;  // scenario x corner
 };
+
+// `scenario` with another nominal vehicle (`yawlab ... --vehicle FILE`): its plant_factors still
+// apply. Throws InputError naming `vehicle_file` when the resulting plant is physically
+// impossible (the checks of a vehicle file).
+Scenario WithVehicle(const Scenario& scenario, const VehicleParamsd& vehicle,
+                     const std::string& vehicle_file);
 
 }  // namespace yawlab

@@ -48,6 +48,12 @@ nlohmann::json TermsJson(const CostTerms& c) {
   return j;
 }
 
+nlohmann::json CostWeightsJson(const CostWeights& w) {
+  return {{"yaw_rate_rms", w.yaw_rate_rms}, {"sideslip_violation", w.sideslip_violation},
+          {"brake_effort", w.brake_effort}, {"afs_effort", w.afs_effort},
+          {"chattering", w.chattering},     {"speed_loss", w.speed_loss}};
+}
+
 // Provenance paths are kept relative to where tune ran, so a committed file names no machine.
 std::string RelativeToWorkingDirectory(const std::string& path) {
   char buf[4096];
@@ -77,12 +83,90 @@ nlopt::algorithm AlgorithmByName(const std::string& name) {
   return static_cast<nlopt::algorithm>(a);
 }
 
+// The built-in evaluator: the cost with the spin, lock, ordering and gain-bound constraints.
+class CostEvaluator : public TuneEvaluator {
+ public:
+  CostEvaluator(const CostFunction& cost, const TuneOptions& options)
+      : cost_(cost), options_(options) {}
+
+  void Prepare(const ControllerSpec& start) override {
+    // The first look only learns which runs the start spins (exempt from the spin constraint).
+    const CostTerms terms = cost_.Evaluate(start);
+    for (double peak : terms.peak_beta_rad) {
+      spun_at_start_.push_back(peak > options_.max_beta_deg * kDegToRad);
+    }
+  }
+
+  size_t ConstraintCount(const ControllerSpec& start) override {
+    return 3 + GainBounds(start).size();
+  }
+
+  TunePoint Evaluate(const ControllerSpec& spec) override {
+    TunePoint p;
+    p.terms = cost_.Evaluate(spec);
+    p.objective = p.terms.total;
+    p.valid = p.terms.diverged_runs == 0;
+    double peak = 0.0;
+    for (size_t i = 0; i < p.terms.peak_beta_rad.size(); ++i) {
+      if (i >= spun_at_start_.size() || !spun_at_start_[i]) {
+        peak = std::max(peak, p.terms.peak_beta_rad[i]);
+      }
+    }
+    p.constraints.push_back(peak / (options_.max_beta_deg * kDegToRad) - 1.0);
+    p.constraints.push_back((p.terms.max_wheel_lock_s - options_.max_wheel_lock_s) /
+                            options_.max_wheel_lock_s);
+    const CoordinationConfig& c =
+        spec.type == "mac" ? spec.mac.coordination : spec.msmc.coordination;
+    p.constraints.push_back(c.chi_low - c.chi_high + 0.01);
+    ControllerSpec probe = spec;
+    for (const auto& [path, k_min] : GainBounds(spec)) {
+      const double* k = FieldPointer(&probe, path);
+      p.constraints.push_back(k == nullptr || k_min <= 0 ? 0.0 : (k_min - *k) / k_min);
+    }
+    return p;
+  }
+
+  void AddProvenance(nlohmann::json* provenance) const override {
+    nlohmann::json& p = *provenance;
+    for (const Scenario& s : cost_.scenarios()) {
+      p["scenarios"].push_back(
+          {{"name", s.name}, {"file", RelativeToWorkingDirectory(s.source_file)}});
+    }
+    p["uncertainty"]["name"] = cost_.uncertainty().name;
+    p["uncertainty"]["file"] = RelativeToWorkingDirectory(cost_.uncertainty().file);
+    for (const UncertaintyCorner& c : cost_.uncertainty().corners) {
+      p["uncertainty"]["corners"].push_back(c.name);
+    }
+    p["weights"] = CostWeightsJson(cost_.weights());
+    p["constraints"] = {{"max_beta_deg", options_.max_beta_deg},
+                        {"max_wheel_lock_s", options_.max_wheel_lock_s}};
+  }
+
+ private:
+  std::vector<std::pair<std::string, double>> GainBounds(const ControllerSpec& spec) const {
+    return options_.gain_bounds ? options_.gain_bounds(spec)
+                                : std::vector<std::pair<std::string, double>>();
+  }
+
+  const CostFunction& cost_;
+  const TuneOptions& options_;
+  std::vector<bool> spun_at_start_;
+};
+
+// Whether `a` ranks before `b` (see tune.h).
+bool Better(const TunePoint& a, const TunePoint& b, bool by_violation) {
+  const bool fa = a.feasible(), fb = b.feasible();
+  if (fa != fb) return fa;
+  if (!fa && by_violation && a.violation() != b.violation()) return a.violation() < b.violation();
+  return a.objective < b.objective;
+}
+
 // One search: the cached evaluation, the constraints, the best feasible point, checkpoints.
 class Search {
  public:
-  Search(const ControllerSpec& start, const CostFunction& cost, const TuneOptions& options,
+  Search(const ControllerSpec& start, TuneEvaluator* evaluator, const TuneOptions& options,
          const std::atomic<bool>* stop, TuneResult* result)
-      : start_(start), cost_(cost), options_(options), stop_(stop), result_(result) {
+      : start_(start), evaluator_(evaluator), options_(options), stop_(stop), result_(result) {
     vars_ = options.variables.empty() ? DefaultTuneVariables(start) : options.variables;
     for (const TuneVariable& v : vars_) {
       ControllerSpec probe = start;
@@ -114,14 +198,19 @@ class Search {
     return ApplyVariables(start_, vars_, x);
   }
 
-  // Number of constraints: spin, lock, chi order, then the gain bounds.
   size_t ConstraintCount() {
-    if (constraint_count_ == 0) constraint_count_ = 3 + GainBounds(start_).size();
+    if (!have_constraint_count_) {
+      constraint_count_ = evaluator_->ConstraintCount(start_);
+      have_constraint_count_ = true;
+    }
     return constraint_count_;
   }
 
-  double Objective(const std::vector<double>& u) { return At(u).terms.total; }
-  double Constraint(size_t k, const std::vector<double>& u) { return At(u).g[k]; }
+  double Objective(const std::vector<double>& u) { return At(u).objective; }
+  double Constraint(size_t k, const std::vector<double>& u) {
+    const TunePoint& p = At(u);
+    return k < p.constraints.size() ? p.constraints[k] : 0.0;
+  }
 
   void set_budget(int evaluations) { budget_ = evaluations; }
   bool stopped() const { return stop_reason_.size() > 0; }
@@ -129,17 +218,11 @@ class Search {
 
   // Evaluates and records the start point (the "before" of the report).
   void EvaluateStart() {
-    quiet_ = true;  // the first look only learns which runs the start spins
-    const Point& p = At(StartUnit(), /*count_against_budget=*/false);
-    quiet_ = false;
+    evaluator_->Prepare(start_);
+    ConstraintCount();
+    const TunePoint& p = At(StartUnit(), /*count_against_budget=*/false);
     result_->start_cost = p.terms;
-    for (double peak : p.terms.peak_beta_rad) {
-      spun_at_start_.push_back(peak > options_.max_beta_deg * kDegToRad);
-    }
-    // The start's own feasibility is judged with the exemptions now known.
-    have_last_ = false;
-    have_best_ = false;
-    At(StartUnit(), /*count_against_budget=*/false);
+    result_->start_report = have_best_ ? best_.report : p.report;
   }
 
   void Finish() {
@@ -177,27 +260,16 @@ class Search {
                        : stop_reason_.empty()        ? "running"
                                                      : stop_reason_;
     p["best_feasible"] = result_->best_feasible;
-    for (const Scenario& s : cost_.scenarios()) {
-      p["scenarios"].push_back(
-          {{"name", s.name}, {"file", RelativeToWorkingDirectory(s.source_file)}});
-    }
-    p["uncertainty"]["name"] = cost_.uncertainty().name;
-    p["uncertainty"]["file"] = RelativeToWorkingDirectory(cost_.uncertainty().file);
-    for (const UncertaintyCorner& c : cost_.uncertainty().corners) {
-      p["uncertainty"]["corners"].push_back(c.name);
-    }
-    const CostWeights& w = cost_.weights();
-    p["weights"] = {{"yaw_rate_rms", w.yaw_rate_rms}, {"sideslip_violation", w.sideslip_violation},
-                    {"brake_effort", w.brake_effort}, {"afs_effort", w.afs_effort},
-                    {"chattering", w.chattering},     {"speed_loss", w.speed_loss}};
+    evaluator_->AddProvenance(&p);
+    if (evaluator_->verifications() > 0) p["verifications"] = evaluator_->verifications();
     for (const TuneVariable& v : vars_) {
       p["variables"].push_back(
           {{"path", v.path}, {"lo", v.lo}, {"hi", v.hi}, {"log_scale", v.log_scale}});
     }
     p["cost_before"] = TermsJson(result_->start_cost);
     p["cost_after"] = TermsJson(result_->best_cost);
-    p["constraints"] = {{"max_beta_deg", options_.max_beta_deg},
-                        {"max_wheel_lock_s", options_.max_wheel_lock_s}};
+    if (!result_->start_report.is_null()) p["before"] = result_->start_report;
+    if (have_best_ && !best_.report.is_null()) p["after"] = best_.report;
     if (!options_.command_line.empty()) p["command"] = options_.command_line;
     if (!result_->errors.empty()) p["errors"] = result_->errors;
     if (!result_->warnings.empty()) p["warnings"] = result_->warnings;
@@ -205,43 +277,45 @@ class Search {
   }
 
  private:
-  struct Point {
+  struct Cached {
     std::vector<double> u;
-    CostTerms terms;
-    std::vector<double> g;
+    TunePoint point;
   };
 
-  std::vector<std::pair<std::string, double>> GainBounds(const ControllerSpec& spec) const {
-    return options_.gain_bounds ? options_.gain_bounds(spec)
-                                : std::vector<std::pair<std::string, double>>();
-  }
-
-  const Point& At(const std::vector<double>& u, bool count_against_budget = true) {
-    if (have_last_ && u == last_.u) return last_;
+  const TunePoint& At(const std::vector<double>& u, bool count_against_budget = true) {
+    if (have_last_ && u == last_.u) return last_.point;
     if (stop_ != nullptr && stop_->load()) Stop("interrupted");
     if (options_.time_budget_s > 0.0 && Seconds() >= options_.time_budget_s) Stop("time budget");
     if (count_against_budget && stage_evaluations_ >= budget_) Stop("stage budget");
     const ControllerSpec spec = SpecAt(u);
-    Point p;
-    p.u = u;
+    Cached c;
+    c.u = u;
+    bool better = false;
     try {
-      p.terms = cost_.Evaluate(spec);
-      double peak = 0.0;
-      for (size_t i = 0; i < p.terms.peak_beta_rad.size(); ++i) {
-        if (i >= spun_at_start_.size() || !spun_at_start_[i]) {
-          peak = std::max(peak, p.terms.peak_beta_rad[i]);
+      c.point = evaluator_->Evaluate(spec);
+      c.point.constraints.resize(ConstraintCount(), 0.0);
+      const bool by_violation = evaluator_->RanksInfeasibleByViolation();
+      if (!have_search_best_ || Better(c.point, search_best_, by_violation)) {
+        // A candidate: checked on the whole problem, ranked against the best on verified numbers.
+        // It becomes the search best (its search numbers are the ones to beat from now on).
+        TunePoint verified = evaluator_->Verify(spec, c.point);
+        verified.constraints.resize(ConstraintCount(), 0.0);
+        search_best_ = c.point;
+        have_search_best_ = true;
+        if (evaluator_->TakeSearchChanged()) {
+          search_best_ = evaluator_->Evaluate(spec);
+          search_best_.constraints.resize(ConstraintCount(), 0.0);
         }
-      }
-      p.g.push_back(peak / (options_.max_beta_deg * kDegToRad) - 1.0);
-      p.g.push_back((p.terms.max_wheel_lock_s - options_.max_wheel_lock_s) /
-                    options_.max_wheel_lock_s);
-      const CoordinationConfig& c =
-          spec.type == "mac" ? spec.mac.coordination : spec.msmc.coordination;
-      p.g.push_back(c.chi_low - c.chi_high + 0.01);
-      ControllerSpec probe = spec;
-      for (const auto& [path, k_min] : GainBounds(spec)) {
-        const double* k = FieldPointer(&probe, path);
-        p.g.push_back(k == nullptr || k_min <= 0 ? 0.0 : (k_min - *k) / k_min);
+        if (!have_best_ || Better(verified, best_, by_violation)) {
+          better = true;
+          have_best_ = true;
+          best_ = verified;
+          result_->best = spec;
+          result_->best_cost = verified.terms;
+          result_->best_feasible = verified.feasible();
+          result_->best_report = verified.report;
+          WriteCheckpoint();
+        }
       }
     } catch (const nlopt::forced_stop&) {
       throw;
@@ -253,31 +327,24 @@ class Search {
       ++evaluations_;
       ++stage_evaluations_;
     }
-    bool feasible = p.terms.diverged_runs == 0;
-    for (double g : p.g) feasible = feasible && g <= 0.0;
-    const bool better =
-        !have_best_ || (feasible && !result_->best_feasible) ||
-        (feasible == result_->best_feasible && p.terms.total < result_->best_cost.total);
-    if (better) {
-      have_best_ = true;
-      result_->best = spec;
-      result_->best_cost = p.terms;
-      result_->best_feasible = feasible;
-      WriteCheckpoint();
-    }
-    if (options_.progress && !quiet_ && (better || Seconds() - last_print_s_ > 2.0)) {
+    if (options_.progress && (better || Seconds() - last_print_s_ > 2.0)) {
       last_print_s_ = Seconds();
       const double per_eval = evaluations_ > 0 ? Seconds() / evaluations_ : 0.0;
+      char violation[64] = "";
+      if (!result_->best_feasible && evaluator_->RanksInfeasibleByViolation()) {
+        std::snprintf(violation, sizeof violation, " violation %.3f", best_.violation());
+      }
       std::fprintf(stderr,
-                   "tune: eval %d/%d  cost %.5f  best %.5f%s (start %.5f)  elapsed %.1f s  "
+                   "tune: eval %d/%d  cost %.5f  best %.5f%s%s (start %.5f)  elapsed %.1f s  "
                    "remaining ~%.0f s\n",
-                   evaluations_, options_.max_evaluations, p.terms.total, result_->best_cost.total,
-                   result_->best_feasible ? "" : " (infeasible)", result_->start_cost.total,
-                   Seconds(), per_eval * std::max(0, options_.max_evaluations - evaluations_));
+                   evaluations_, options_.max_evaluations, c.point.objective, best_.objective,
+                   result_->best_feasible ? "" : " (infeasible)", violation,
+                   result_->start_cost.total, Seconds(),
+                   per_eval * std::max(0, options_.max_evaluations - evaluations_));
     }
-    last_ = std::move(p);
+    last_ = std::move(c);
     have_last_ = true;
-    return last_;
+    return last_.point;
   }
 
   [[noreturn]] void Stop(const std::string& reason) {
@@ -300,23 +367,24 @@ class Search {
 
  private:
   ControllerSpec start_;
-  const CostFunction& cost_;
+  TuneEvaluator* evaluator_;
   const TuneOptions& options_;
   const std::atomic<bool>* stop_;
   TuneResult* result_;
   std::vector<TuneVariable> vars_;
   Clock::time_point began_;
-  Point last_;
+  Cached last_;
   bool have_last_ = false;
+  TunePoint best_, search_best_;
   bool have_best_ = false;
+  bool have_search_best_ = false;
   int evaluations_ = 0;
   int stage_evaluations_ = 0;
   int budget_ = 0;
   size_t constraint_count_ = 0;
+  bool have_constraint_count_ = false;
   double last_print_s_ = -10.0;
   std::string stop_reason_;
-  std::vector<bool> spun_at_start_;
-  bool quiet_ = false;
 };
 
 struct ConstraintData {
@@ -420,13 +488,27 @@ ControllerSpec ApplyVariables(const ControllerSpec& spec, const std::vector<Tune
   return out;
 }
 
-TuneResult Tune(const ControllerSpec& start, const CostFunction& cost, const TuneOptions& options,
+bool TunePoint::feasible() const {
+  if (!valid) return false;
+  for (double g : constraints) {
+    if (!(g <= 0.0)) return false;
+  }
+  return true;
+}
+
+double TunePoint::violation() const {
+  double v = valid ? 0.0 : 1.0;
+  for (double g : constraints) v += std::isnan(g) ? 1.0 : std::max(0.0, g);
+  return v;
+}
+
+TuneResult Tune(const ControllerSpec& start, TuneEvaluator* evaluator, const TuneOptions& options,
                 const std::atomic<bool>* stop) {
   if (start.type == "none") throw InputError("nothing to tune in the 'none' controller");
   AlgorithmByName(options.global_algorithm);  // fail on a bad name before any work
   if (!options.local_algorithm.empty()) AlgorithmByName(options.local_algorithm);
   TuneResult result;
-  Search search(start, cost, options, stop, &result);
+  Search search(start, evaluator, options, stop, &result);
   search.EvaluateStart();
   const int global_evals =
       options.local_algorithm.empty()
@@ -443,10 +525,17 @@ TuneResult Tune(const ControllerSpec& start, const CostFunction& cost, const Tun
     result.stop_reason =
         result.evaluations >= options.max_evaluations ? "max evaluations" : "converged";
   }
+  if (!result.best_feasible) result.stop_reason += evaluator->InfeasibleSuffix();
   result.provenance = search.Provenance();
   result.best.provenance = result.provenance;
   search.WriteCheckpoint();
   return result;
+}
+
+TuneResult Tune(const ControllerSpec& start, const CostFunction& cost, const TuneOptions& options,
+                const std::atomic<bool>* stop) {
+  CostEvaluator evaluator(cost, options);
+  return Tune(start, &evaluator, options, stop);
 }
 
 }  // namespace yawlab

@@ -19,6 +19,19 @@
 // (constraints re-checked on our own numbers), written atomically to the output file at every
 // improvement, so Ctrl-C, the time budget or an exception inside the objective (caught, recorded,
 // turned into nlopt::forced_stop and reported) always leave a complete file with the best so far.
+//
+// The search itself optimises any TuneEvaluator: objective = the evaluator's weighted cost,
+// constraints = its normalised violations (<= 0 met). The built-in evaluator is the cost above
+// with the constraints above (Tune with a CostFunction); tuning/standards_evaluation.h is a
+// requirement-driven one. An evaluator may evaluate only part of its problem during the search
+// (Evaluate) and check a candidate for the best point on the whole of it (Verify): the best point
+// is always ranked on verified numbers. The search keeps a "search best" too, on search numbers
+// (re-evaluated when the evaluator says its search evaluation changed): a point is verified only
+// when its search numbers beat those, so the expensive check runs at improvements only.
+// Ranking: a feasible point beats an infeasible one; two feasible points (or two infeasible ones,
+// unless the evaluator ranks them by violation) compare by objective; ranked by violation, two
+// infeasible points compare by the sum of their positive constraint values, then by objective.
+
 #pragma once
 
 #include <atomic>
@@ -59,6 +72,43 @@ struct TuneOptions {
   std::function<std::vector<std::pair<std::string, double>>(const ControllerSpec&)> gain_bounds;
 };
 
+// One evaluation as the search sees it.
+struct TunePoint {
+  double objective = 0.0;
+  std::vector<double> constraints;  // normalised, <= 0 met; ConstraintCount() of them
+  bool valid = true;                // false: infeasible whatever the constraints (a diverged run)
+  CostTerms terms;                  // the cost's terms (for the report)
+  nlohmann::json report;            // the evaluator's figures (e.g. requirements), provenance
+  bool feasible() const;
+  double violation() const;  // sum of the positive constraint values
+};
+
+class TuneEvaluator {
+ public:
+  virtual ~TuneEvaluator() = default;
+  // Once, before anything else, with the start point.
+  virtual void Prepare(const ControllerSpec& start) {}
+  virtual size_t ConstraintCount(const ControllerSpec& start) = 0;
+  // The search's evaluation (may cover only the critical part of the problem).
+  virtual TunePoint Evaluate(const ControllerSpec& spec) = 0;
+  // The full check of a candidate for the best point (and of the start point); by default the
+  // search evaluation is already the full one. May learn from it (e.g. which runs are critical).
+  virtual TunePoint Verify(const ControllerSpec& spec, const TunePoint& searched) {
+    return searched;
+  }
+  virtual bool RanksInfeasibleByViolation() const { return false; }
+  // Whether the search evaluation changed since the last call (e.g. Verify found new critical
+  // runs): the search then re-evaluates its search best, whose numbers are stale.
+  virtual bool TakeSearchChanged() { return false; }
+  // Appended to the stop reason when the best point is infeasible (", requirements not met"), so
+  // that a search which ends on an infeasible point never reports a plain "converged".
+  virtual std::string InfeasibleSuffix() const { return ""; }
+  // What the provenance says about the problem (scenarios, weights, requirements, ...).
+  virtual void AddProvenance(nlohmann::json* provenance) const {}
+  // Number of evaluations that were full checks (for the report); 0 when Verify is the identity.
+  virtual int verifications() const { return 0; }
+};
+
 struct TuneResult {
   ControllerSpec best;
   CostTerms start_cost;
@@ -70,11 +120,18 @@ struct TuneResult {
   std::vector<std::string> errors;    // exceptions caught inside the objective
   std::vector<std::string> warnings;  // e.g. an NLopt stage that failed (the best point is kept)
   nlohmann::json provenance;
+  nlohmann::json start_report;  // TunePoint::report of the start point and of the best point
+  nlohmann::json best_report;
 };
 
 // Runs the search from `start`. `stop` (may be null) is polled at every evaluation: set it from a
 // signal handler to stop early.
 TuneResult Tune(const ControllerSpec& start, const CostFunction& cost, const TuneOptions& options,
+                const std::atomic<bool>* stop);
+
+// The same search on any evaluator (the built-in constraints of TuneOptions are then not used:
+// max_beta_deg, max_wheel_lock_s and gain_bounds belong to the CostFunction form above).
+TuneResult Tune(const ControllerSpec& start, TuneEvaluator* evaluator, const TuneOptions& options,
                 const std::atomic<bool>* stop);
 
 // The spec with the decision vector `x` (in the variables' own units) applied.
