@@ -38,7 +38,7 @@ add_subdirectory(tuning)
 add_subdirectory(validation)
 add_subdirectory(cli)
 
-set(YAWLAB_TEST_LIBS yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io yawlab_model)
+set(YAWLAB_TEST_LIBS yawlab_design yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io yawlab_model)
 
 if(YAWLAB_BUILD_TESTS)
   enable_testing()

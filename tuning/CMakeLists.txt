@@ -19,3 +19,11 @@ target_include_directories(yawlab_tuning PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(yawlab_tuning PUBLIC yawlab_uncertainty yawlab_control_io yawlab_control
                                            yawlab_model_io yawlab_model Ceres::ceres NLopt::nlopt)
 yawlab_warnings(yawlab_tuning)
+
+# Requirement-driven design (`yawlab tune --spec`): the spec loader and the standards evaluation.
+# A target of its own because it runs the standard tests of yawlab_validation, which itself
+# links yawlab_tuning (so yawlab_tuning stays free of validation).
+add_library(yawlab_design design_spec.cc standards_evaluation.cc)
+target_include_directories(yawlab_design PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(yawlab_design PUBLIC yawlab_validation yawlab_tuning)
+yawlab_warnings(yawlab_design)

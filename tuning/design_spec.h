@@ -1,0 +1,108 @@
+// Design specifications (data/tune/*.json): a requirement-driven tuning problem for
+// `yawlab tune --spec FILE` (docs/tuning-to-standards.md). What to vary, what to run, what it
+// costs and which requirements are hard constraints. Every key is checked strictly
+// (model/io/json_reader.h); paths are relative to the spec file's folder. The format:
+//
+//   name, description    strings (name required)
+//   start_controller     controller file to start from (required)
+//   variables            [{path, min, max, log_scale (default false)}, ...], at least one; path
+//                        is a numeric controller key of the start controller's type, as in
+//                        NumericFields (control/io/controller_io.h), e.g. "upper_layer.k1_radps";
+//                        min < max, and min > 0 when log_scale
+//   evaluation           {scenarios: [files], uncertainty: file (optional; its corners apply to
+//                         the scenarios, not to the standard tests),
+//                         standard_tests: {base_scenario: file (default
+//                           DATA/scenarios/standard/base_80kmh_mu1.json: vehicle, plant and road of
+//                           every standard test),
+//                           fmvss126: {} (the SIS for A and the whole sine-with-dwell series),
+//                           iso3888: [{part: 1 | 2, mu: friction}, ...] (highest entry speed),
+//                           iso7401: {} (step steer at 4 m/s^2, the uncontrolled car's angle)}}
+//                        a name in standard_tests other than these is an error naming it
+//   cost_weights         {yaw_rate_rms, sideslip_violation, brake_effort, afs_effort, chattering,
+//                         speed_loss} (tuning/cost.h; absent terms keep their defaults)
+//   requirements         (each optional; each needs the test it reads in the evaluation set)
+//                        fmvss126_compliant: bool, every SWD run passes in both directions (a run
+//                          that spins, peak |beta| >= 15 deg, or does not complete, fails)
+//                        iso3888_margin_kmh: number, per ISO 3888 case the highest entry speed
+//                          passed >= the uncontrolled car's + this
+//                        no_spin: "all" or [scenario names], peak |beta| below the scenario's
+//                          spin_beta_deg on every uncertainty corner
+//                        max_wheel_lock_s: number, the longest wheel lock of any scenario run and
+//                          any SWD run
+//                        peak_beta_rad: {scenario name: limit}, on every corner
+//                        iso7401_yaw_gain_floor: fraction, the steady-state yaw-rate gain of the
+//                          step steer >= this times the uncontrolled car's
+//                        scenario names are the scenario files' `name`s; one not in the
+//                        evaluation set is an error naming the key
+//   search               {algorithm "GLOBAL+LOCAL" (default GN_ISRES+LN_BOBYQA), max_evaluations,
+//                         seed, time_budget_s (0 = none), global_share (default 0.7),
+//                         fmvss126_critical_runs (default 8: how many of the SWD runs the search
+//                         evaluates, standards_evaluation.h)}
+// The command line's --max-evals, --seed, --algorithm and --time-budget-s override `search`.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "model/scenario.h"
+#include "tuning/cost.h"
+#include "tuning/tune.h"
+#include "tuning/uncertainty.h"
+
+namespace yawlab {
+
+struct Iso3888Case {
+  int part = 1;  // 1: ISO 3888-1 double lane change, 2: ISO 3888-2 obstacle avoidance
+  double mu = 1.0;
+};
+
+struct DesignRequirements {
+  bool fmvss126_compliant = false;
+  bool has_iso3888_margin = false;
+  double iso3888_margin_kmh = 0.0;
+  std::vector<std::string> no_spin;  // scenario names ("all" expanded)
+  bool has_max_wheel_lock = false;
+  double max_wheel_lock_s = 0.0;
+  std::vector<std::pair<std::string, double>> peak_beta_rad;  // in key order
+  bool has_iso7401_gain_floor = false;
+  double iso7401_yaw_gain_floor = 0.0;
+};
+
+struct DesignSearch {
+  std::string global_algorithm = "GN_ISRES";
+  std::string local_algorithm = "LN_BOBYQA";
+  int max_evaluations = 300;
+  unsigned seed = 1;
+  double time_budget_s = 0.0;
+  double global_share = 0.7;
+  int fmvss126_critical_runs = 8;
+};
+
+struct DesignSpec {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::string start_controller;  // resolved path
+  std::vector<TuneVariable> variables;
+  std::vector<Scenario> scenarios;
+  UncertaintySet uncertainty;  // NominalOnly() when the spec names none
+  Scenario base;               // the standard tests' base scenario
+  bool fmvss126 = false;
+  std::vector<Iso3888Case> iso3888;
+  bool iso7401 = false;
+  CostWeights weights;
+  DesignRequirements requirements;
+  DesignSearch search;
+  std::string vehicle_file;  // set by UseVehicle ("" = each scenario's own)
+};
+
+// Loads and checks a spec; `data_dir` supplies the default base scenario. Throws InputError
+// naming the spec file (or the file it refers to) and the key path.
+DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir);
+
+// Replaces the nominal vehicle of every scenario and of the standard tests' base (plant factors
+// still apply).
+void UseVehicle(DesignSpec* spec, const VehicleParamsd& vehicle, const std::string& vehicle_file);
+
+}  // namespace yawlab

@@ -1,0 +1,506 @@
+#include "tuning/standards_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "model/units.h"
+#include "validation/suite.h"
+
+namespace yawlab {
+namespace {
+
+constexpr double kSpinDeg = 15.0;
+constexpr double kRunViolationCap = 5.0;
+constexpr double kSpeedScaleKmh = 5.0;
+constexpr double kSearchSpeedStepKmh = 2.0;
+
+Iso3888Part Part(const Iso3888Case& c) {
+  return c.part == 1 ? Iso3888Part::kDoubleLaneChange : Iso3888Part::kObstacleAvoidance;
+}
+
+std::string Number(double v, int digits) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string CaseName(const Iso3888Case& c) {
+  std::string mu = Number(c.mu, 2);
+  while (mu.back() == '0') mu.pop_back();
+  if (mu.back() == '.') mu.pop_back();
+  return "iso3888_" + std::to_string(c.part) + "_mu" + mu;
+}
+
+Scenario LaneBase(const Scenario& base, double mu) {
+  Scenario b = base;
+  b.friction = FrictionMap();
+  b.friction.mu = mu;
+  return b;
+}
+
+bool SwdPassed(const SwdRun& r) {
+  return r.figures.pass && r.status == RunStatus::kCompleted &&
+         r.metrics.peak_abs_beta_rad < kSpinDeg * kDegToRad;
+}
+
+// The run's normalised violation (standards_evaluation.h).
+double SwdViolation(const SwdRun& r, const Fmvss126Config& c) {
+  double g = -kRunViolationCap;
+  const auto term = [&](double x) { g = std::max(g, std::isnan(x) ? 1.0 : x); };
+  term((r.figures.ratio_1000 - c.ratio_1000_max) / c.ratio_1000_max);
+  term((r.figures.ratio_1750 - c.ratio_1750_max) / c.ratio_1750_max);
+  if (r.figures.displacement_applies) {
+    term((c.displacement_min_m - r.figures.lateral_displacement_m) / c.displacement_min_m);
+  }
+  const double spin = kSpinDeg * kDegToRad;
+  if (r.status != RunStatus::kCompleted || r.metrics.peak_abs_beta_rad >= spin) {
+    g = std::max(g, 1.0 + std::max(0.0, r.metrics.peak_abs_beta_rad - spin) / spin);
+  }
+  if (!SwdPassed(r) && g <= 0.0) g = 0.5;  // failed for a reason the terms above do not see
+  return std::min(g, kRunViolationCap);
+}
+
+double LaneRunViolation(const LaneChangeRun& r) {
+  if (r.passed) return 0.0;
+  if (!r.cones.reached_end || r.status != RunStatus::kCompleted) return 1.0;
+  return 0.2 + 0.8 * std::min(1.0, r.cones.max_excess_m / 0.5);
+}
+
+}  // namespace
+
+bool StandardsFigures::all_met() const {
+  for (const RequirementResult& r : requirements) {
+    if (!r.met) return false;
+  }
+  return true;
+}
+
+nlohmann::json RequirementsJson(const std::vector<RequirementResult>& requirements) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const RequirementResult& r : requirements) {
+    const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; };
+    j.push_back({{"name", r.name},
+                 {"unit", r.unit},
+                 {"value", num(r.value)},
+                 {"limit", num(r.limit)},
+                 {"margin", num(r.margin)},
+                 {"met", r.met},
+                 {"detail", r.detail}});
+  }
+  return j;
+}
+
+std::string RequirementsText(const std::vector<RequirementResult>& requirements) {
+  std::string out;
+  for (const RequirementResult& r : requirements) {
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-6s %-34s value %10s  limit %10s  margin %10s %s%s%s\n",
+                  r.met ? "met" : "FAILED", r.name.c_str(), Number(r.value, 4).c_str(),
+                  Number(r.limit, 4).c_str(), Number(r.margin, 4).c_str(), r.unit.c_str(),
+                  r.detail.empty() ? "" : "  ", r.detail.c_str());
+    out += line;
+  }
+  return out;
+}
+
+StandardsEvaluator::StandardsEvaluator(const DesignSpec& spec, int jobs)
+    : spec_(spec),
+      jobs_(std::max(1, jobs)),
+      cost_(spec.scenarios, spec.uncertainty, spec.weights, 1) {}
+
+size_t StandardsEvaluator::RequirementCount() const {
+  const DesignRequirements& q = spec_.requirements;
+  return (q.fmvss126_compliant ? 1 : 0) + (q.has_iso3888_margin ? spec_.iso3888.size() : 0) +
+         q.no_spin.size() + (q.has_max_wheel_lock ? 1 : 0) + q.peak_beta_rad.size() +
+         (q.has_iso7401_gain_floor ? 1 : 0);
+}
+
+void StandardsEvaluator::ComputeUncontrolled() {
+  if (uncontrolled_.ready) return;
+  const ControllerSpec none = LoadControllerSpec("none");
+  const size_t n_lane = spec_.iso3888.size();
+  std::vector<SpeedSearch> lane(n_lane);
+  Iso4138Result ramp;
+  std::vector<std::function<void()>> jobs;
+  for (size_t i = 0; i < n_lane; ++i) {
+    jobs.push_back([&, i]() {
+      lane[i] = SearchHighestPassedSpeed(LaneBase(spec_.base, spec_.iso3888[i].mu), none,
+                                         Part(spec_.iso3888[i]), lane_);
+    });
+  }
+  if (spec_.iso7401) {
+    jobs.push_back([&]() {
+      const SisRun left = RunSlowlyIncreasingSteer(spec_.base, none, -1, fmvss_);
+      const SisRun right = RunSlowlyIncreasingSteer(spec_.base, none, 1, fmvss_);
+      const double a = CombineA(left, right, nullptr);
+      Iso4138Config r;
+      if (std::isfinite(a)) r.max_steer_deg = std::min(r.max_steer_deg, 2.0 * a);
+      ramp = RunSteadyStateRamp(spec_.base, none, iso7401_.direction, r, iso7401_.target_ay_mps2,
+                                false);
+    });
+  }
+  ParallelFor(jobs_, jobs.size(), [&](size_t i) { jobs[i](); });
+  for (const SpeedSearch& s : lane) uncontrolled_.iso3888_kmh.push_back(s.highest_passed_kmh);
+  if (spec_.iso7401) {
+    if (!std::isfinite(ramp.steer_at_target_ay_deg)) {
+      throw std::runtime_error("ISO 7401: the uncontrolled car's ISO 4138 ramp on " +
+                               spec_.base.name + " never reached the target ay");
+    }
+    const Iso7401Result step =
+        RunStepSteerAtTargetAy(spec_.base, none, ramp.steer_at_target_ay_deg, iso7401_, false);
+    uncontrolled_.iso7401_gain = step.yaw_rate.gain;
+    uncontrolled_.iso7401_amplitude_deg = step.amplitude_deg;
+  }
+  uncontrolled_.ready = true;
+}
+
+void StandardsEvaluator::Prepare(const ControllerSpec& start) { ComputeUncontrolled(); }
+
+StandardsFigures StandardsEvaluator::EvaluateFull(const ControllerSpec& spec) {
+  ComputeUncontrolled();
+  StandardsFigures f;
+  f.full = true;
+  const size_t n_cases = static_cast<size_t>(cost_.runs_per_evaluation());
+  const size_t n_lane = spec_.iso3888.size();
+  std::vector<CostFunction::CaseResult> cases(n_cases);
+  std::vector<SpeedSearch> lane(n_lane);
+  SisRun sis[2];
+  // Stage 1: the long jobs first (speed searches, SIS, ISO 7401), then the scenario runs.
+  std::vector<std::function<void()>> jobs;
+  for (size_t i = 0; i < n_lane; ++i) {
+    jobs.push_back([&, i]() {
+      lane[i] = SearchHighestPassedSpeed(LaneBase(spec_.base, spec_.iso3888[i].mu), spec,
+                                         Part(spec_.iso3888[i]), lane_);
+    });
+  }
+  if (spec_.fmvss126) {
+    for (int k = 0; k < 2; ++k) {
+      jobs.push_back([&, k]() {
+        sis[k] = RunSlowlyIncreasingSteer(spec_.base, spec, k == 0 ? -1 : 1, fmvss_);
+      });
+    }
+  }
+  if (spec_.iso7401) {
+    jobs.push_back([&]() {
+      f.iso7401 = RunStepSteerAtTargetAy(spec_.base, spec, uncontrolled_.iso7401_amplitude_deg,
+                                         iso7401_, false);
+    });
+  }
+  for (size_t i = 0; i < n_cases; ++i) {
+    jobs.push_back([&, i]() { cases[i] = cost_.RunCase(spec, i); });
+  }
+  ParallelFor(jobs_, jobs.size(), [&](size_t i) { jobs[i](); });
+  f.cost = cost_.Sum(cases);
+  for (const SpeedSearch& s : lane) f.iso3888_kmh.push_back(s.highest_passed_kmh);
+  // Stage 2: the sine-with-dwell series at this controller's A.
+  if (spec_.fmvss126) {
+    f.a_deg = CombineA(sis[0], sis[1], nullptr);
+    struct Job {
+      SwdAmplitude amplitude;
+      int direction;
+    };
+    std::vector<Job> swd;
+    for (const SwdAmplitude& a : SwdAmplitudes(f.a_deg, fmvss_)) {
+      for (int direction : {-1, 1}) swd.push_back({a, direction});
+    }
+    f.swd.resize(swd.size());
+    ParallelFor(jobs_, swd.size(), [&](size_t i) {
+      f.swd[i] = RunSineWithDwell(spec_.base, spec, swd[i].amplitude.multiple,
+                                  swd[i].amplitude.amplitude_deg, swd[i].direction, fmvss_, false);
+    });
+  }
+  Requirements(&f);
+  return f;
+}
+
+StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) {
+  ComputeUncontrolled();
+  StandardsFigures f;
+  const size_t n_cases = static_cast<size_t>(cost_.runs_per_evaluation());
+  const size_t n_lane = spec_.iso3888.size();
+  const bool lane_needed = spec_.requirements.has_iso3888_margin;
+  std::vector<CostFunction::CaseResult> cases(n_cases);
+  std::vector<LaneChangeRun> lane(lane_needed ? 2 * n_lane : 0);
+  const bool swd_needed = spec_.fmvss126 && (spec_.requirements.fmvss126_compliant ||
+                                             spec_.requirements.has_max_wheel_lock);
+  f.swd.resize(swd_needed ? critical_.size() : 0);
+  std::vector<std::function<void()>> jobs;
+  for (size_t i = 0; i < lane.size(); ++i) {
+    jobs.push_back([&, i]() {
+      const Iso3888Case& c = spec_.iso3888[i / 2];
+      const double u = uncontrolled_.iso3888_kmh[i / 2];
+      const double base_kmh = std::isfinite(u) ? u : lane_.min_speed_kmh - lane_.resolution_kmh;
+      const double limit =
+          std::min(base_kmh + spec_.requirements.iso3888_margin_kmh, lane_.max_speed_kmh);
+      const double speed = limit + (i % 2 == 0 ? 0.0 : kSearchSpeedStepKmh);
+      lane[i] = RunLaneChange(LaneBase(spec_.base, c.mu), spec, Part(c), speed, lane_, false);
+    });
+  }
+  if (spec_.iso7401) {
+    jobs.push_back([&]() {
+      f.iso7401 = RunStepSteerAtTargetAy(spec_.base, spec, uncontrolled_.iso7401_amplitude_deg,
+                                         iso7401_, false);
+    });
+  }
+  for (size_t i = 0; i < f.swd.size(); ++i) {
+    jobs.push_back([&, i]() {
+      f.swd[i] =
+          RunSineWithDwell(spec_.base, spec, critical_[i].multiple, critical_[i].amplitude_deg,
+                           critical_direction_[i], fmvss_, false);
+    });
+  }
+  for (size_t i = 0; i < n_cases; ++i) {
+    jobs.push_back([&, i]() { cases[i] = cost_.RunCase(spec, i); });
+  }
+  ParallelFor(jobs_, jobs.size(), [&](size_t i) { jobs[i](); });
+  f.cost = cost_.Sum(cases);
+  for (size_t k = 0; k < n_lane && lane_needed; ++k) {
+    const LaneChangeRun& at = lane[2 * k];
+    const LaneChangeRun& above = lane[2 * k + 1];
+    f.iso3888_search.push_back(at.passed && above.passed ? -0.4 : LaneRunViolation(at));
+  }
+  Requirements(&f);
+  return f;
+}
+
+void StandardsEvaluator::Requirements(StandardsFigures* f) const {
+  const DesignRequirements& q = spec_.requirements;
+  std::vector<RequirementResult>& out = f->requirements;
+  const auto add = [&](RequirementResult r, bool lower_limit) {
+    r.margin = lower_limit ? r.value - r.limit : r.limit - r.value;
+    if (!(r.margin >= 0.0) && !std::isfinite(r.constraint)) r.constraint = 1.0;
+    r.met = r.margin >= 0.0 && r.constraint <= 0.0;
+    out.push_back(r);
+  };
+  if (q.fmvss126_compliant) {
+    RequirementResult r;
+    r.name = "fmvss126_compliant";
+    r.unit = "failed runs";
+    r.limit = 0.0;
+    int failed = 0;
+    double worst = -kRunViolationCap;
+    size_t worst_i = 0;
+    for (size_t i = 0; i < f->swd.size(); ++i) {
+      if (!SwdPassed(f->swd[i])) ++failed;
+      const double g = SwdViolation(f->swd[i], fmvss_);
+      if (g > worst) {
+        worst = g;
+        worst_i = i;
+      }
+    }
+    r.value = failed;
+    r.constraint = worst;
+    if (f->swd.empty()) {
+      r.constraint = 1.0;
+      r.value = 1.0;
+      r.detail = f->full ? "A could not be determined (slowly increasing steer)" : "no runs";
+    } else {
+      const SwdRun& w = f->swd[worst_i];
+      r.detail = std::to_string(f->swd.size() - failed) + " of " + std::to_string(f->swd.size()) +
+                 " runs pass" + (f->full ? "" : " (critical runs only)") + "; worst " +
+                 Number(w.multiple, 2) + "A = " + Number(w.amplitude_deg, 1) + " deg " +
+                 (w.direction < 0 ? "left" : "right") + ": ratio COS+1 s " +
+                 Number(100.0 * w.figures.ratio_1000, 1) + " %, COS+1.75 s " +
+                 Number(100.0 * w.figures.ratio_1750, 1) + " %, peak |beta| " +
+                 Number(w.metrics.peak_abs_beta_rad * kRadToDeg, 1) + " deg";
+      if (f->full) r.detail += ", A = " + Number(f->a_deg, 1) + " deg";
+    }
+    add(r, false);
+  }
+  if (q.has_iso3888_margin) {
+    for (size_t k = 0; k < spec_.iso3888.size(); ++k) {
+      RequirementResult r;
+      r.name = CaseName(spec_.iso3888[k]) + "_entry_speed";
+      r.unit = "km/h";
+      const double u = uncontrolled_.iso3888_kmh[k];
+      const double floor_kmh = lane_.min_speed_kmh - lane_.resolution_kmh;
+      r.limit =
+          std::min((std::isfinite(u) ? u : floor_kmh) + q.iso3888_margin_kmh, lane_.max_speed_kmh);
+      r.detail = "uncontrolled " + (std::isfinite(u) ? Number(u, 0) : std::string("< 40")) +
+                 " km/h + " + Number(q.iso3888_margin_kmh, 1);
+      if (f->full) {
+        const double v = f->iso3888_kmh[k];
+        r.value = std::isfinite(v) ? v : floor_kmh;
+        r.constraint = (r.limit - r.value) / kSpeedScaleKmh;
+        add(r, true);
+      } else {
+        r.constraint = f->iso3888_search[k];
+        r.value = r.constraint <= 0.0 ? r.limit : NAN;
+        r.detail += r.constraint <= 0.0 ? "; passed at the limit" : "; failed at the limit";
+        add(r, true);
+      }
+    }
+  }
+  const size_t n_corners = std::max<size_t>(1, spec_.uncertainty.corners.size());
+  const auto scenario_peak = [&](const std::string& name, double* peak, size_t* index) {
+    *peak = 0.0;
+    for (size_t s = 0; s < spec_.scenarios.size(); ++s) {
+      if (spec_.scenarios[s].name != name) continue;
+      *index = s;
+      for (size_t c = 0; c < n_corners; ++c) {
+        const size_t i = s * n_corners + c;
+        if (i < f->cost.peak_beta_rad.size()) *peak = std::max(*peak, f->cost.peak_beta_rad[i]);
+      }
+    }
+  };
+  for (const std::string& name : q.no_spin) {
+    RequirementResult r;
+    r.name = "no_spin." + name;
+    r.unit = "deg";
+    double peak = 0.0;
+    size_t index = 0;
+    scenario_peak(name, &peak, &index);
+    r.value = peak * kRadToDeg;
+    r.limit = spec_.scenarios[index].spin_beta_deg;
+    r.constraint = (r.value - r.limit) / r.limit;
+    r.detail = "max peak |beta| over " + std::to_string(n_corners) + " corner(s)";
+    if (r.value >= r.limit) r.constraint = std::max(r.constraint, 1e-9);  // reaching it spins
+    add(r, false);
+  }
+  if (q.has_max_wheel_lock) {
+    RequirementResult r;
+    r.name = "max_wheel_lock_s";
+    r.unit = "s";
+    r.limit = q.max_wheel_lock_s;
+    r.value = f->cost.max_wheel_lock_s;
+    for (const SwdRun& w : f->swd) r.value = std::max(r.value, w.metrics.longest_wheel_lock_s);
+    r.constraint = (r.value - r.limit) / r.limit;
+    r.detail = "scenario runs and sine-with-dwell runs";
+    add(r, false);
+  }
+  for (const auto& [name, limit] : q.peak_beta_rad) {
+    RequirementResult r;
+    r.name = "peak_beta_rad." + name;
+    r.unit = "rad";
+    double peak = 0.0;
+    size_t index = 0;
+    scenario_peak(name, &peak, &index);
+    r.value = peak;
+    r.limit = limit;
+    r.constraint = (r.value - r.limit) / r.limit;
+    r.detail = "max over " + std::to_string(n_corners) + " corner(s)";
+    add(r, false);
+  }
+  if (q.has_iso7401_gain_floor) {
+    RequirementResult r;
+    r.name = "iso7401_yaw_gain";
+    r.unit = "of uncontrolled";
+    r.limit = q.iso7401_yaw_gain_floor;
+    const double g = f->iso7401.yaw_rate.ok ? f->iso7401.yaw_rate.gain : NAN;
+    r.value = g / uncontrolled_.iso7401_gain;
+    r.constraint = std::isfinite(r.value) ? (r.limit - r.value) / r.limit : 1.0;
+    r.detail = "gain " + Number(g, 4) + " 1/s, uncontrolled " +
+               Number(uncontrolled_.iso7401_gain, 4) + " 1/s";
+    add(r, true);
+  }
+}
+
+TunePoint StandardsEvaluator::ToPoint(const StandardsFigures& f) const {
+  TunePoint p;
+  p.terms = f.cost;
+  p.objective = f.cost.total;
+  p.valid = f.cost.diverged_runs == 0;
+  for (const RequirementResult& r : f.requirements) p.constraints.push_back(r.constraint);
+  if (f.full) {
+    p.report["requirements"] = RequirementsJson(f.requirements);
+    p.report["all_requirements_met"] = f.all_met();
+    if (spec_.fmvss126) {
+      p.report["fmvss126"] = {{"a_deg", std::isfinite(f.a_deg) ? nlohmann::json(f.a_deg) : nullptr},
+                              {"runs", f.swd.size()}};
+    }
+  }
+  return p;
+}
+
+void StandardsEvaluator::UpdateCritical(const StandardsFigures& full) {
+  std::vector<size_t> order(full.swd.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<double> g;
+  for (const SwdRun& r : full.swd) g.push_back(SwdViolation(r, fmvss_));
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return g[a] > g[b]; });
+  const size_t k = static_cast<size_t>(spec_.search.fmvss126_critical_runs);
+  std::vector<SwdAmplitude> amps;
+  std::vector<int> dirs;
+  for (size_t i = 0; i < order.size() && amps.size() < k; ++i) {
+    const SwdRun& r = full.swd[order[i]];
+    amps.push_back({r.multiple, r.amplitude_deg});
+    dirs.push_back(r.direction);
+  }
+  for (size_t i = 0; i < critical_.size() && amps.size() < 2 * k; ++i) {
+    bool seen = false;
+    for (size_t j = 0; j < amps.size(); ++j) {
+      seen = seen || (std::abs(amps[j].multiple - critical_[i].multiple) < 1e-9 &&
+                      dirs[j] == critical_direction_[i]);
+    }
+    if (!seen) {
+      amps.push_back(critical_[i]);
+      dirs.push_back(critical_direction_[i]);
+    }
+  }
+  bool same = amps.size() == critical_.size();
+  for (size_t i = 0; same && i < amps.size(); ++i) {
+    same = amps[i].amplitude_deg == critical_[i].amplitude_deg &&
+           amps[i].multiple == critical_[i].multiple && dirs[i] == critical_direction_[i];
+  }
+  if (!same) {
+    critical_ = amps;
+    critical_direction_ = dirs;
+    search_changed_ = true;
+  }
+}
+
+bool StandardsEvaluator::TakeSearchChanged() {
+  const bool changed = search_changed_;
+  search_changed_ = false;
+  return changed;
+}
+
+TunePoint StandardsEvaluator::Evaluate(const ControllerSpec& spec) {
+  return ToPoint(EvaluateSearch(spec));
+}
+
+TunePoint StandardsEvaluator::Verify(const ControllerSpec& spec, const TunePoint& searched) {
+  ++verifications_;
+  const StandardsFigures f = EvaluateFull(spec);
+  UpdateCritical(f);
+  return ToPoint(f);
+}
+
+void StandardsEvaluator::AddProvenance(nlohmann::json* provenance) const {
+  nlohmann::json& p = *provenance;
+  p["design_spec"] = {{"name", spec_.name}, {"file", spec_.file}};
+  if (!spec_.vehicle_file.empty()) p["vehicle"] = spec_.vehicle_file;
+  for (const Scenario& s : spec_.scenarios) {
+    p["scenarios"].push_back({{"name", s.name}, {"file", s.source_file}});
+  }
+  p["uncertainty"]["name"] = spec_.uncertainty.name;
+  p["uncertainty"]["file"] = spec_.uncertainty.file;
+  for (const UncertaintyCorner& c : spec_.uncertainty.corners) {
+    p["uncertainty"]["corners"].push_back(c.name);
+  }
+  const CostWeights& w = spec_.weights;
+  p["weights"] = {{"yaw_rate_rms", w.yaw_rate_rms}, {"sideslip_violation", w.sideslip_violation},
+                  {"brake_effort", w.brake_effort}, {"afs_effort", w.afs_effort},
+                  {"chattering", w.chattering},     {"speed_loss", w.speed_loss}};
+  nlohmann::json tests;
+  tests["base_scenario"] = spec_.base.source_file;
+  if (spec_.fmvss126) tests["fmvss126"] = true;
+  for (size_t k = 0; k < spec_.iso3888.size(); ++k) {
+    const double u = k < uncontrolled_.iso3888_kmh.size() ? uncontrolled_.iso3888_kmh[k] : NAN;
+    tests["iso3888"].push_back(
+        {{"part", spec_.iso3888[k].part},
+         {"mu", spec_.iso3888[k].mu},
+         {"uncontrolled_highest_passed_kmh", std::isfinite(u) ? nlohmann::json(u) : nullptr}});
+  }
+  if (spec_.iso7401) {
+    tests["iso7401"] = {{"uncontrolled_yaw_gain_per_s", uncontrolled_.iso7401_gain},
+                        {"uncontrolled_amplitude_deg", uncontrolled_.iso7401_amplitude_deg}};
+  }
+  p["standard_tests"] = tests;
+  p["fmvss126_critical_runs"] = spec_.search.fmvss126_critical_runs;
+}
+
+}  // namespace yawlab
