@@ -3,6 +3,8 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "model/io/scenario_io.h"
+#include "model/io/vehicle_io.h"
+#include "tuning/cost.h"
 #include "validation/comparison.h"
 
 namespace yawlab::cli {
@@ -10,16 +12,17 @@ namespace yawlab::cli {
 namespace {
 const char kCompareHelp[] =
     "usage: yawlab compare [--scenario FILE[,FILE...]] [--controllers none,FILE,...] [--out DIR]\n"
-    "                      [--no-plots]\n"
+    "                      [--vehicle FILE] [--no-plots]\n"
     "Runs every controller on every scenario and writes, under DIR (default results/compare):\n"
     "<scenario>/<controller>/{trace.csv,metrics.json}, <scenario>/*.png (all controllers\n"
     "overlaid), comparison.md, comparison.csv and report.md.\n"
     "Defaults: the paper's three scenarios; none, mac_default, msmc_paper, msmc_default,\n"
-    "msmc_afs_only, msmc_dyc_only from DATA/controllers.\n";
+    "msmc_afs_only, msmc_dyc_only from DATA/controllers.\n"
+    "--vehicle FILE replaces every scenario's nominal vehicle (plant factors still apply).\n";
 }  // namespace
 
 int Compare(const std::vector<std::string>& argv) {
-  const Args args(argv, {"scenario", "scenarios", "controllers", "out"}, {"no-plots"});
+  const Args args(argv, {"scenario", "scenarios", "controllers", "out", "vehicle"}, {"no-plots"});
   if (args.help()) {
     std::cout << kCompareHelp;
     return 0;
@@ -37,6 +40,11 @@ int Compare(const std::vector<std::string>& argv) {
   for (const std::string& f :
        SplitList(args.Get("scenario", args.Get("scenarios", default_scenarios)))) {
     scenarios.push_back(LoadScenario(f));
+  }
+  if (args.Has("vehicle")) {
+    const std::string file = args.Get("vehicle", "");
+    const VehicleParamsd vehicle = LoadVehicle(file);
+    for (Scenario& s : scenarios) s = WithVehicle(s, vehicle, file);
   }
   std::vector<ControllerSpec> controllers;
   for (const std::string& c : SplitList(args.Get("controllers", default_controllers))) {

@@ -7,6 +7,7 @@
 #include "control/simulator.h"
 #include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "tuning/cost.h"
 #include "validation/plot.h"
 #include "validation/report.h"
 
@@ -34,7 +35,10 @@ int Simulate(const std::vector<std::string>& argv) {
   }
   Scenario scenario =
       LoadScenario(args.Get("scenario", DataDir() + "/scenarios/jturn_slippery.json"));
-  if (args.Has("vehicle")) scenario.vehicle = LoadVehicle(args.Get("vehicle", ""));
+  if (args.Has("vehicle")) {
+    const std::string file = args.Get("vehicle", "");
+    scenario = WithVehicle(scenario, LoadVehicle(file), file);
+  }
   const ControllerSpec spec = LoadControllerSpec(args.Get("controller", "none"));
   const std::string out_dir = args.Get("out", "results/" + scenario.name);
 

@@ -13,7 +13,7 @@ namespace yawlab::cli {
 namespace {
 const char kSuiteHelp[] =
     "usage: yawlab suite [--controller FILE|none] [--out DIR] [--base FILE] [--jobs N]\n"
-    "                    [--no-plots]\n"
+    "                    [--vehicle FILE] [--no-plots]\n"
     "Runs, for the controller and for the uncontrolled car (none): the paper's three scenarios\n"
     "(as `yawlab compare`), FMVSS 126 sine with dwell (slowly increasing steer for A, then the\n"
     "amplitude series both ways), ISO 3888-1 and ISO 3888-2 (highest entry speed passed on\n"
@@ -23,12 +23,14 @@ const char kSuiteHelp[] =
     "Defaults: --controller DATA/controllers/msmc_default.json, --out results/suite,\n"
     "--base DATA/scenarios/standard/base_80kmh_mu1.json (vehicle, plant, road of the standard\n"
     "tests), --jobs = the number of hardware threads. The output is the same whatever --jobs.\n"
+    "--vehicle FILE replaces the nominal vehicle of every scenario and standard test (their\n"
+    "plant factors still apply).\n"
     "Exit status: 0 when the report is written (whatever the verdicts), 1 if a run diverged,\n"
     "2 on bad usage or input.\n";
 }  // namespace
 
 int Suite(const std::vector<std::string>& argv) {
-  const Args args(argv, {"controller", "out", "base", "jobs"}, {"no-plots"});
+  const Args args(argv, {"controller", "out", "base", "jobs", "vehicle"}, {"no-plots"});
   if (args.help()) {
     std::cout << kSuiteHelp;
     return 0;
@@ -40,6 +42,7 @@ int Suite(const std::vector<std::string>& argv) {
   options.out_dir = args.Get("out", "results/suite");
   while (options.out_dir.size() > 1 && options.out_dir.back() == '/') options.out_dir.pop_back();
   options.base_scenario = args.Get("base", "");
+  options.vehicle_file = args.Get("vehicle", "");
   options.plots = !args.Flag("no-plots");
   if (args.Has("jobs")) {
     const std::string jobs = args.Get("jobs", "");
@@ -60,6 +63,7 @@ int Suite(const std::vector<std::string>& argv) {
   options.command_line =
       "./build/cli/yawlab suite --controller " + options.controller + " --out " + options.out_dir;
   if (!options.base_scenario.empty()) options.command_line += " --base " + options.base_scenario;
+  if (!options.vehicle_file.empty()) options.command_line += " --vehicle " + options.vehicle_file;
   if (!options.plots) options.command_line += " --no-plots";
 
   const SuiteResult result = RunSuite(options);

@@ -8,6 +8,9 @@
 #include "cli/interrupt.h"
 #include "model/io/atomic_file.h"
 #include "model/io/scenario_io.h"
+#include "model/io/vehicle_io.h"
+#include "tuning/design_spec.h"
+#include "tuning/standards_evaluation.h"
 #include "tuning/tune.h"
 #include "tuning/verify.h"
 
@@ -18,8 +21,10 @@ const char kTuneHelp[] =
     "usage: yawlab tune --out FILE [--controller FILE] [--scenarios FILE,...]\n"
     "                   [--uncertainty FILE|none] [--algorithm GLOBAL[+LOCAL]] [--max-evals N]\n"
     "                   [--time-budget-s S] [--seed N] [--jobs N] [--weights TERM=W,...]\n"
-    "                   [--require-verified]\n"
-    "                   [--quiet]\n"
+    "                   [--require-verified] [--vehicle FILE] [--quiet]\n"
+    "       yawlab tune --spec FILE.json --out FILE [--controller FILE] [--vehicle FILE]\n"
+    "                   [--algorithm GLOBAL[+LOCAL]] [--max-evals N] [--time-budget-s S]\n"
+    "                   [--seed N] [--jobs N] [--quiet]\n"
     "Searches the controller's gains (NLopt) against the scenario set on every corner of the\n"
     "uncertainty set and writes the tuned controller file (same format, with a provenance block).\n"
     "The file is rewritten atomically at every improvement: Ctrl-C or the time budget leave the\n"
@@ -29,15 +34,103 @@ const char kTuneHelp[] =
     "uncertainty DATA/uncertainty/paper_corners.json, GN_ISRES+LN_BOBYQA, 1000 evaluations,\n"
     "seed 1, jobs = all cores; weights yaw_rate_rms=1, sideslip_violation=1, brake_effort=0.05,\n"
     "afs_effort=0.05, chattering=0.05, speed_loss=0.05 (tuning/cost.h: each term normalised).\n"
-    "Exit code: 0 finished with a feasible point, 1 interrupted, infeasible or an error inside\n"
-    "the objective (the best point so far is still written), 2 bad usage or input.\n";
+    "--vehicle FILE replaces the nominal vehicle of every scenario (and standard test); plant\n"
+    "factors still apply.\n"
+    "--spec FILE: a requirement-driven design problem (data/tune/standards.json, format in\n"
+    "tuning/design_spec.h, docs/tuning-to-standards.md): its variables, scenarios, uncertainty,\n"
+    "standard tests (FMVSS 126, ISO 3888, ISO 7401), weights, requirements and search settings;\n"
+    "--controller replaces its start controller, --algorithm, --max-evals, --seed and\n"
+    "--time-budget-s its search settings. Prints each requirement (value, limit, margin) of the\n"
+    "best point, always checked on the full evaluation set.\n"
+    "Exit code: 0 finished with a feasible point (with --spec: every requirement met), 1\n"
+    "interrupted, infeasible (a requirement not met) or an error inside the objective (the best\n"
+    "point so far is still written), 2 bad usage or input.\n";
+
+// `yawlab tune --spec`: the design problem of a spec file.
+int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string& data) {
+  for (const char* other : {"scenarios", "uncertainty", "weights"}) {
+    if (args.Has(other)) {
+      throw UsageError(std::string("--") + other + " cannot be combined with --spec (the spec " +
+                       "names its evaluation set and weights)");
+    }
+  }
+  if (args.Flag("require-verified")) {
+    throw UsageError("--require-verified cannot be combined with --spec");
+  }
+  DesignSpec spec = LoadDesignSpec(args.Get("spec", ""), data);
+  if (args.Has("vehicle")) {
+    const std::string file = args.Get("vehicle", "");
+    UseVehicle(&spec, LoadVehicle(file), file);
+  }
+  const ControllerSpec start = LoadControllerSpec(args.Get("controller", spec.start_controller));
+  if (!args.Has("algorithm")) {
+    options.global_algorithm = spec.search.global_algorithm;
+    options.local_algorithm = spec.search.local_algorithm;
+  }
+  if (!args.Has("max-evals")) options.max_evaluations = spec.search.max_evaluations;
+  if (!args.Has("seed")) options.seed = spec.search.seed;
+  if (!args.Has("time-budget-s")) options.time_budget_s = spec.search.time_budget_s;
+  options.global_share = spec.search.global_share;
+  options.variables = spec.variables;
+  StandardsEvaluator evaluator(spec, jobs);
+  PrepareOutputFile(options.out_file);  // fail now, not at the first improvement
+  std::cerr << "tune: design spec " << spec.file << " (" << evaluator.RequirementCount()
+            << " requirements), " << jobs
+            << " thread(s); Ctrl-C stops and keeps the best so far in " << options.out_file << "\n";
+  const TuneResult r = [&] {
+    const InterruptScope interrupt;
+    return Tune(start, &evaluator, options, &InterruptScope::flag());
+  }();
+
+  char wall[32];
+  std::snprintf(wall, sizeof wall, "%.1f s", r.wall_time_s);
+  std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations ("
+            << evaluator.verifications() << " full checks), " << wall << "\n";
+  std::cout << "cost before " << r.start_cost.total << "  after " << r.best_cost.total << "\n";
+  bool all_met = r.best_report.value("all_requirements_met", false);
+  const auto print = [&](const char* title, const nlohmann::json& report) {
+    std::cout << title << "\n";
+    int failed = 0;
+    for (const nlohmann::json& q : report.value("requirements", nlohmann::json::array())) {
+      const auto num = [&](const char* key) {
+        char buf[32];
+        if (q[key].is_null()) return std::string("-");
+        std::snprintf(buf, sizeof buf, "%.4g", q[key].get<double>());
+        return std::string(buf);
+      };
+      const bool met = q["met"].get<bool>();
+      failed += met ? 0 : 1;
+      std::cout << "  " << (met ? "met   " : "FAILED") << " " << q["name"].get<std::string>()
+                << ": value " << num("value") << ", limit " << num("limit") << ", margin "
+                << num("margin") << " " << q["unit"].get<std::string>() << "  ("
+                << q["detail"].get<std::string>() << ")\n";
+    }
+    return failed;
+  };
+  print("requirements at the start:", r.start_report);
+  const int failed = print("requirements at the best point (full evaluation):", r.best_report);
+  if (failed > 0) {
+    std::cout << failed << " requirement(s) not met: the best point does not satisfy the spec\n";
+    all_met = false;
+  } else {
+    std::cout << "every requirement met\n";
+  }
+  std::cout << "wrote " << options.out_file << "\n";
+  for (const std::string& e : r.errors)
+    std::cerr << "tune: error inside the objective: " << e << "\n";
+  for (const std::string& w : r.warnings) std::cerr << "tune: warning: " << w << "\n";
+  return (r.errors.empty() && r.best_feasible && all_met &&
+          r.stop_reason.rfind("interrupted", 0) != 0)
+             ? 0
+             : 1;
+}
 
 }  // namespace
 
 int Tune(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"controller", "scenarios", "uncertainty", "algorithm", "max-evals",
-                   "time-budget-s", "seed", "jobs", "out", "weights"},
+                   "time-budget-s", "seed", "jobs", "out", "weights", "spec", "vehicle"},
                   {"quiet", "require-verified"});
   if (args.help()) {
     std::cout << kTuneHelp;
@@ -45,19 +138,6 @@ int Tune(const std::vector<std::string>& argv) {
   }
   if (!args.Has("out")) throw UsageError("--out FILE is required (the tuned controller file)");
   const std::string data = DataDir();
-  const ControllerSpec start =
-      LoadControllerSpec(args.Get("controller", data + "/controllers/msmc_default.json"));
-  std::vector<Scenario> scenarios;
-  for (const std::string& f :
-       SplitList(args.Get("scenarios", data + "/scenarios/dlc_gravel.json," + data +
-                                           "/scenarios/jturn_slippery.json," + data +
-                                           "/scenarios/jturn_ice_entry.json"))) {
-    scenarios.push_back(LoadScenario(f));
-  }
-  const std::string uncertainty_file =
-      args.Get("uncertainty", data + "/uncertainty/paper_corners.json");
-  const UncertaintySet uncertainty =
-      uncertainty_file == "none" ? NominalOnly() : LoadUncertaintySet(uncertainty_file);
 
   const auto integer = [&](const std::string& name, long fallback, long lo, long hi) {
     if (!args.Has(name)) return fallback;
@@ -100,6 +180,26 @@ int Tune(const std::vector<std::string>& argv) {
     }
   }
 
+  if (args.Has("spec")) return TuneSpec(args, options, jobs, data);
+
+  const ControllerSpec start =
+      LoadControllerSpec(args.Get("controller", data + "/controllers/msmc_default.json"));
+  std::vector<Scenario> scenarios;
+  for (const std::string& f :
+       SplitList(args.Get("scenarios", data + "/scenarios/dlc_gravel.json," + data +
+                                           "/scenarios/jturn_slippery.json," + data +
+                                           "/scenarios/jturn_ice_entry.json"))) {
+    scenarios.push_back(LoadScenario(f));
+  }
+  if (args.Has("vehicle")) {
+    const std::string file = args.Get("vehicle", "");
+    const VehicleParamsd vehicle = LoadVehicle(file);
+    for (Scenario& s : scenarios) s = WithVehicle(s, vehicle, file);
+  }
+  const std::string uncertainty_file =
+      args.Get("uncertainty", data + "/uncertainty/paper_corners.json");
+  const UncertaintySet uncertainty =
+      uncertainty_file == "none" ? NominalOnly() : LoadUncertaintySet(uncertainty_file);
   if (args.Flag("require-verified")) {
     VerifyOptions verify;
     verify.trajectories = false;  // K_min from sampled states: independent of the gains, cheap

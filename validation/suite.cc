@@ -10,7 +10,9 @@
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
 #include "model/io/scenario_io.h"
+#include "model/io/vehicle_io.h"
 #include "model/units.h"
+#include "tuning/cost.h"
 #include "validation/plot.h"
 #include "validation/report.h"
 
@@ -116,7 +118,7 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   const std::string base_file = options.base_scenario.empty()
                                     ? data + "/scenarios/standard/base_80kmh_mu1.json"
                                     : options.base_scenario;
-  const Scenario base = LoadScenario(base_file);
+  Scenario base = LoadScenario(base_file);
   std::vector<std::string> paper_files = options.paper_scenarios;
   if (paper_files.empty()) {
     for (const char* name : {"dlc_gravel", "jturn_slippery", "jturn_ice_entry"}) {
@@ -125,6 +127,11 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   }
   std::vector<Scenario> paper;
   for (const std::string& f : paper_files) paper.push_back(LoadScenario(f));
+  if (!options.vehicle_file.empty()) {
+    const VehicleParamsd vehicle = LoadVehicle(options.vehicle_file);
+    base = WithVehicle(base, vehicle, options.vehicle_file);
+    for (Scenario& s : paper) s = WithVehicle(s, vehicle, options.vehicle_file);
+  }
   std::vector<ControllerSpec> specs = {LoadControllerSpec("none")};
   const ControllerSpec tested = LoadControllerSpec(options.controller);
   if (tested.type != "none") specs.push_back(tested);

@@ -38,7 +38,8 @@ struct SuiteOptions {
   std::string data_dir;                      // the shipped data folder (scenarios, controllers)
   std::string base_scenario;                 // "" = DATA/scenarios/standard/base_80kmh_mu1.json
   std::vector<std::string> paper_scenarios;  // empty = the paper's three shipped scenarios
-  int jobs = 0;                              // 0 = std::thread::hardware_concurrency()
+  std::string vehicle_file;  // "" = each scenario's own; else the nominal vehicle of all of them
+  int jobs = 0;              // 0 = std::thread::hardware_concurrency()
   bool plots = true;
   std::string command_line;  // how to reproduce this report (printed in it)
   // The standard tests' settings (defaults: the values each header documents).
