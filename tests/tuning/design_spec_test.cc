@@ -1,0 +1,140 @@
+// Design specs (tuning/design_spec.h) and the standards evaluation (tuning/standards_evaluation.h):
+// the loader names the key of every bad spec, the shipped spec loads, and one evaluation returns
+// the spec's requirements, in order, with consistent margins.
+#include "tuning/design_spec.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "model/io/errors.h"
+#include "tuning/standards_evaluation.h"
+
+namespace yawlab {
+namespace {
+
+const std::string kData = YAWLAB_DATA_DIR;
+
+// A small valid spec; `patch` is merged over it (null values delete keys).
+nlohmann::json TinySpec() {
+  return nlohmann::json::parse(R"({
+    "name": "tiny",
+    "start_controller": ")" + kData +
+                               R"(/controllers/msmc_start.json",
+    "variables": [{"path": "upper_layer.k2_radps2", "min": 1.0, "max": 20.0, "log_scale": true}],
+    "evaluation": {
+      "scenarios": [")" + kData +
+                               R"(/scenarios/jturn_slippery.json"],
+      "standard_tests": {"fmvss126": {"max_amplitude_deg": 60}}
+    },
+    "requirements": {"fmvss126_compliant": true, "no_spin": "all", "max_wheel_lock_s": 0.3,
+                     "peak_beta_rad": {"jturn_slippery": 0.2}},
+    "search": {"algorithm": "GN_ISRES+LN_BOBYQA", "max_evaluations": 6, "seed": 3}
+  })");
+}
+
+std::string Write(const std::string& name, const nlohmann::json& j) {
+  const std::string path = testing::TempDir() + "/" + name + ".json";
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+// The InputError message of loading `j`, "" if it loads.
+std::string LoadError(const std::string& name, const nlohmann::json& j) {
+  try {
+    LoadDesignSpec(Write(name, j), kData);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(DesignSpec, TheShippedStandardsSpecLoads) {
+  const DesignSpec s = LoadDesignSpec(kData + "/tune/standards.json", kData);
+  EXPECT_EQ(s.variables.size(), 10u);
+  EXPECT_EQ(s.scenarios.size(), 3u);
+  EXPECT_EQ(s.uncertainty.corners.size(), 8u);
+  EXPECT_TRUE(s.fmvss126);
+  EXPECT_TRUE(s.iso7401);
+  EXPECT_EQ(s.iso3888.size(), 4u);
+  EXPECT_TRUE(s.requirements.fmvss126_compliant);
+  EXPECT_EQ(s.requirements.no_spin.size(), 3u);
+  EXPECT_EQ(s.requirements.peak_beta_rad.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.requirements.iso7401_yaw_gain_floor, 0.8);
+  EXPECT_EQ(s.search.global_algorithm, "GN_ISRES");
+  EXPECT_EQ(s.search.local_algorithm, "LN_BOBYQA");
+}
+
+TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
+  EXPECT_EQ(LoadError("good", TinySpec()), "");
+  struct Case {
+    const char* name;
+    const char* patch;  // JSON merged over the tiny spec
+    const char* key;
+  };
+  const std::vector<Case> cases = {
+      {"unknown_path", R"({"variables": [{"path": "upper_layer.k9", "min": 1, "max": 2}]})",
+       "variables[0].path"},
+      {"inverted", R"({"variables": [{"path": "upper_layer.k1_radps", "min": 2, "max": 1}]})",
+       "variables[0].max"},
+      {"log_zero",
+       R"({"variables": [{"path": "upper_layer.k1_radps", "min": 0, "max": 1, "log_scale": true}]})",
+       "variables[0].min"},
+      {"unknown_test", R"({"evaluation": {"standard_tests": {"fmvss127": {}}}})",
+       "evaluation.standard_tests.fmvss127"},
+      {"unknown_key", R"({"requirements": {"fmvss126_compliance": true}})",
+       "requirements.fmvss126_compliance"},
+      {"unknown_top", R"({"serach": {}})", "serach"},
+      {"wrong_type", R"({"search": {"max_evaluations": "many"}})", "search.max_evaluations"},
+      {"beta_name", R"({"requirements": {"peak_beta_rad": {"jturn_ice": 0.1}}})",
+       "requirements.peak_beta_rad.jturn_ice"},
+      {"spin_name", R"({"requirements": {"no_spin": ["dlc_gravel"]}})", "requirements.no_spin[0]"},
+      {"needs_test", R"({"requirements": {"iso7401_yaw_gain_floor": 0.8}})",
+       "requirements.iso7401_yaw_gain_floor"},
+  };
+  for (const Case& c : cases) {
+    nlohmann::json j = TinySpec();
+    j.merge_patch(nlohmann::json::parse(c.patch));
+    const std::string message = LoadError(c.name, j);
+    EXPECT_NE(message.find(c.name), std::string::npos) << message;  // the spec file
+    EXPECT_NE(message.find("'" + std::string(c.key) + "'"), std::string::npos)
+        << c.name << ": " << message;
+  }
+}
+
+TEST(StandardsEvaluation, ReturnsTheSpecsRequirementsInOrderWithConsistentMargins) {
+  const DesignSpec spec = LoadDesignSpec(Write("eval", TinySpec()), kData);
+  StandardsEvaluator evaluator(spec, 2);
+  const ControllerSpec start = LoadControllerSpec(spec.start_controller);
+  const StandardsFigures f = evaluator.EvaluateFull(start);
+  std::vector<std::string> names;
+  for (const RequirementResult& r : f.requirements) names.push_back(r.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"fmvss126_compliant", "no_spin.jturn_slippery",
+                                             "max_wheel_lock_s", "peak_beta_rad.jturn_slippery"}));
+  EXPECT_EQ(evaluator.RequirementCount(), 4u);
+  // Up to 60 deg: 1.5A, 2A, 2.5A and the final 60 deg run, both ways.
+  EXPECT_EQ(f.swd.size(), 8u);
+  for (const RequirementResult& r : f.requirements) {
+    EXPECT_EQ(r.met, r.margin >= 0.0 && r.constraint <= 0.0) << r.name;
+  }
+  const RequirementResult& beta = f.requirements[3];
+  EXPECT_DOUBLE_EQ(beta.margin, 0.2 - beta.value);
+  EXPECT_DOUBLE_EQ(beta.constraint, (beta.value - 0.2) / 0.2);
+  // The search evaluation covers the same requirements.
+  evaluator.Verify(start, TunePoint());
+  EXPECT_EQ(evaluator.EvaluateSearch(start).requirements.size(), 4u);
+}
+
+TEST(StandardsEvaluation, AnotherVehicleChangesTheFigures) {
+  DesignSpec spec = LoadDesignSpec(Write("vehicle", TinySpec()), kData);
+  const ControllerSpec start = LoadControllerSpec(spec.start_controller);
+  const double before = StandardsEvaluator(spec, 1).EvaluateFull(start).cost.total;
+  VehicleParamsd heavy = spec.scenarios[0].vehicle;
+  heavy.mass_kg *= 1.15;
+  UseVehicle(&spec, heavy, "heavy.json");
+  EXPECT_EQ(spec.base.vehicle.mass_kg, heavy.mass_kg);
+  EXPECT_NE(StandardsEvaluator(spec, 1).EvaluateFull(start).cost.total, before);
+}
+
+}  // namespace
+}  // namespace yawlab
