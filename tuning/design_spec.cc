@@ -97,7 +97,10 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
     }
     if (st.Has("base_scenario")) base_file = Resolve(path, st.String("base_scenario"));
     if (st.Has("fmvss126")) {
-      st.Object("fmvss126").Finish();
+      JsonObjectReader f = st.Object("fmvss126");
+      spec.fmvss126_max_amplitude_deg =
+          f.NumberOr("max_amplitude_deg", spec.fmvss126_max_amplitude_deg, 1.0, 300.0, "deg");
+      f.Finish();
       spec.fmvss126 = true;
     }
     if (st.Has("iso3888")) {

@@ -14,7 +14,9 @@
 //                         standard_tests: {base_scenario: file (default
 //                           DATA/scenarios/standard/base_80kmh_mu1.json: vehicle, plant and road of
 //                           every standard test),
-//                           fmvss126: {} (the SIS for A and the whole sine-with-dwell series),
+//                           fmvss126: {} (the SIS for A and the whole sine-with-dwell series;
+//                             optional max_amplitude_deg, default 300 as in the standard: a
+//                             smaller one ends the series there, for quick tests only),
 //                           iso3888: [{part: 1 | 2, mu: friction}, ...] (highest entry speed),
 //                           iso7401: {} (step steer at 4 m/s^2, the uncontrolled car's angle)}}
 //                        a name in standard_tests other than these is an error naming it
@@ -89,6 +91,7 @@ struct DesignSpec {
   UncertaintySet uncertainty;  // NominalOnly() when the spec names none
   Scenario base;               // the standard tests' base scenario
   bool fmvss126 = false;
+  double fmvss126_max_amplitude_deg = 300.0;
   std::vector<Iso3888Case> iso3888;
   bool iso7401 = false;
   CostWeights weights;

@@ -109,7 +109,9 @@ std::string RequirementsText(const std::vector<RequirementResult>& requirements)
 StandardsEvaluator::StandardsEvaluator(const DesignSpec& spec, int jobs)
     : spec_(spec),
       jobs_(std::max(1, jobs)),
-      cost_(spec.scenarios, spec.uncertainty, spec.weights, 1) {}
+      cost_(spec.scenarios, spec.uncertainty, spec.weights, 1) {
+  fmvss_.max_amplitude_deg = spec.fmvss126_max_amplitude_deg;
+}
 
 size_t StandardsEvaluator::RequirementCount() const {
   const DesignRequirements& q = spec_.requirements;
@@ -487,7 +489,7 @@ void StandardsEvaluator::AddProvenance(nlohmann::json* provenance) const {
                   {"chattering", w.chattering},     {"speed_loss", w.speed_loss}};
   nlohmann::json tests;
   tests["base_scenario"] = spec_.base.source_file;
-  if (spec_.fmvss126) tests["fmvss126"] = true;
+  if (spec_.fmvss126) tests["fmvss126"] = {{"max_amplitude_deg", spec_.fmvss126_max_amplitude_deg}};
   for (size_t k = 0; k < spec_.iso3888.size(); ++k) {
     const double u = k < uncontrolled_.iso3888_kmh.size() ? uncontrolled_.iso3888_kmh[k] : NAN;
     tests["iso3888"].push_back(
