@@ -232,19 +232,25 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
         out.ay_mps2, x[kPhi], vx,   &actuators.applied(), slip};
     if (k < n_steps) metrics.AddPlantStep(sample);
 
-    if (vx < kStopSpeed_mps) {
-      result.status = RunStatus::kStopped;
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "stopped at t = %.4f s: vx = %.3f m/s < %.1f m/s", t, vx,
-                    kStopSpeed_mps);
+    // The spin guard first, and only while the car still moves: beta = atan2(vy, vx) is
+    // meaningless near standstill (any small velocity has some direction). A car sliding
+    // sideways has a small vx but a large total speed; it has not stopped, and once |beta|
+    // passes terminate_beta it has spun.
+    const double speed = std::sqrt(speed_sq);
+    if (speed >= kStopSpeed_mps && std::abs(beta) > terminate_beta) {
+      result.status = RunStatus::kSpun;
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "spun at t = %.4f s: |beta| = %.1f deg > %.1f deg (speed %.2f m/s)", t,
+                    std::abs(beta) * 180.0 / kPi, scenario.terminate_beta_deg, speed);
       result.message = buf;
       break;
     }
-    if (std::abs(beta) > terminate_beta) {
-      result.status = RunStatus::kSpun;
-      char buf[128];
-      std::snprintf(buf, sizeof buf, "spun at t = %.4f s: |beta| = %.1f deg > %.1f deg", t,
-                    std::abs(beta) * 180.0 / kPi, scenario.terminate_beta_deg);
+    if (speed < kStopSpeed_mps) {
+      result.status = RunStatus::kStopped;
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "stopped at t = %.4f s: speed = %.3f m/s < %.1f m/s", t, speed,
+                    kStopSpeed_mps);
       result.message = buf;
       break;
     }

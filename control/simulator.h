@@ -8,10 +8,13 @@
 // also yields the measured accelerations) is evaluated once; metrics and the trace are recorded;
 // guards end the run; then the plant advances one RK4 step.
 //
-// Run status [decision] (MODEL.md): `completed`; `stopped` when vx < 1 m/s; `diverged` on any
-// NaN/Inf in the state, with the time and the offending state named (nothing non-finite is ever
-// recorded); `spun` when |beta| exceeds terminate_beta_deg (the model is not valid for a car going
-// backwards). Separately the verdict `spun` of the metrics marks |beta| > spin_beta_deg (15 deg).
+// Run status [decision] (MODEL.md): `completed`; `diverged` on any NaN/Inf in the state, with the
+// time and the offending state named (nothing non-finite is ever recorded); `spun` when |beta|
+// exceeds terminate_beta_deg while the total speed sqrt(vx^2 + vy^2) is at least 1 m/s (the model
+// is not valid for a car going backwards); `stopped` when the total speed is below 1 m/s. The spin
+// is tested first, and only above the stop speed, because beta = atan2(vy, vx) has no meaning at
+// standstill; the body vx alone is no stop test (a car sliding sideways at 15 m/s has vx near 0).
+// Separately the verdict `spun` of the metrics marks |beta| > spin_beta_deg (15 deg).
 #pragma once
 
 #include <cmath>

@@ -96,11 +96,49 @@ TEST(Simulator, BrakingToAStandstillEndsTheRunAsStopped) {
   EXPECT_EQ(r.status, RunStatus::kStopped);
   EXPECT_LT(r.end_time_s, 6.0);
   EXPECT_NE(r.message.find("stopped at t ="), std::string::npos);
+  EXPECT_LT(std::hypot(r.final_state[kVx], r.final_state[kVy]), 1.0);
   const std::string csv = TraceCsv(r);
   EXPECT_EQ(csv.find("nan"), std::string::npos);
   EXPECT_EQ(csv.find("inf"), std::string::npos);
   // Locked wheels slide the car to rest on mu = 0.4: about mu*g of deceleration.
   EXPECT_NEAR(10.0 / r.end_time_s, 0.4 * 9.81, 0.6);
+}
+
+// The uncontrolled car in a 270 deg sine with dwell at 80 km/h (the FMVSS 126 base scenario)
+// spins in the reversed direction and slides on sideways: its body vx drops below 1 m/s while it
+// still moves at several m/s, so a guard on vx alone called it `stopped` and the 90 deg spin stop
+// never fired. On total speed it must end `spun`, still moving, beyond 90 deg.
+TEST(Simulator, ACarSlidingSidewaysAtSpeedEndsSpunNotStopped) {
+  Scenario s =
+      LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/standard/base_80kmh_mu1.json");
+  s.steering.amplitude_deg = 270.0;
+  s.duration_s = 8.0;
+  const SimulationResult r = Simulate(s, nullptr);
+  EXPECT_EQ(r.status, RunStatus::kSpun) << r.message;
+  EXPECT_NE(r.message.find("spun at t ="), std::string::npos) << r.message;
+  const double vx = r.final_state[kVx], vy = r.final_state[kVy];
+  EXPECT_GE(std::hypot(vx, vy), 1.0);
+  EXPECT_GT(std::abs(std::atan2(vy, vx)), 90.0 * kDeg);
+  // Before the end the body vx fell below 1 m/s with the car still sliding at over 5 m/s: the
+  // instant the old guard stopped the run.
+  bool slid_sideways = false;
+  for (const TraceRow& row : r.trace) {
+    if (row.vx_mps < 1.0 && std::hypot(row.vx_mps, row.vy_mps) > 5.0) slid_sideways = true;
+  }
+  EXPECT_TRUE(slid_sideways);
+  EXPECT_TRUE(r.metrics.spun);
+}
+
+// A car reversing at 3 m/s (vx < 0: |beta| = 180 deg) is moving, so the spin guard, tested first
+// above the stop speed, ends the run at once as `spun`, not `stopped`.
+TEST(Simulator, ACarGoingBackwardsAboveTheStopSpeedIsSpun) {
+  Scenario s = Shipped("jturn_slippery");
+  s.steering.amplitude_deg = 0.0;
+  s.initial_speed_mps = -3.0;
+  s.duration_s = 1.0;
+  const SimulationResult r = Simulate(s, nullptr);
+  EXPECT_EQ(r.status, RunStatus::kSpun) << r.message;
+  EXPECT_LT(r.end_time_s, 0.01);
 }
 
 // A controller that records when it is called and asks for a constant right-rear brake.
