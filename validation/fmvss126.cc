@@ -92,6 +92,33 @@ double RoundTo(double value, double step) { return std::round(value / step) * st
 
 const char* DirectionName(int direction) { return direction < 0 ? "left" : "right"; }
 
+void AppendNote(Fmvss126Figures* f, const std::string& text) {
+  f->note += (f->note.empty() ? "" : "; ") + text;
+}
+
+// The S5.2 criteria and the two conditions of a simulation (peak found, no spin), from the
+// figures (fmvss126.h): every pass_* flag and the verdict.
+void Judge(const Fmvss126Config& config, Fmvss126Figures* f) {
+  f->pass_peak = f->peak.found && f->peak.value >= config.min_peak_degps;
+  f->pass_1000 = f->pass_peak && std::abs(f->ratio_1000) <= config.ratio_1000_max;
+  f->pass_1750 = f->pass_peak && std::abs(f->ratio_1750) <= config.ratio_1750_max;
+  f->pass_displacement =
+      !f->displacement_applies || f->lateral_displacement_m >= config.displacement_min_m;
+  f->pass_spin = std::isfinite(f->peak_abs_beta_rad) &&
+                 f->peak_abs_beta_rad < config.spin_beta_deg * kDegToRad;
+  f->pass = f->events.ok && f->pass_peak && f->pass_1000 && f->pass_1750 && f->pass_displacement &&
+            f->pass_spin;
+}
+
+std::string SpinNote(const Fmvss126Figures& f, const Fmvss126Config& config) {
+  if (!std::isfinite(f.peak_abs_beta_rad))
+    return "no sideslip record: the spin check cannot be made";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "spun: peak |beta| = %.1f deg >= %.0f deg",
+                f.peak_abs_beta_rad * kRadToDeg, config.spin_beta_deg);
+  return buf;
+}
+
 }  // namespace
 
 // ---- Signal helpers ----
@@ -198,6 +225,7 @@ Fmvss126Signals SignalsFromTrace(const std::vector<TraceRow>& trace) {
     s.yaw_rate_degps.push_back(row.yaw_rate_radps * kRadToDeg);
     s.ay_mps2.push_back(row.ay_mps2);
     s.y_m.push_back(row.y_m);
+    s.beta_rad.push_back(row.beta_rad);
   }
   return s;
 }
@@ -360,19 +388,24 @@ Fmvss126Figures EvaluateSineWithDwell(const Fmvss126Signals& signals, double amp
     }
   }
 
-  f.pass_1000 = f.ratio_1000 <= config.ratio_1000_max;
-  f.pass_1750 = f.ratio_1750 <= config.ratio_1750_max;
-  f.pass_displacement =
-      !f.displacement_applies || f.lateral_displacement_m >= config.displacement_min_m;
-  f.pass = f.pass_1000 && f.pass_1750 && f.pass_displacement;
+  if (signals.beta_rad.size() == t.size()) {
+    f.peak_abs_beta_rad = 0.0;
+    for (double b : signals.beta_rad) {
+      f.peak_abs_beta_rad = std::max(f.peak_abs_beta_rad, std::abs(b));  // NaN-safe: a NaN is
+    }                                                                    // never the max here
+  }
+  Judge(config, &f);
   if (!f.peak.found) {
     f.note = "no yaw-rate peak in the reversed direction";
+  } else if (!f.pass_peak) {
+    f.note = "the first yaw-rate peak after the reversal is below the minimum peak";
   } else if (!f.peak.local) {
     f.note = "no local yaw-rate peak after the reversal: the largest value was used";
   }
   if (!std::isfinite(f.ratio_1750)) {
-    f.note += std::string(f.note.empty() ? "" : "; ") + "record ends before COS + 1.75 s";
+    AppendNote(&f, "record ends before COS + 1.75 s");
   }
+  if (!f.pass_spin) AppendNote(&f, SpinNote(f, config));
   return f;
 }
 
@@ -532,6 +565,15 @@ SwdRun RunSineWithDwell(const Scenario& base, const ControllerSpec& spec, double
   run.message = r.message;
   run.metrics = r.metrics;
   run.figures = EvaluateSineWithDwell(SignalsFromTrace(r.trace), multiple, config);
+  // The metrics see every plant step (the trace every 5 ms): the spin check takes the larger.
+  Fmvss126Figures& f = run.figures;
+  if (f.events.ok && std::isfinite(r.metrics.peak_abs_beta_rad) &&
+      !(r.metrics.peak_abs_beta_rad <= f.peak_abs_beta_rad)) {
+    const bool was_spin_free = f.pass_spin;
+    f.peak_abs_beta_rad = r.metrics.peak_abs_beta_rad;
+    Judge(config, &f);
+    if (was_spin_free && !f.pass_spin) AppendNote(&f, SpinNote(f, config));
+  }
   if (r.status != RunStatus::kCompleted) {
     run.figures.pass = false;
     run.figures.note = std::string(RunStatusName(r.status)) + ": " + r.message +
@@ -548,6 +590,107 @@ int Fmvss126Result::passed() const {
 }
 
 int Fmvss126Result::failed() const { return static_cast<int>(runs.size()) - passed(); }
+
+std::string SwdFailureReason(const SwdRun& run, const Fmvss126Config& config) {
+  const Fmvss126Figures& f = run.figures;
+  if (f.pass && run.status == RunStatus::kCompleted) return "";
+  std::vector<std::string> reasons;
+  char buf[160];
+  if (run.status != RunStatus::kCompleted) {
+    reasons.push_back(std::string(RunStatusName(run.status)) +
+                      (run.message.empty() ? "" : ": " + run.message));
+  }
+  if (!f.events.ok) {
+    reasons.push_back(f.events.error.empty() ? std::string("no steering events") : f.events.error);
+  } else {
+    if (!f.pass_spin) reasons.push_back(SpinNote(f, config));
+    if (!f.pass_peak) {
+      if (f.peak.found) {
+        std::snprintf(
+            buf, sizeof buf,
+            "no yaw-rate peak in the reversed direction (largest %.2g deg/s < %.1f deg/s)",
+            f.peak.value, config.min_peak_degps);
+        reasons.push_back(buf);
+      } else {
+        reasons.push_back("no yaw-rate peak in the reversed direction");
+      }
+    } else {
+      const struct {
+        bool pass;
+        double ratio, limit;
+        const char* at;
+      } ratios[] = {{f.pass_1000, f.ratio_1000, config.ratio_1000_max, "1.000"},
+                    {f.pass_1750, f.ratio_1750, config.ratio_1750_max, "1.750"}};
+      for (const auto& r : ratios) {
+        if (r.pass) continue;
+        if (std::isfinite(r.ratio)) {
+          std::snprintf(buf, sizeof buf, "|r(COS+%s)| = %.1f %% > %.0f %%", r.at,
+                        100.0 * std::abs(r.ratio), 100.0 * r.limit);
+        } else {
+          std::snprintf(buf, sizeof buf, "no yaw rate at COS+%s", r.at);
+        }
+        reasons.push_back(buf);
+      }
+    }
+    if (!f.pass_displacement) {
+      std::snprintf(buf, sizeof buf, "lateral displacement %s m < %.2f m",
+                    FixedOrDash(f.lateral_displacement_m, 2).c_str(), config.displacement_min_m);
+      reasons.push_back(buf);
+    }
+  }
+  std::string out;
+  for (const std::string& r : reasons) out += (out.empty() ? "" : "; ") + r;
+  return out.empty() ? "failed" : out;
+}
+
+Fmvss126Failure Fmvss126Result::first_failure() const {
+  Fmvss126Failure failure;
+  if (!std::isfinite(a_deg)) {
+    failure.any = true;
+    failure.reason = "A not determined" + (error.empty() ? std::string() : ": " + error);
+    return failure;
+  }
+  const std::vector<SwdAmplitude> series = SwdAmplitudes(a_deg, config);
+  if (series.empty()) {
+    failure.any = true;
+    failure.reason = "no amplitude series";
+    return failure;
+  }
+  for (const SwdAmplitude& amplitude : series) {
+    for (int direction : {-1, 1}) {
+      const SwdRun* found = nullptr;
+      for (const SwdRun& r : runs) {
+        if (r.direction == direction && std::abs(r.amplitude_deg - amplitude.amplitude_deg) <=
+                                            1e-6 * std::max(1.0, amplitude.amplitude_deg)) {
+          found = &r;
+          break;
+        }
+      }
+      if (found != nullptr && found->figures.pass && found->status == RunStatus::kCompleted) {
+        continue;
+      }
+      failure.any = true;
+      failure.direction = direction;
+      failure.multiple = amplitude.multiple;
+      failure.amplitude_deg = amplitude.amplitude_deg;
+      failure.reason = found == nullptr ? "run missing" : SwdFailureReason(*found, config);
+      return failure;
+    }
+  }
+  return failure;
+}
+
+bool Fmvss126Result::compliant() const { return !first_failure().any; }
+
+std::string Fmvss126VerdictText(const Fmvss126Result& res) {
+  const Fmvss126Failure f = res.first_failure();
+  if (!f.any) return "COMPLIANT";
+  if (f.direction == 0) return "NOT COMPLIANT (" + f.reason + ")";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "NOT COMPLIANT (first failure: %.2fA %s, %.1f deg: ", f.multiple,
+                DirectionName(f.direction), f.amplitude_deg);
+  return buf + f.reason + ")";
+}
 
 double CombineA(const SisRun& left, const SisRun& right, std::string* error) {
   for (const SisRun* r : {&left, &right}) {
@@ -598,8 +741,9 @@ std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config
   std::string out =
       "| direction | amplitude (xA) | amplitude (deg) | status | BOS (s) | COS (s) | peak r "
       "(deg/s) "
-      "| r(COS+1.000) % | r(COS+1.750) % | lat. disp. (m) | ground Y (m) | verdict | note |\n"
-      "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
+      "| r(COS+1.000) % | r(COS+1.750) % | lat. disp. (m) | ground Y (m) | peak abs beta (deg) "
+      "| verdict | note |\n"
+      "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
   for (const SwdRun& r : res.runs) {
     const Fmvss126Figures& f = r.figures;
     const std::string mark_1000 = f.pass_1000 ? "" : " **x**";
@@ -614,18 +758,23 @@ std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config
            FixedOrDash(f.peak.value, 2) + " | " + FixedOrDash(100.0 * f.ratio_1000, 1) + mark_1000 +
            " | " + FixedOrDash(100.0 * f.ratio_1750, 1) + mark_1750 + " | " + disp + " | " +
            FixedOrDash(f.ground_lateral_displacement_m, 2) + " | " +
+           FixedOrDash(f.peak_abs_beta_rad * kRadToDeg, 1) + (f.pass_spin ? "" : " **x**") + " | " +
            (f.pass ? "PASS" : "**FAIL**") + " | " + f.note + " |\n";
   }
-  char line[256];
+  char line[512];
   std::snprintf(line, sizeof line,
-                "\n%d runs: %d PASS, %d FAIL (criteria: r(COS+1.000) <= %.0f %%, r(COS+1.750) <= "
-                "%.0f %% of the first peak after the reversal; displacement >= %.2f m at BOS + "
-                "%.2f s from %.0fA; parenthesised displacements are not assessed).\n",
+                "\n%d runs: %d PASS, %d FAIL (criteria: |r(COS+1.000)| <= %.0f %%, |r(COS+1.750)| "
+                "<= %.0f %% of the first peak after the reversal, which must exist; displacement "
+                ">= %.2f m at BOS + %.2f s from %.0fA, parenthesised displacements are not "
+                "assessed; no spin: peak |beta| < %.0f deg).\n",
                 static_cast<int>(res.runs.size()), res.passed(), res.failed(),
                 100.0 * config.ratio_1000_max, 100.0 * config.ratio_1750_max,
                 config.displacement_min_m, config.displacement_time_s,
-                config.displacement_from_multiple);
+                config.displacement_from_multiple, config.spin_beta_deg);
   out += line;
+  out += "\nVerdict: **" + Fmvss126VerdictText(res) +
+         "** (every run from 1.5A in 0.5A steps up to the larger of 6.5A and 270 deg, 300 deg "
+         "cap, in both directions, must exist and pass).\n";
   return out;
 }
 

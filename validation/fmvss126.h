@@ -33,10 +33,19 @@
 //   displacement zero at BOS, trapezoidal rule), at BOS + 1.07 s, in the direction of the initial
 //   steer (S7.11.9). The ground-frame Y displacement normal to the initial heading is reported
 //   beside it for comparison; the criterion uses the double integral.
-// - S5.2 criteria: yaw rate at COS + 1.000 s <= 35 % of the peak, at COS + 1.750 s <= 20 %
-//   (ratios signed: a yaw rate that has crossed zero gives a negative ratio, which passes);
+// - S5.2 criteria: |yaw rate at COS + 1.000 s| <= 35 % of the peak, |at COS + 1.750 s| <= 20 %;
 //   lateral displacement >= 1.83 m (vehicles of GVWR <= 3500 kg) for amplitudes of 5A and above.
-//   A run that ends early (the simulator's `spun` or `stopped`) fails.
+//   The ratios are recorded signed (negative: the yaw rate has crossed zero) but judged on their
+//   magnitude: a yaw rate that has swung hard through zero to the other direction, or a car that
+//   spins on in the direction of the first steer (a large negative ratio), is not stable.
+//   [decision] Two more conditions, which the standard leaves to its ratios and which a simulation
+//   must make explicit: the first yaw-rate peak after the reversal must exist and reach
+//   min_peak_degps (1 deg/s: on a yaw rate that never reverses the filters' ripple makes
+//   micro-deg/s "peaks", while the smallest real one, 1.5A on mu 0.5, is about 11 deg/s; no peak:
+//   no ratio, a fail), and the car must not spin: peak |beta| over the run below spin_beta_deg (15
+//   deg, the simulator's spin verdict; the trace's sideslip, and in RunSineWithDwell the
+//   simulator's metrics at the plant rate). Signals without a sideslip record cannot be checked for
+//   a spin and fail. A run that ends early (the simulator's `spun` or `stopped`) fails.
 // Simplifications: the trace's ay is the body-frame acceleration at the CG (vy_dot + vx*r), so no
 // roll or sensor-placement correction (S7.11.3) is needed; sensor offsets are zero in simulation,
 // so zeroing changes nothing measurable but is applied all the same; the A of each controller is
@@ -122,6 +131,8 @@ struct Fmvss126Config {
   double displacement_time_s = 1.07;
   double displacement_min_m = 1.83;
   double displacement_from_multiple = 5.0;
+  double min_peak_degps = 1.0;  // a smaller first peak after the reversal is no peak
+  double spin_beta_deg = 15.0;  // peak |beta| at or above this: the car spun, the run fails
 };
 
 // One run's measured channels (what the standard's data acquisition records).
@@ -131,6 +142,7 @@ struct Fmvss126Signals {
   std::vector<double> yaw_rate_degps;
   std::vector<double> ay_mps2;
   std::vector<double> y_m;  // ground Y of the CG (for the comparison column only; may be empty)
+  std::vector<double> beta_rad;  // sideslip, for the spin check (a run without it fails)
 };
 Fmvss126Signals SignalsFromTrace(const std::vector<TraceRow>& trace);
 
@@ -175,7 +187,10 @@ struct Fmvss126Figures {
   bool pass_1000 = false;
   bool pass_1750 = false;
   bool pass_displacement = false;  // true when it does not apply
-  bool pass = false;
+  double peak_abs_beta_rad = NAN;  // over the record (NaN: no sideslip record)
+  bool pass_peak = false;          // the first peak after the reversal >= min_peak_degps
+  bool pass_spin = false;          // peak |beta| < spin_beta_deg
+  bool pass = false;               // events found and every pass_* above
   std::string note;
 };
 // Processes one SWD run's signals (S7.11) and applies the S5.2 criteria.
@@ -234,20 +249,42 @@ struct SwdRun {
 // Simulates the SIS in `direction` with `spec` (speed held by a ProfileDriver).
 SisRun RunSlowlyIncreasingSteer(const Scenario& base, const ControllerSpec& spec, int direction,
                                 const Fmvss126Config& config);
-// Simulates one SWD run (coasting, the profile evaluated exactly by the simulator).
+// Simulates one SWD run (coasting, the profile evaluated exactly by the simulator). The spin
+// check uses the larger of the trace's and the metrics' (plant-rate) peak |beta|.
 SwdRun RunSineWithDwell(const Scenario& base, const ControllerSpec& spec, double multiple,
                         double amplitude_deg, int direction, const Fmvss126Config& config,
                         bool keep_trace);
 
+// Why a run failed, every failed condition in the order status, events, spin, peak, ratios,
+// displacement, joined by "; " (e.g. "|r(COS+1.000)| = 65.0 % > 35 %"); "" when it passed.
+std::string SwdFailureReason(const SwdRun& run, const Fmvss126Config& config);
+
+// The first run of the series that keeps a controller from compliance.
+struct Fmvss126Failure {
+  bool any = false;       // false: compliant
+  int direction = 0;      // -1 left, +1 right; 0 when A was not determined
+  double multiple = NAN;  // of A
+  double amplitude_deg = NAN;
+  std::string reason;  // SwdFailureReason, "run missing", or why A is unknown
+};
+
 // A controller's whole FMVSS 126 result.
+//
+// Compliance verdict: COMPLIANT iff A was determined and every run of the series SwdAmplitudes(A,
+// config) (1.5A in 0.5A steps up to the larger of 6.5A and 270 deg, 300 deg cap) exists in both
+// directions and passes. first_failure() names the first run, in the series' order (amplitude
+// ascending, left before right), that does not; a run that is missing counts as failed.
 struct Fmvss126Result {
   std::string controller;
   SisRun sis[2];  // [0] left (counter-clockwise), [1] right
   double a_deg = NAN;
   std::string error;         // A could not be determined
   std::vector<SwdRun> runs;  // amplitude-major, left then right at each amplitude
+  Fmvss126Config config;     // what the series was run with (the series and the criteria)
   int passed() const;
   int failed() const;
+  Fmvss126Failure first_failure() const;
+  bool compliant() const;
 };
 // A from the two SIS runs (the mean magnitude rounded to 0.1 deg); NaN and *error if either
 // failed.
@@ -256,6 +293,8 @@ double CombineA(const SisRun& left, const SisRun& right, std::string* error);
 // Tables: every run with its figures and verdict.
 std::string Fmvss126RunsCsv(const std::vector<Fmvss126Result>& results);
 std::string Fmvss126RunsMarkdown(const Fmvss126Result& result, const Fmvss126Config& config);
+// "COMPLIANT", or "NOT COMPLIANT (first failure: 7.00A left, 142.8 deg: <reason>)".
+std::string Fmvss126VerdictText(const Fmvss126Result& result);
 std::string Fmvss126SisMarkdown(const std::vector<Fmvss126Result>& results);
 
 }  // namespace yawlab

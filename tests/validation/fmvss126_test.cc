@@ -89,6 +89,7 @@ Fmvss126Signals SyntheticRun(double amplitude, double offset_deg) {
     sig.steer_sw_deg.push_back(offset_deg + s.steering.SteerSwDeg(t));
     sig.yaw_rate_degps.push_back(0.0);
     sig.ay_mps2.push_back(0.0);
+    sig.beta_rad.push_back(0.0);  // no spin unless a test says otherwise
   }
   return sig;
 }
@@ -198,6 +199,108 @@ TEST(Fmvss126Criteria, ARatioAboveThirtyFivePercentFails) {
   EXPECT_FALSE(f.displacement_applies);
 }
 
+// A right-first run whose reversed-direction peak (about 20 deg/s at 2.0 s, negative yaw rate)
+// is followed by a yaw rate swung through zero to `after` deg/s in the FIRST direction (positive),
+// held from COS on. after = 20 reads r(COS+1) = -100 %.
+Fmvss126Signals SwungThroughZero(double after, double peak = 20.0) {
+  Fmvss126Signals sig = SyntheticRun(100.0, 0.0);
+  for (size_t i = 0; i < sig.t_s.size(); ++i) {
+    const double t = sig.t_s[i];
+    const double swing = t > 2.6 ? 1.0 : std::exp(-0.5 * std::pow((t - 2.6) / 0.15, 2));
+    sig.yaw_rate_degps[i] = -Bump(t, 2.0, peak, 0.15) + after * swing;
+  }
+  return sig;
+}
+
+// The signed ratio of -100 % passed the old "ratio <= 35 %" check; a yaw rate as large as the peak,
+// the other way, is not stable.
+TEST(Fmvss126Criteria, AYawRateSwungThroughZeroToMinusOneHundredPercentFails) {
+  const Fmvss126Config c;
+  const Fmvss126Figures f = EvaluateSineWithDwell(SwungThroughZero(20.0), 2.0, c);
+  ASSERT_TRUE(f.events.ok) << f.note;
+  ASSERT_TRUE(f.peak.found);
+  EXPECT_NEAR(f.ratio_1000, -20.0 / f.peak.value, 0.002);
+  EXPECT_LT(f.ratio_1000, -0.95);  // the signed ratio is kept in the record
+  EXPECT_FALSE(f.pass_1000);
+  EXPECT_FALSE(f.pass_1750);
+  EXPECT_TRUE(f.pass_spin);
+  EXPECT_FALSE(f.pass);
+  SwdRun run;
+  run.figures = f;
+  EXPECT_NE(SwdFailureReason(run, c).find("|r(COS+1.000)| = 10"), std::string::npos)
+      << SwdFailureReason(run, c);
+  // A small swing the other way (-5 % at both instants) is within both limits and passes.
+  const Fmvss126Figures small = EvaluateSineWithDwell(SwungThroughZero(1.0), 2.0, c);
+  EXPECT_LT(small.ratio_1000, 0.0);
+  EXPECT_GT(small.ratio_1000, -0.1);
+  EXPECT_TRUE(small.pass) << small.note;
+  run.figures = small;
+  EXPECT_EQ(SwdFailureReason(run, c), "");
+}
+
+// A car spinning on in the direction of the first steer: a small reversed-direction blip
+// (2 deg/s) and then 21.6 deg/s the first way, about -1082 %: the old check passed it.
+TEST(Fmvss126Criteria, ACarSpinningOnInTheFirstDirectionFailsOnTheRatiosMagnitude) {
+  const Fmvss126Config c;
+  const Fmvss126Figures f = EvaluateSineWithDwell(SwungThroughZero(21.6, 2.0), 2.0, c);
+  ASSERT_TRUE(f.events.ok) << f.note;
+  ASSERT_TRUE(f.peak.found);
+  EXPECT_LT(f.peak.value, 2.5);
+  EXPECT_LT(f.ratio_1000, -8.0);
+  EXPECT_FALSE(f.pass_1000);
+  EXPECT_FALSE(f.pass_1750);
+  EXPECT_FALSE(f.pass);
+}
+
+// The yaw rate never turns to the reversed direction: the filters' ripple leaves a "peak" of a few
+// micro-deg/s, which is no response to take ratios against (min_peak_degps): a fail.
+TEST(Fmvss126Criteria, NoYawRatePeakAfterTheReversalFails) {
+  const Fmvss126Config c;
+  Fmvss126Signals sig = SyntheticRun(100.0, 0.0);
+  for (size_t i = 0; i < sig.t_s.size(); ++i)
+    sig.yaw_rate_degps[i] = Bump(sig.t_s[i], 1.7, 20, 0.15);
+  const Fmvss126Figures f = EvaluateSineWithDwell(sig, 2.0, c);
+  ASSERT_TRUE(f.events.ok);
+  EXPECT_LT(f.peak.found ? f.peak.value : 0.0, 1e-3);
+  EXPECT_FALSE(f.pass_peak);
+  EXPECT_FALSE(f.pass);
+  SwdRun run;
+  run.figures = f;
+  EXPECT_NE(SwdFailureReason(run, c).find("no yaw-rate peak"), std::string::npos);
+}
+
+// Ratios within the limits (10 %) but the car spun: peak |beta| 0.87 rad fails the run, 14 deg
+// passes it, and signals without a sideslip record fail because the spin cannot be checked.
+TEST(Fmvss126Criteria, ASpunCarFailsWhateverItsRatios) {
+  const Fmvss126Config c;
+  Fmvss126Signals sig = SwungThroughZero(0.0);
+  for (size_t i = 0; i < sig.t_s.size(); ++i) {
+    const double t = sig.t_s[i];
+    sig.yaw_rate_degps[i] +=
+        -2.0 * (t > 2.6 ? 1.0 : std::exp(-0.5 * std::pow((t - 2.6) / 0.15, 2)));
+  }
+  for (double peak_beta : {0.87, 14.0 * kPi / 180.0}) {
+    for (size_t i = 0; i < sig.t_s.size(); ++i)
+      sig.beta_rad[i] = -Bump(sig.t_s[i], 3.0, peak_beta, 0.3);
+    const Fmvss126Figures f = EvaluateSineWithDwell(sig, 2.0, c);
+    ASSERT_TRUE(f.events.ok);
+    EXPECT_NEAR(f.ratio_1000, 0.1, 0.01);
+    EXPECT_TRUE(f.pass_1000);
+    EXPECT_TRUE(f.pass_1750);
+    EXPECT_NEAR(f.peak_abs_beta_rad, peak_beta, 1e-3);
+    const bool spun = peak_beta > 15.0 * kPi / 180.0;
+    EXPECT_EQ(f.pass_spin, !spun) << peak_beta;
+    EXPECT_EQ(f.pass, !spun) << peak_beta;
+    EXPECT_EQ(f.note.find("spun: peak |beta| = 49.8 deg") != std::string::npos, spun) << f.note;
+  }
+  sig.beta_rad.clear();
+  const Fmvss126Figures f = EvaluateSineWithDwell(sig, 2.0, c);
+  EXPECT_TRUE(f.pass_1000);
+  EXPECT_FALSE(f.pass_spin);
+  EXPECT_FALSE(f.pass);
+  EXPECT_NE(f.note.find("no sideslip record"), std::string::npos) << f.note;
+}
+
 // ay = k (t - t_a) from t_a = 1 s (before BOS): v(BOS + T) and d(BOS + T) follow by hand,
 // d = k (T^3 / 6 + (BOS - t_a) T^2 / 2), with T = 1.07 s.
 TEST(Fmvss126Criteria, LateralDisplacementIsTheDoubleIntegralOfAyFromBos) {
@@ -282,6 +385,109 @@ TEST(Fmvss126Run, SmallestAmplitudeIsSymmetricAndPasses) {
   // The ground-frame Y displacement agrees with the double integral to a few centimetres here.
   EXPECT_NEAR(left.figures.ground_lateral_displacement_m, left.figures.lateral_displacement_m,
               0.05);
+}
+
+// The simulated uncontrolled car at 11A (219 deg) spins (peak |beta| about 70 deg) but stays
+// above the stop speed to the end: the run completes and fails on the spin check, with the peak
+// from the simulator's metrics (every plant step), which is never below the trace's.
+TEST(Fmvss126Run, ASimulatedSpinFailsTheRunOnPeakSideslip) {
+  const Fmvss126Config c;
+  const ControllerSpec none = LoadControllerSpec("none");
+  const SwdRun r = RunSineWithDwell(Base(), none, 11.0, 218.9, -1, c, true);
+  ASSERT_EQ(r.status, RunStatus::kCompleted) << r.message;
+  EXPECT_TRUE(r.metrics.spun);
+  EXPECT_DOUBLE_EQ(r.figures.peak_abs_beta_rad, r.metrics.peak_abs_beta_rad);
+  double trace_peak = 0.0;
+  for (const TraceRow& row : r.trace) trace_peak = std::max(trace_peak, std::abs(row.beta_rad));
+  EXPECT_GE(r.figures.peak_abs_beta_rad, trace_peak);
+  EXPECT_GT(r.figures.peak_abs_beta_rad, 15.0 * kPi / 180.0);
+  EXPECT_FALSE(r.figures.pass_spin);
+  EXPECT_FALSE(r.figures.pass);
+  EXPECT_NE(SwdFailureReason(r, c).find("spun: peak |beta|"), std::string::npos)
+      << SwdFailureReason(r, c);
+  // The smallest amplitude does not spin.
+  const SwdRun small = RunSineWithDwell(Base(), none, 1.5, 30.0, -1, c, false);
+  EXPECT_TRUE(small.figures.pass_spin);
+  EXPECT_LT(small.figures.peak_abs_beta_rad, 3.0 * kPi / 180.0);
+}
+
+// Compliance: A known and every run of the series, both ways, passes. The first failure is named in
+// the series' order (amplitude, then left before right), a missing run counts, and an unknown A
+// is not compliant.
+Fmvss126Result AllPassing(double a_deg) {
+  Fmvss126Result res;
+  res.controller = "x";
+  res.a_deg = a_deg;
+  for (const SwdAmplitude& a : SwdAmplitudes(a_deg, res.config)) {
+    for (int direction : {-1, 1}) {
+      SwdRun r;
+      r.direction = direction;
+      r.multiple = a.multiple;
+      r.amplitude_deg = a.amplitude_deg;
+      r.figures.events.ok = true;
+      r.figures.pass = r.figures.pass_peak = r.figures.pass_1000 = r.figures.pass_1750 = true;
+      r.figures.pass_displacement = r.figures.pass_spin = true;
+      res.runs.push_back(r);
+    }
+  }
+  return res;
+}
+
+TEST(Fmvss126Compliance, EveryRunOfTheSeriesBothWaysMustExistAndPass) {
+  Fmvss126Result res = AllPassing(20.0);
+  ASSERT_EQ(res.runs.size(), 50u);  // 30 ... 270 deg: 25 amplitudes
+  EXPECT_TRUE(res.compliant());
+  EXPECT_FALSE(res.first_failure().any);
+  EXPECT_EQ(Fmvss126VerdictText(res), "COMPLIANT");
+  EXPECT_NE(Fmvss126RunsMarkdown(res, res.config).find("Verdict: **COMPLIANT**"),
+            std::string::npos);
+
+  // Two failures: 7A right and the final 270 deg left; the first in the series' order is 7A right.
+  Fmvss126Result two = res;
+  for (SwdRun& r : two.runs) {
+    if ((r.multiple == 7.0 && r.direction == 1) || (r.amplitude_deg == 270.0 && r.direction < 0)) {
+      r.figures.pass = r.figures.pass_1000 = false;
+      r.figures.ratio_1000 = 0.65;
+    }
+  }
+  EXPECT_EQ(two.passed(), 48);
+  EXPECT_FALSE(two.compliant());
+  const Fmvss126Failure f = two.first_failure();
+  EXPECT_TRUE(f.any);
+  EXPECT_EQ(f.direction, 1);
+  EXPECT_DOUBLE_EQ(f.multiple, 7.0);
+  EXPECT_DOUBLE_EQ(f.amplitude_deg, 140.0);
+  EXPECT_EQ(f.reason, "|r(COS+1.000)| = 65.0 % > 35 %");
+  EXPECT_NE(Fmvss126VerdictText(two).find("NOT COMPLIANT (first failure: 7.00A right, 140.0 deg"),
+            std::string::npos)
+      << Fmvss126VerdictText(two);
+
+  // The series stopped at 6.5A (130 deg): all 22 runs pass, but 7A ... 270 deg are missing.
+  Fmvss126Result partial = res;
+  partial.runs.resize(22);
+  EXPECT_EQ(partial.failed(), 0);
+  EXPECT_FALSE(partial.compliant());
+  EXPECT_DOUBLE_EQ(partial.first_failure().multiple, 7.0);
+  EXPECT_EQ(partial.first_failure().direction, -1);
+  EXPECT_EQ(partial.first_failure().reason, "run missing");
+
+  // A run that ended early fails even if its figures passed.
+  Fmvss126Result stopped = res;
+  stopped.runs[3].status = RunStatus::kSpun;
+  EXPECT_FALSE(stopped.compliant());
+  EXPECT_DOUBLE_EQ(stopped.first_failure().multiple, 2.0);
+
+  // No A: no series, not compliant.
+  Fmvss126Result no_a = res;
+  no_a.a_deg = NAN;
+  no_a.error = "slowly increasing steer left: too few samples";
+  EXPECT_FALSE(no_a.compliant());
+  EXPECT_EQ(no_a.first_failure().direction, 0);
+  EXPECT_NE(no_a.first_failure().reason.find("A not determined"), std::string::npos);
+
+  // With 6.5A above 270 deg (A = 45: up to 292.5 deg) the series is 1.5A ... 6.5A.
+  EXPECT_TRUE(AllPassing(45.0).compliant());
+  EXPECT_EQ(AllPassing(45.0).runs.size(), 22u);
 }
 
 }  // namespace
