@@ -759,7 +759,7 @@ std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config
            " | " + FixedOrDash(100.0 * f.ratio_1750, 1) + mark_1750 + " | " + disp + " | " +
            FixedOrDash(f.ground_lateral_displacement_m, 2) + " | " +
            FixedOrDash(f.peak_abs_beta_rad * kRadToDeg, 1) + (f.pass_spin ? "" : " **x**") + " | " +
-           (f.pass ? "PASS" : "**FAIL**") + " | " + f.note + " |\n";
+           (f.pass ? "PASS" : "**FAIL**") + " | " + MarkdownCell(f.note) + " |\n";
   }
   char line[512];
   std::snprintf(line, sizeof line,

@@ -97,4 +97,16 @@ std::string FixedOrDash(double v, int digits) {
   return buf;
 }
 
+std::string MarkdownCell(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') {
+      out += "\\|";
+    } else {
+      out += c == '\n' ? ' ' : c;
+    }
+  }
+  return out;
+}
+
 }  // namespace yawlab

@@ -18,6 +18,10 @@ std::string SummaryText(const SimulationResult& result, const Scenario& scenario
 // `v` with `digits` decimals, "-" when it is not finite: the cell format of every report table.
 std::string FixedOrDash(double v, int digits);
 
+// `text` for a Markdown table cell: every '|' escaped ("|beta|" would split the cell) and line
+// breaks turned into spaces.
+std::string MarkdownCell(const std::string& text);
+
 // Writes DIR/trace.csv and DIR/metrics.json, each atomically; creates DIR.
 void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
                      const Scenario& scenario);

@@ -41,6 +41,13 @@ std::string MuTag(double mu) {
   return s;
 }
 
+std::string FirstFailureText(const Fmvss126Failure& f) {
+  if (!f.any) return "-";
+  if (f.direction == 0) return f.reason;
+  return FixedOrDash(f.multiple, 2) + "A " + (f.direction < 0 ? "left" : "right") + " (" +
+         FixedOrDash(f.amplitude_deg, 1) + " deg): " + f.reason;
+}
+
 std::string Cones(int n) { return std::to_string(n) + (n == 1 ? " cone" : " cones"); }
 
 std::string SpeedText(const SpeedSearch& s, const LaneChangeConfig& c) {
@@ -138,6 +145,7 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     for (int k = 2; used.count(c.label); ++k) c.label = spec.name + "_" + std::to_string(k);
     used.insert(c.label);
     c.fmvss126.controller = c.label;
+    c.fmvss126.config = options.fmvss126;
     c.lane_change.resize(2 * options.lane_change_mu.size());
     result.controllers.push_back(std::move(c));
   }
@@ -572,14 +580,15 @@ SuiteResult RunSuite(const SuiteOptions& options) {
         "before the steering rate (0.1 s running average) exceeds 75 deg/s for 200 ms; BOS at "
         "5 deg; COS when the steering returns to zero after the dwell; the yaw-rate peak is the "
         "first local peak after the steering reversal; lateral displacement = double integral of "
-        "ay from BOS (the ground-frame Y change is listed beside it). Criteria: r(COS + 1.000 s) "
-        "<= 35 %, r(COS + 1.750 s) <= 20 % of that peak; displacement at BOS + 1.07 s >= 1.83 m "
-        "from 5A. ay is the body-frame acceleration at the CG, so no roll correction is needed; "
+        "ay from BOS (the ground-frame Y change is listed beside it). Criteria: |r(COS + 1.000 s)| "
+        "<= 35 %, |r(COS + 1.750 s)| <= 20 % of that peak (which must exist); displacement at "
+        "BOS + 1.07 s >= 1.83 m from 5A; no spin (peak |beta| < 15 deg). ay is the body-frame "
+        "acceleration at the CG, so no roll correction is needed; "
         "sensor offsets are zero in simulation.\n\n";
   md += Fmvss126SisMarkdown(fmvss) + "\n";
   md +=
-      "| controller | A (deg) | runs | PASS | FAIL | amplitudes failing "
-      "|\n|---|---:|---:|---:|---:|---|\n";
+      "| controller | A (deg) | runs | PASS | FAIL | verdict | first failure | amplitudes failing "
+      "|\n|---|---:|---:|---:|---:|---|---|---|\n";
   for (const SuiteControllerResult& c : result.controllers) {
     std::string failing;
     for (const SwdRun& r : c.fmvss126.runs) {
@@ -590,8 +599,18 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     md += "| " + c.label + " | " + FixedOrDash(c.fmvss126.a_deg, 1) + " | " +
           std::to_string(c.fmvss126.runs.size()) + " | " + std::to_string(c.fmvss126.passed()) +
           " | " + std::to_string(c.fmvss126.failed()) + " | " +
-          (c.fmvss126.error.empty() ? failing : c.fmvss126.error) + " |\n";
+          (c.fmvss126.compliant() ? "**COMPLIANT**" : "**NOT COMPLIANT**") + " | " +
+          MarkdownCell(FirstFailureText(c.fmvss126.first_failure())) + " | " +
+          MarkdownCell(c.fmvss126.error.empty() ? failing : c.fmvss126.error) + " |\n";
   }
+  md +=
+      "\nVerdict: COMPLIANT iff A was determined and every run from 1.5A in 0.5A steps up to the "
+      "larger of 6.5A and 270 deg (300 deg cap) exists in both directions and passes; a run "
+      "passes when it completes without a spin (peak |beta| < " +
+      FixedOrDash(fc.spin_beta_deg, 0) +
+      " deg), its first yaw-rate peak after the reversal exists, |r(COS + 1.000 s)| and |r(COS + "
+      "1.750 s)| are within the limits (a yaw rate swung through zero counts by its size) and, "
+      "from 5A, the displacement is reached.\n";
   md +=
       "\nEvery run: [fmvss126/fmvss126_runs.csv](fmvss126/fmvss126_runs.csv) (SIS fits: "
       "[fmvss126/fmvss126_sis.csv](fmvss126/fmvss126_sis.csv)).\n\n";
@@ -730,9 +749,10 @@ std::string SuiteSummary(const SuiteResult& result, const SuiteOptions& options)
   char line[256];
   for (const SuiteControllerResult& c : result.controllers) {
     std::snprintf(line, sizeof line,
-                  "FMVSS 126   %-16s A = %5.1f deg  %2d runs: %2d PASS, %2d FAIL%s\n",
+                  "FMVSS 126   %-16s A = %5.1f deg  %2d runs: %2d PASS, %2d FAIL, %s%s\n",
                   c.label.c_str(), c.fmvss126.a_deg, static_cast<int>(c.fmvss126.runs.size()),
                   c.fmvss126.passed(), c.fmvss126.failed(),
+                  c.fmvss126.compliant() ? "COMPLIANT" : "NOT COMPLIANT",
                   c.fmvss126.error.empty() ? "" : ("  (" + c.fmvss126.error + ")").c_str());
     s += line;
   }
