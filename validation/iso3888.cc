@@ -231,7 +231,10 @@ ConeCheck CheckCones(const Track& track, const std::vector<TraceRow>& trace,
         }
       }
     }
-    if (rear_x > track.end_x_m()) check.reached_end = true;
+    if (rear_x > track.end_x_m() && !check.reached_end) {
+      check.reached_end = true;
+      check.reached_end_t_s = row.t_s;
+    }
   }
   for (size_t k = 0; k < hit.size(); ++k) {
     if (hit[k]) check.hit_cones.push_back(static_cast<int>(k));
@@ -291,53 +294,100 @@ LaneChangeRun RunLaneChange(const Scenario& base, const ControllerSpec& spec, Is
     run.peak_abs_ay_mps2 = std::max(run.peak_abs_ay_mps2, std::abs(row.ay_mps2));
     run.max_abs_steer_sw_deg = std::max(run.max_abs_steer_sw_deg, std::abs(row.steer_sw_deg));
   }
-  run.passed =
-      r.status == RunStatus::kCompleted && run.cones.reached_end && run.cones.cones_hit == 0;
+  // The metrics time the spin at every plant step; a spin after the body passed the end is not
+  // one "before the end" (NaN end time: it never passed, so any spin counts).
+  run.spun_before_end = r.metrics.spun && !(r.metrics.spin_time_s > run.cones.reached_end_t_s);
+  run.passed = LaneChangePassed(r.status, run.cones, run.spun_before_end);
   if (keep_trace) run.trace = std::move(r.trace);
   return run;
 }
 
-SpeedSearch SearchHighestPassedSpeed(const Scenario& base, const ControllerSpec& spec,
-                                     Iso3888Part part, const LaneChangeConfig& config) {
+bool LaneChangePassed(RunStatus status, const ConeCheck& cones, bool spun_before_end) {
+  return status != RunStatus::kDiverged && cones.cones_hit == 0 && cones.reached_end &&
+         !spun_before_end;
+}
+
+SpeedSearch SearchSpeeds(const LaneChangeConfig& config,
+                         const std::function<LaneChangeRun(double speed_kmh)>& run) {
   SpeedSearch search;
-  search.part = part;
-  search.mu = base.friction.Nominal(0.0, 0.0);
-  const auto run = [&](double speed_kmh) {
-    LaneChangeRun r = RunLaneChange(base, spec, part, speed_kmh, config, true);
+  const double eps = 1e-9;
+  const double lo = config.min_speed_kmh, hi = config.max_speed_kmh;
+  const double coarse = config.coarse_step_kmh > 0.0 ? config.coarse_step_kmh : hi - lo;
+  const double fine = config.resolution_kmh > 0.0 ? config.resolution_kmh : coarse;
+  // The highest pass so far and the lowest failure above it keep their traces. The grid is
+  // ascending and the refinement lies between the highest passing grid speed and the failing grid
+  // speed after it, so these two are never lost; a fallback re-runs one if it were.
+  bool have_best = false, have_fail = false;
+  const auto add = [&](double speed_kmh) {
+    LaneChangeRun r = run(speed_kmh);
     LaneChangeRun copy = r;
     copy.trace.clear();
     copy.trace.shrink_to_fit();
     search.runs.push_back(std::move(copy));
-    return r;
-  };
-  double lo = config.min_speed_kmh, hi = config.max_speed_kmh;
-  LaneChangeRun at_lo = run(lo);
-  if (!at_lo.passed) {
-    search.first_fail = std::move(at_lo);
-    return search;
-  }
-  search.best = std::move(at_lo);
-  LaneChangeRun at_hi = run(hi);
-  if (at_hi.passed) {
-    search.passed_at_max = true;
-    search.highest_passed_kmh = hi;
-    search.best = std::move(at_hi);
-    return search;
-  }
-  search.first_fail = std::move(at_hi);
-  const double step = config.resolution_kmh;
-  while (hi - lo > step + 1e-9) {
-    const double mid = lo + std::floor(0.5 * (hi - lo) / step) * step;
-    LaneChangeRun r = run(mid);
     if (r.passed) {
-      lo = mid;
-      search.best = std::move(r);
-    } else {
-      hi = mid;
+      if (!have_best || speed_kmh > search.best.entry_speed_kmh) {
+        search.best = std::move(r);
+        have_best = true;
+        if (have_fail && search.first_fail.entry_speed_kmh < speed_kmh) {
+          have_fail = false;
+          search.first_fail = LaneChangeRun();
+        }
+      }
+    } else if ((!have_best || speed_kmh > search.best.entry_speed_kmh) &&
+               (!have_fail || speed_kmh < search.first_fail.entry_speed_kmh)) {
       search.first_fail = std::move(r);
+      have_fail = true;
+    }
+    return search.runs.back().passed;
+  };
+  std::vector<double> grid;
+  for (int k = 0;; ++k) {
+    const double v = lo + k * coarse;
+    if (v > hi - eps) break;
+    grid.push_back(v);
+  }
+  grid.push_back(hi);
+  double highest_grid_pass = NAN;
+  for (double v : grid) {
+    if (add(v)) highest_grid_pass = v;
+  }
+  if (std::isfinite(highest_grid_pass) && highest_grid_pass < hi - eps) {
+    const double next = *std::upper_bound(grid.begin(), grid.end(), highest_grid_pass + eps);
+    for (int k = 1;; ++k) {
+      const double v = highest_grid_pass + k * fine;
+      if (v > next - eps) break;
+      add(v);
     }
   }
-  search.highest_passed_kmh = lo;
+  for (const LaneChangeRun& r : search.runs) {
+    if (r.passed && !(r.entry_speed_kmh <= search.highest_passed_kmh)) {
+      search.highest_passed_kmh = r.entry_speed_kmh;
+    }
+    if (r.passed && std::abs(r.entry_speed_kmh - hi) < eps) search.passed_at_max = true;
+  }
+  // The lowest failure above the answer (or the lowest failure): re-run it for its trace if the
+  // bookkeeping above did not keep it.
+  double lowest_fail = NAN;
+  for (const LaneChangeRun& r : search.runs) {
+    if (r.passed || r.entry_speed_kmh <= search.highest_passed_kmh) continue;
+    if (!(r.entry_speed_kmh >= lowest_fail)) lowest_fail = r.entry_speed_kmh;
+  }
+  if (std::isfinite(lowest_fail) &&
+      (!have_fail || search.first_fail.entry_speed_kmh != lowest_fail)) {
+    search.first_fail = run(lowest_fail);
+  } else if (!std::isfinite(lowest_fail)) {
+    search.first_fail = LaneChangeRun();
+  }
+  return search;
+}
+
+SpeedSearch SearchHighestPassedSpeed(const Scenario& base, const ControllerSpec& spec,
+                                     Iso3888Part part, const LaneChangeConfig& config) {
+  SpeedSearch search = SearchSpeeds(config, [&](double speed_kmh) {
+    return RunLaneChange(base, spec, part, speed_kmh, config, true);
+  });
+  search.part = part;
+  search.mu = base.friction.Nominal(0.0, 0.0);
   return search;
 }
 

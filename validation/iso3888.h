@@ -27,18 +27,26 @@
 // CG's axes. Cone hits: at every trace sample each of the four body corners is checked, while its
 // x lies within a gated section, against that section's two boundaries; a corner beyond a
 // boundary hits the cone of that boundary whose share of it (half-way to its neighbours) contains
-// the corner's x. A run passes when no cone is hit and the car reaches the end of the track
-// (a run that spins or stops fails).
+// the corner's x. A run passes when no cone is hit, the rear of the body passes the end of the
+// track, and the car has not spun (|beta| > the scenario's spin_beta_deg, 15 deg, at any plant
+// step) before it does (LaneChangePassed). What happens after the track end does not count: ISO
+// 3888-2 coasts, and a car that comes to rest (status `stopped`) or spins out after the end has
+// passed; a car that stops or spins before it has not, nor has a run that diverged.
 //
 // Procedures: the car starts run_up_m before section 1 at the entry speed. ISO 3888-1: the speed
 // is held (PI speed holder) throughout; ISO 3888-2: the driver holds it up to the track entry and
 // then coasts (zero drive torque: "release the accelerator at the entry"). Highest entry speed
-// passed: integer km/h, bisection between min_speed_kmh (must pass) and max_speed_kmh (must fail)
-// to resolution_kmh, which assumes passing is monotonic in speed (it reports every speed it
-// tried, so a non-monotonic case shows).
+// passed (SearchSpeeds), which assumes neither that min_speed_kmh passes nor that passing is
+// monotonic in speed: every speed of a coarse grid, min_speed_kmh, min + coarse_step_kmh, ... and
+// max_speed_kmh, is run in ascending order; then every speed at resolution_kmh between the highest
+// passing grid speed and the next grid speed. The answer is the highest speed passed of all those
+// tried (NaN when none passed); every speed tried is reported, so islands show. A pass above the
+// highest passing grid speed plus one coarse step, between two failing grid speeds, is not
+// looked for.
 #pragma once
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -117,10 +125,11 @@ std::array<std::array<double, 2>, 4> BodyCorners(double x_m, double y_m, double 
 
 struct ConeCheck {
   int cones_hit = 0;
-  std::vector<int> hit_cones;  // indices into Track::cones, ascending
-  double max_excess_m = 0.0;   // the largest distance of a corner beyond a gated boundary
-  double first_hit_x_m = NAN;  // the corner's x at the first hit
-  bool reached_end = false;    // the rear of the body passed the track's end
+  std::vector<int> hit_cones;    // indices into Track::cones, ascending
+  double max_excess_m = 0.0;     // the largest distance of a corner beyond a gated boundary
+  double first_hit_x_m = NAN;    // the corner's x at the first hit
+  bool reached_end = false;      // the rear of the body passed the track's end
+  double reached_end_t_s = NAN;  // the first trace sample at which it had
 };
 ConeCheck CheckCones(const Track& track, const std::vector<TraceRow>& trace,
                      const VehicleParamsd& vehicle, const BodyGeometry& body);
@@ -134,7 +143,8 @@ struct LaneChangeConfig {
   double log_dt_s = 0.005;
   double min_speed_kmh = 40.0;
   double max_speed_kmh = 140.0;
-  double resolution_kmh = 1.0;
+  double coarse_step_kmh = 5.0;  // the grid of the speed search
+  double resolution_kmh = 1.0;   // its refinement above the highest passing grid speed
 };
 
 struct LaneChangeRun {
@@ -144,6 +154,8 @@ struct LaneChangeRun {
   RunStatus status = RunStatus::kCompleted;
   std::string message;
   ConeCheck cones;
+  bool spun_before_end = false;  // |beta| > spin_beta_deg before the body passed the end (or at
+                                 // all, if it never did)
   bool passed = false;
   double peak_abs_beta_deg = 0.0;
   double peak_abs_ay_mps2 = 0.0;
@@ -158,6 +170,10 @@ Scenario LaneChangeScenario(const Scenario& base, const Track& track, double spe
 LaneChangeRun RunLaneChange(const Scenario& base, const ControllerSpec& spec, Iso3888Part part,
                             double speed_kmh, const LaneChangeConfig& config, bool keep_trace);
 
+// The pass rule: no cone hit, the body passed the track end, no spin before it, not diverged (a
+// run that stopped or spun after the end passes).
+bool LaneChangePassed(RunStatus status, const ConeCheck& cones, bool spun_before_end);
+
 struct SpeedSearch {
   Iso3888Part part = Iso3888Part::kDoubleLaneChange;
   double mu = NAN;
@@ -165,10 +181,15 @@ struct SpeedSearch {
   bool passed_at_max = false;       // max_speed_kmh passed: the answer is ">= max"
   std::vector<LaneChangeRun> runs;  // every speed tried, in the order tried (no traces)
   LaneChangeRun best;               // the run at highest_passed_kmh, with its trace
-  LaneChangeRun first_fail;         // the run at the lowest failing speed tried, with its trace
+  LaneChangeRun first_fail;  // with its trace: the lowest failing speed above highest_passed_kmh
+                             // (the lowest failing speed when none passed); empty if none
 };
 SpeedSearch SearchHighestPassedSpeed(const Scenario& base, const ControllerSpec& spec,
                                      Iso3888Part part, const LaneChangeConfig& config);
+// The search itself (see the header comment), on any runner: run(speed_kmh) returns the run at
+// that entry speed with its trace. part and mu of the result are left to the caller.
+SpeedSearch SearchSpeeds(const LaneChangeConfig& config,
+                         const std::function<LaneChangeRun(double speed_kmh)>& run);
 
 const char* Iso3888PartName(Iso3888Part part);
 // The track's dimensions as a Markdown table; its cones as CSV (x_m, y_m, section, left) and a

@@ -644,10 +644,15 @@ SuiteResult RunSuite(const SuiteOptions& options) {
         " s, following the lane centres joined by "
         "half-cosine blends across the free sections; it starts " +
         FixedOrDash(lc.run_up_m, 0) +
-        " m before section 1. Highest entry speed passed: bisection on whole km/h between " +
-        FixedOrDash(lc.min_speed_kmh, 0) + " and " + FixedOrDash(lc.max_speed_kmh, 0) +
-        " km/h (every speed "
-        "tried is listed: + pass, - fail). The numbers rate the car, its controller and this one "
+        " m before section 1. A run passes when no cone is hit, the rear of the body passes the "
+        "track end and the car has not spun (|beta| > 15 deg) before it; stopping or spinning "
+        "after the end does not count (ISO 3888-2 coasts). Highest entry speed passed: every " +
+        FixedOrDash(lc.coarse_step_kmh, 0) + " km/h from " + FixedOrDash(lc.min_speed_kmh, 0) +
+        " to " + FixedOrDash(lc.max_speed_kmh, 0) + " km/h, then every " +
+        FixedOrDash(lc.resolution_kmh, 0) +
+        " km/h between the highest passing one and the next; the highest speed passed of all "
+        "(no monotonicity assumed; every speed tried is listed in the order tried: + pass, - "
+        "fail). The numbers rate the car, its controller and this one "
         "fixed driver together; they are not a professional driver's figures.\n\n";
   for (const Track& t : tracks) md += TrackMarkdown(t) + "\n";
   md +=

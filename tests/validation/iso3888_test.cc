@@ -154,6 +154,138 @@ TEST(Iso3888Cones, ACarDrivingStraightOnHitsEveryRightConeOfTheOffsetLane) {
   EXPECT_FALSE(right.reached_end);
 }
 
+// A synthetic drive along the ISO 3888-1 centreline at 15 m/s, heading along the line, that
+// brakes to rest with the CG at `stop_x_m`.
+std::vector<TraceRow> CentrelineTrace(const Track& t, double stop_x_m) {
+  std::vector<TraceRow> trace;
+  const DriverLine line;
+  double time = 0.0;
+  for (double x = 0.0; x <= stop_x_m + 1e-9; x += 0.1) {
+    TraceRow row{};
+    row.t_s = time;
+    row.x_m = x;
+    row.y_m = t.LineY(x, line);
+    row.psi_rad = std::atan2(t.LineY(x + 0.05, line) - t.LineY(x - 0.05, line), 0.1);
+    const double speed = std::min(15.0, std::sqrt(2.0 * 8.0 * (stop_x_m - x)) + 0.5);
+    row.vx_mps = speed;
+    trace.push_back(row);
+    time += 0.1 / speed;
+  }
+  return trace;
+}
+
+// ISO 3888-2 coasts: a car that clears every cone and comes to rest after the body has passed the
+// track end has passed (the run's status is `stopped`); one that stops before has not, nor one
+// that spun before the end, hit a cone or diverged.
+TEST(Iso3888Pass, StoppingAfterTheTrackEndPassesStoppingBeforeItFails) {
+  const Scenario base = Base();
+  const BodyGeometry body = DefaultBody(base.vehicle);
+  const Track t = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, body.width_m, 30.0);
+  const double rear_m = base.vehicle.cg_to_rear_axle_m + body.rear_overhang_m;
+  const ConeCheck after =
+      CheckCones(t, CentrelineTrace(t, t.end_x_m() + rear_m + 3.0), base.vehicle, body);
+  EXPECT_EQ(after.cones_hit, 0);
+  ASSERT_TRUE(after.reached_end);
+  EXPECT_GT(after.reached_end_t_s, 0.0);
+  EXPECT_TRUE(LaneChangePassed(RunStatus::kStopped, after, false));
+  EXPECT_TRUE(LaneChangePassed(RunStatus::kCompleted, after, false));
+  EXPECT_TRUE(LaneChangePassed(RunStatus::kSpun, after, false));     // spun out after the end
+  EXPECT_FALSE(LaneChangePassed(RunStatus::kStopped, after, true));  // spun before the end
+  EXPECT_FALSE(LaneChangePassed(RunStatus::kDiverged, after, false));
+  // At rest with the rear of the body 0.5 m short of the end: not through the track.
+  const ConeCheck before =
+      CheckCones(t, CentrelineTrace(t, t.end_x_m() + rear_m - 0.5), base.vehicle, body);
+  EXPECT_EQ(before.cones_hit, 0);
+  EXPECT_FALSE(before.reached_end);
+  EXPECT_TRUE(std::isnan(before.reached_end_t_s));
+  EXPECT_FALSE(LaneChangePassed(RunStatus::kStopped, before, false));
+  EXPECT_FALSE(LaneChangePassed(RunStatus::kCompleted, before, false));
+  ConeCheck hit = after;
+  hit.cones_hit = 1;
+  EXPECT_FALSE(LaneChangePassed(RunStatus::kCompleted, hit, false));
+}
+
+// The uncontrolled car spins at 80 km/h in the double lane change, inside the track: the spin is
+// timed before the end, whatever it hit.
+TEST(Iso3888Pass, ASpinInsideTheTrackIsASpinBeforeTheEnd) {
+  const LaneChangeRun r =
+      RunLaneChange(Base(), LoadControllerSpec("none"), Iso3888Part::kDoubleLaneChange, 80.0,
+                    LaneChangeConfig(), false);
+  EXPECT_TRUE(r.spun_before_end);
+  EXPECT_FALSE(r.passed);
+  const LaneChangeRun slow =
+      RunLaneChange(Base(), LoadControllerSpec("none"), Iso3888Part::kDoubleLaneChange, 40.0,
+                    LaneChangeConfig(), false);
+  EXPECT_FALSE(slow.spun_before_end);
+  EXPECT_TRUE(slow.passed);
+}
+
+// The search on a made-up car that fails at 40 km/h, passes 43-57 and again 64-67 km/h: the old
+// bisection said "< 40" at once. The grid (40, 45, ..., 140) finds 45-55 and 65, the refinement
+// 66 and 67; every speed tried is reported in order, and the traces kept are those of the answer
+// and of the lowest failure above it.
+TEST(Iso3888Search, AGridThenARefinementFindsThePassesAboveAFailingMinimum) {
+  const LaneChangeConfig c;
+  int calls = 0;
+  const auto passes = [](double v) { return (v >= 43 && v <= 57) || (v >= 64 && v <= 67); };
+  const auto runner = [&](double v) {
+    ++calls;
+    LaneChangeRun r;
+    r.entry_speed_kmh = v;
+    r.passed = passes(v);
+    r.trace.resize(3);
+    return r;
+  };
+  const SpeedSearch s = SearchSpeeds(c, runner);
+  EXPECT_DOUBLE_EQ(s.highest_passed_kmh, 67.0);
+  EXPECT_FALSE(s.passed_at_max);
+  std::vector<double> tried;
+  for (const LaneChangeRun& r : s.runs) {
+    tried.push_back(r.entry_speed_kmh);
+    EXPECT_EQ(r.passed, passes(r.entry_speed_kmh));
+    EXPECT_TRUE(r.trace.empty());
+  }
+  std::vector<double> expected;
+  for (double v = 40; v <= 140; v += 5) expected.push_back(v);
+  for (double v : {66, 67, 68, 69}) expected.push_back(v);
+  EXPECT_EQ(tried, expected);
+  EXPECT_EQ(calls, static_cast<int>(expected.size()));  // nothing run twice
+  EXPECT_DOUBLE_EQ(s.best.entry_speed_kmh, 67.0);
+  EXPECT_EQ(s.best.trace.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.first_fail.entry_speed_kmh, 68.0);
+  EXPECT_EQ(s.first_fail.trace.size(), 3u);
+}
+
+TEST(Iso3888Search, NothingPassingIsNanEverythingPassingIsAtMaxAndTheEndOfTheRangeIsTried) {
+  LaneChangeConfig c;
+  const auto all = [](bool pass) {
+    return [pass](double v) {
+      LaneChangeRun r;
+      r.entry_speed_kmh = v;
+      r.passed = pass;
+      r.trace.resize(1);
+      return r;
+    };
+  };
+  const SpeedSearch none = SearchSpeeds(c, all(false));
+  EXPECT_TRUE(std::isnan(none.highest_passed_kmh));
+  EXPECT_FALSE(none.passed_at_max);
+  EXPECT_EQ(none.runs.size(), 21u);  // the whole grid: a pass anywhere would have been seen
+  EXPECT_DOUBLE_EQ(none.first_fail.entry_speed_kmh, 40.0);
+  EXPECT_EQ(none.first_fail.trace.size(), 1u);
+  const SpeedSearch every = SearchSpeeds(c, all(true));
+  EXPECT_DOUBLE_EQ(every.highest_passed_kmh, 140.0);
+  EXPECT_TRUE(every.passed_at_max);
+  EXPECT_EQ(every.runs.size(), 21u);
+  EXPECT_TRUE(every.first_fail.trace.empty());
+  // A range that is not a whole number of steps: 40 ... 60 and then 62.
+  c.max_speed_kmh = 62.0;
+  const SpeedSearch odd = SearchSpeeds(c, all(true));
+  ASSERT_EQ(odd.runs.size(), 6u);
+  EXPECT_DOUBLE_EQ(odd.runs.back().entry_speed_kmh, 62.0);
+  EXPECT_TRUE(odd.passed_at_max);
+}
+
 TEST(Iso3888Cones, BodyCornersRotateWithTheHeading) {
   const VehicleParamsd v;
   const BodyGeometry b;
