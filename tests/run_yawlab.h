@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <stdlib.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -50,10 +51,13 @@ inline YawlabRun RunYawlab(const std::string& args, const std::string& cwd = "")
   return run;
 }
 
-// A fresh, empty folder TempDir()/<name> with `data` linked to the repository's, so that commands
-// run as the README writes them (relative data/ paths) without writing into the source tree.
+// A fresh, empty folder TempDir()/yawlab_<name>_<pid> with `data` linked to the repository's, so
+// that commands run as the README writes them (relative data/ paths) without writing into the
+// source tree. The pid keeps two checkouts' test runs on one machine (same TempDir) out of each
+// other's folders: with a fixed name one run removed the other's output mid-write.
 inline std::string ScratchWithData(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "yawlab_" + name;
+  const std::string dir =
+      ::testing::TempDir() + "yawlab_" + name + "_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   std::filesystem::create_directory_symlink(std::string(YAWLAB_TEST_DIR) + "/../data",
