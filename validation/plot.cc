@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <set>
 
 #include "model/io/atomic_file.h"
 #include "model/units.h"
@@ -23,24 +25,85 @@ std::string Quote(const std::string& s) {
 }
 }  // namespace
 
-bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* error) {
-  const std::string tmp_png = png_path + ".tmp." + std::to_string(getpid()) + ".png";
+std::vector<std::string> SeriesColours(size_t n) {
+  // A palette whose neighbours are easy to tell apart (Set1).
+  static const char* set1[] = {"#e41a1c", "#377eb8", "#4daf4a", "#984ea3",
+                               "#ff7f00", "#a65628", "#f781bf", "#999999"};
+  std::vector<std::string> out;
+  if (n <= 8) {
+    for (size_t i = 0; i < n; ++i) out.push_back(set1[i]);
+    return out;
+  }
+  std::set<std::string> used;
+  for (size_t i = 0; i < n; ++i) {
+    // HSV with hue i/n, saturation 0.85, value alternating 0.90 / 0.65.
+    const double h = 6.0 * static_cast<double>(i) / static_cast<double>(n);
+    const double v = i % 2 == 0 ? 0.90 : 0.65, s = 0.85;
+    const double c = v * s, x = c * (1.0 - std::abs(std::fmod(h, 2.0) - 1.0)), m = v - c;
+    double r = 0, g = 0, b = 0;
+    switch (static_cast<int>(h) % 6) {
+      case 0:
+        r = c, g = x;
+        break;
+      case 1:
+        r = x, g = c;
+        break;
+      case 2:
+        g = c, b = x;
+        break;
+      case 3:
+        g = x, b = c;
+        break;
+      case 4:
+        r = x, b = c;
+        break;
+      default:
+        r = c, b = x;
+        break;
+    }
+    long rgb = (std::lround(255.0 * (r + m)) << 16) | (std::lround(255.0 * (g + m)) << 8) |
+               std::lround(255.0 * (b + m));
+    char hex[8];
+    for (;;) {  // quantised to 8 bits a channel, two hues could meet: step to the next free one
+      std::snprintf(hex, sizeof hex, "#%06lx", rgb & 0xffffff);
+      if (used.insert(hex).second) break;
+      rgb = (rgb + 1) & 0xffffff;
+    }
+    out.push_back(hex);
+  }
+  return out;
+}
+
+std::vector<PlotSeries> YawRateSeries(
+    const std::vector<std::pair<std::string, std::string>>& traces) {
+  const std::vector<std::string> colours = SeriesColours(traces.size());
+  std::vector<PlotSeries> series;
+  for (size_t i = 0; i < traces.size(); ++i) {
+    const auto& [label, csv] = traces[i];
+    const std::string colour = " lc rgb '" + colours[i] + "'";
+    series.push_back({csv, "t_s", "yaw_rate_radps", label, kRadToDeg, "lines lw 2" + colour});
+    series.push_back({csv, "t_s", "yaw_rate_ref_radps", label + " reference r_d", kRadToDeg,
+                      "lines lw 1.5 dt 2" + colour});
+  }
+  return series;
+}
+
+std::string PlotScript(const PlotSpec& spec, const std::string& png_path) {
   std::string script;
   script += "set terminal pngcairo size 1000,600 noenhanced font ',11'\n";
-  script += "set output " + Quote(tmp_png) + "\n";
+  script += "set output " + Quote(png_path) + "\n";
   script += "set datafile separator ','\n";
   script += "set datafile missing ''\n";
   script += "set title " + Quote(spec.title) + "\n";
   script += "set xlabel " + Quote(spec.x_label) + "\n";
   script += "set ylabel " + Quote(spec.y_label) + "\n";
   script += "set grid\nset key outside right top\n";
-  // A palette whose neighbours are easy to tell apart (Set1), drawn a little thicker.
-  const char* palette[] = {"#e41a1c", "#377eb8", "#4daf4a", "#984ea3",
-                           "#ff7f00", "#a65628", "#f781bf", "#999999"};
-  for (int i = 0; i < 8; ++i) {
+  // One distinct colour per series (gnuplot numbers every plot element), drawn a little thicker.
+  const std::vector<std::string> palette = SeriesColours(std::max<size_t>(8, spec.series.size()));
+  for (size_t i = 0; i < palette.size(); ++i) {
     script += "set linetype " + std::to_string(i + 1) + " lc rgb '" + palette[i] + "' lw 2\n";
   }
-  script += "set linetype cycle 8\n";
+  script += "set linetype cycle " + std::to_string(palette.size()) + "\n";
   for (const std::string& c : spec.extra_commands) script += c + "\n";
   script += "plot ";
   for (size_t i = 0; i < spec.series.size(); ++i) {
@@ -52,6 +115,12 @@ bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* 
               Quote(s.y_column) + ")*" + scale + ") with " + s.style + " title " + Quote(s.label);
   }
   script += "\n";
+  return script;
+}
+
+bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* error) {
+  const std::string tmp_png = png_path + ".tmp." + std::to_string(getpid()) + ".png";
+  const std::string script = PlotScript(spec, tmp_png);
   const std::string script_path = png_path + ".tmp." + std::to_string(getpid()) + ".gp";
   try {
     WriteFileAtomic(script_path, script);
@@ -112,17 +181,17 @@ std::vector<std::string> RenderStandardPlots(
     spec.title = title_prefix + f.title;
     spec.x_label = "t (s)";
     spec.y_label = f.y_label;
-    for (const auto& [label, csv] : traces) {
-      for (const auto& [column, suffix] : f.columns) {
-        spec.series.push_back({csv, "t_s", column, label + suffix, f.scale});
+    if (std::string(f.file) == "yaw_rate.png") {
+      spec.series = YawRateSeries(traces);  // each run against its own reference
+    } else {
+      for (const auto& [label, csv] : traces) {
+        for (const auto& [column, suffix] : f.columns) {
+          spec.series.push_back({csv, "t_s", column, label + suffix, f.scale});
+        }
       }
     }
     if (!traces.empty()) {
       const std::string& csv = traces.front().second;
-      if (std::string(f.file) == "yaw_rate.png") {
-        spec.series.push_back({csv, "t_s", "yaw_rate_ref_radps", "reference r_d", kRadToDeg,
-                               "lines dt 2 lc rgb 'black'"});
-      }
       if (std::string(f.file) == "sideslip.png") {
         spec.series.push_back(
             {csv, "t_s", "beta_bound_rad", "bound", kRadToDeg, "lines dt 2 lc rgb 'black'"});

@@ -30,10 +30,23 @@ struct PlotSpec {
 // plots are an optional extra and never abort a run whose results are already written.
 bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* error);
 
-// The standard figures of one or more runs overlaid (yaw rate vs reference, sideslip with its
-// bounds, lateral acceleration, brake torques, AFS angle, chi/rho, the beta-beta_dot phase plane).
-// `traces` are (label, csv path) pairs; `with_coordination` adds the chi/rho figure (no trace of an
-// uncontrolled run has those columns). Returns the PNG paths written.
+// The gnuplot script RenderPlot runs, drawing into `png_path`. It defines one line type per series
+// (at least eight) with SeriesColours, so that series without an explicit colour never repeat one.
+std::string PlotScript(const PlotSpec& spec, const std::string& png_path);
+
+// `n` distinct colours ("#rrggbb"): the eight of ColorBrewer's Set1 for n <= 8, else n hues evenly
+// spaced around the colour wheel (alternating in brightness so that neighbours differ more).
+std::vector<std::string> SeriesColours(size_t n);
+
+// The series of yaw_rate.png: each run's yaw rate (solid) and its own scoring reference (dashed),
+// both in that run's colour (SeriesColours(traces.size())); `traces` are (label, csv path) pairs.
+std::vector<PlotSeries> YawRateSeries(
+    const std::vector<std::pair<std::string, std::string>>& traces);
+
+// The standard figures of one or more runs overlaid (yaw rate vs each run's own reference, sideslip
+// with its bounds, lateral acceleration, brake torques, AFS angle, chi/rho, the beta-beta_dot phase
+// plane). `traces` are (label, csv path) pairs; `with_coordination` adds the chi/rho figure (no
+// trace of an uncontrolled run has those columns). Returns the PNG paths written.
 std::vector<std::string> RenderStandardPlots(
     const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
     const std::string& title_prefix, bool with_coordination, std::vector<std::string>* errors);
