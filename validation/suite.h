@@ -10,6 +10,7 @@
 //
 // Layout under the output folder:
 //   report.md                         the report (links every plot, holds every table)
+//   suite_summary.json                the verdicts, machine-readable (SuiteSummaryJson below)
 //   paper/                            RunComparison's output for the paper's scenarios
 //   fmvss126/fmvss126_runs.csv        every sine-with-dwell run with its figures and verdict
 //   fmvss126/fmvss126_sis.csv         the slowly increasing steer fits (A)
@@ -72,6 +73,26 @@ SuiteResult RunSuite(const SuiteOptions& options);
 
 // What `yawlab suite` prints: one line per test and controller.
 std::string SuiteSummary(const SuiteResult& result, const SuiteOptions& options);
+
+// suite_summary.json: the verdicts of every controller, machine-readable. Keys in this order;
+// numbers in SI-or-named units as the key says; null where a figure does not exist (NaN).
+//   format: "yawlab suite summary 1"
+//   controllers: [ one object per controller, "none" first:
+//     controller: its label (as in every table and CSV)
+//     fmvss126: { a_deg, runs (count), passed (count), compliant (bool, Fmvss126Result::
+//                 compliant), first_failure: null when compliant, else { direction ("left",
+//                 "right"; null when A was not determined), multiple (of A), amplitude_deg,
+//                 reason (SwdFailureReason, "run missing", or why A is unknown) } }
+//     iso3888_1, iso3888_2: [ per friction of lane_change_mu, in its order: { mu,
+//                 highest_passed_kmh (null: even min_speed_kmh ... nothing passed),
+//                 passed_at_max (bool) } ]
+//     iso7401: { amplitude_sw_deg, yaw_rate_gain_per_s (steady-state yaw rate / steering-wheel
+//                 angle), yaw_rate_response_time_s, yaw_rate_overshoot_pct }
+//     iso4138: { understeer_gradient_left_deg_per_g, understeer_gradient_right_deg_per_g }
+//     paper: [ per paper scenario, in order: { scenario, status, peak_abs_beta_rad,
+//                 yaw_rate_rms_error_radps, spun (the 15 deg verdict) } ] ]
+// It holds no paths, times or thread counts: the same bytes for any --jobs.
+std::string SuiteSummaryJson(const SuiteResult& result, const SuiteOptions& options);
 
 // Calls fn(0) ... fn(n - 1) on up to `jobs` threads (inline when jobs <= 1). If calls throw, the
 // exception of the lowest index is rethrown after all have finished.

@@ -141,6 +141,9 @@ TEST(Determinism, SuiteWritesTheSameBytesWithOneThreadAndWithTwoPlotsIncluded) {
   const Files one = suite(1), two = suite(2);
   ExpectSameBytes(one, two);
   EXPECT_EQ(one.count("report.md"), 1u);
+  // The machine-readable summary is one of the files compared.
+  ASSERT_EQ(one.count("suite_summary.json"), 1u);
+  EXPECT_NE(one.at("suite_summary.json").find("\"compliant\""), std::string::npos);
   EXPECT_GT(one.size(), 20u);
 }
 

@@ -10,6 +10,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "tests/run_yawlab.h"
@@ -24,6 +26,28 @@ std::string TempDir(const char* tag) {
   std::string dir = ::testing::TempDir() + "yawlab_suite_" + tag + "_" + std::to_string(getpid());
   std::system(("rm -rf '" + dir + "'").c_str());
   return dir;
+}
+
+std::vector<std::vector<std::string>> CsvRows(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, ',');) cells.push_back(cell);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// The column of `name` in a CSV header row.
+size_t Column(const std::vector<std::string>& header, const std::string& name) {
+  for (size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == name) return i;
+  }
+  ADD_FAILURE() << "no column " << name;
+  return 0;
 }
 
 int CountLines(const std::string& text, const std::string& needle) {
@@ -73,6 +97,109 @@ TEST(Suite, WritesOneConsistentReport) {
   EXPECT_NE(Slurp(two + "/iso3888/iso3888_searches.csv").find("iso3888_2"), std::string::npos);
   EXPECT_NE(Slurp(two + "/iso7401/iso7401_step.csv").find("msmc_default"), std::string::npos);
   EXPECT_NE(Slurp(two + "/paper/comparison.csv").find("jturn_slippery"), std::string::npos);
+
+  // suite_summary.json says what the tables say.
+  const nlohmann::json summary = nlohmann::json::parse(Slurp(two + "/suite_summary.json"));
+  EXPECT_EQ(summary.at("format"), "yawlab suite summary 1");
+  const nlohmann::json& controllers = summary.at("controllers");
+  ASSERT_EQ(controllers.size(), 2u);
+  EXPECT_EQ(controllers[0].at("controller"), "none");
+  EXPECT_EQ(controllers[1].at("controller"), "msmc_default");
+  const auto run_rows = CsvRows(runs);
+  const auto& rh = run_rows.front();
+  for (const nlohmann::json& c : controllers) {
+    const std::string label = c.at("controller");
+    const nlohmann::json& f = c.at("fmvss126");
+    int n = 0, pass = 0;
+    std::vector<const std::vector<std::string>*> mine;
+    for (const auto& row : run_rows) {
+      if (row.size() < rh.size() - 1 || row[0] != label) continue;
+      ++n;
+      pass += row[Column(rh, "verdict")] == "PASS";
+      mine.push_back(&row);
+    }
+    EXPECT_EQ(f.at("runs").get<int>(), n) << label;
+    EXPECT_EQ(f.at("passed").get<int>(), pass) << label;
+    EXPECT_NEAR(f.at("a_deg").get<double>(), std::stod((*mine.front())[Column(rh, "a_deg")]), 1e-9);
+    const bool compliant = f.at("compliant");
+    EXPECT_EQ(f.at("first_failure").is_null(), compliant) << label;
+    // The report's verdict agrees.
+    const size_t row =
+        report.find("\n| " + label + " | ", report.find("| verdict | first failure |"));
+    ASSERT_NE(row, std::string::npos) << label;
+    EXPECT_NE(report.substr(row, 120).find(compliant ? "**COMPLIANT**" : "**NOT COMPLIANT**"),
+              std::string::npos)
+        << label;
+    if (!compliant && !f.at("first_failure").at("direction").is_null()) {
+      // The first failure is a FAIL row of the CSV, and every run before it in the series passed.
+      const nlohmann::json& first = f.at("first_failure");
+      EXPECT_FALSE(first.at("reason").get<std::string>().empty());
+      bool seen = false;
+      for (const auto* r : mine) {
+        const double amplitude = std::stod((*r)[Column(rh, "amplitude_sw_deg")]);
+        const bool is_first = (*r)[Column(rh, "direction")] == first.at("direction") &&
+                              std::abs(amplitude - first.at("amplitude_deg").get<double>()) < 1e-6;
+        if (is_first) {
+          EXPECT_EQ((*r)[Column(rh, "verdict")], "FAIL") << label;
+          seen = true;
+          break;
+        }
+        EXPECT_EQ((*r)[Column(rh, "verdict")], "PASS") << label << " before the first failure";
+      }
+      EXPECT_TRUE(seen) << label;
+    }
+    if (compliant) {
+      EXPECT_EQ(pass, n) << label;
+    }
+  }
+  // The uncontrolled paper car fails FMVSS 126 (its yaw rate hangs at 2A-6A).
+  EXPECT_FALSE(controllers[0].at("fmvss126").at("compliant").get<bool>());
+
+  // ISO 3888: the same highest speeds as iso3888_searches.csv (empty cell = null).
+  const auto searches = CsvRows(Slurp(two + "/iso3888/iso3888_searches.csv"));
+  int matched = 0;
+  for (size_t i = 1; i < searches.size(); ++i) {
+    const auto& s = searches[i];
+    const std::string& test = s[0];
+    for (const nlohmann::json& c : controllers) {
+      if (c.at("controller") != s[2]) continue;
+      for (const nlohmann::json& e : c.at(test)) {
+        if (std::abs(e.at("mu").get<double>() - std::stod(s[1])) > 1e-9) continue;
+        if (s[3].empty()) {
+          EXPECT_TRUE(e.at("highest_passed_kmh").is_null()) << test << " " << s[2];
+        } else {
+          EXPECT_DOUBLE_EQ(e.at("highest_passed_kmh").get<double>(), std::stod(s[3]));
+        }
+        EXPECT_EQ(e.at("passed_at_max").get<bool>(), s[4] == "1");
+        ++matched;
+      }
+    }
+  }
+  EXPECT_EQ(matched, 8);  // 2 tests x 2 frictions x 2 controllers
+
+  // ISO 7401 and ISO 4138 as in their CSVs; the paper's spun flags as in comparison.csv.
+  const auto step = CsvRows(Slurp(two + "/iso7401/iso7401_step.csv"));
+  const auto paper = CsvRows(Slurp(two + "/paper/comparison.csv"));
+  for (const nlohmann::json& c : controllers) {
+    for (size_t i = 1; i < step.size(); ++i) {
+      if (step[i][0] != c.at("controller")) continue;
+      EXPECT_NEAR(c.at("iso7401").at("yaw_rate_gain_per_s").get<double>(),
+                  std::stod(step[i][Column(step[0], "yaw_rate_gain_per_s")]), 1e-9);
+    }
+    ASSERT_EQ(c.at("paper").size(), 3u);
+    for (const nlohmann::json& p : c.at("paper")) {
+      bool found = false;
+      for (size_t i = 1; i < paper.size(); ++i) {
+        if (paper[i][0] != p.at("scenario") || paper[i][1] != c.at("controller")) continue;
+        found = true;
+        EXPECT_EQ(p.at("spun").get<bool>(), paper[i][Column(paper[0], "verdict")] == "spun");
+        EXPECT_NEAR(p.at("peak_abs_beta_rad").get<double>(),
+                    std::stod(paper[i][Column(paper[0], "peak_abs_beta_rad")]), 1e-9);
+      }
+      EXPECT_TRUE(found) << p.at("scenario");
+    }
+    EXPECT_TRUE(c.at("iso4138").at("understeer_gradient_right_deg_per_g").is_number());
+  }
 
   // That the output is the same bytes with one thread: tests/cli/determinism_test.cc.
   std::system(("rm -rf '" + two + "'").c_str());
