@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
 
@@ -43,6 +44,13 @@ std::string MuTag(double mu) {
   return s;
 }
 
+std::string FirstFailureText(const Fmvss126Failure& f) {
+  if (!f.any) return "-";
+  if (f.direction == 0) return f.reason;
+  return FixedOrDash(f.multiple, 2) + "A " + (f.direction < 0 ? "left" : "right") + " (" +
+         FixedOrDash(f.amplitude_deg, 1) + " deg): " + f.reason;
+}
+
 std::string Cones(int n) { return std::to_string(n) + (n == 1 ? " cone" : " cones"); }
 
 std::string SpeedText(const SpeedSearch& s, const LaneChangeConfig& c) {
@@ -71,7 +79,85 @@ std::string Relative(const std::string& path, const std::string& out_dir) {
                                                                  : path;
 }
 
+// A figure as the CSV tables print it (9 significant digits, so 19.9 and not
+// 19.900000000000002), null when it does not exist.
+nlohmann::ordered_json NumberOrNull(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  return std::stod(FormatCsvNumber(v));
+}
+
 }  // namespace
+
+std::string SuiteSummaryJson(const SuiteResult& result, const SuiteOptions& options) {
+  using Json = nlohmann::ordered_json;
+  const size_t n_mu = options.lane_change_mu.size();
+  Json controllers = Json::array();
+  for (const SuiteControllerResult& c : result.controllers) {
+    Json j;
+    j["controller"] = c.label;
+    const Fmvss126Result& f = c.fmvss126;
+    Json fmvss;
+    fmvss["a_deg"] = NumberOrNull(f.a_deg);
+    fmvss["runs"] = static_cast<int>(f.runs.size());
+    fmvss["passed"] = f.passed();
+    const Fmvss126Failure failure = f.first_failure();
+    fmvss["compliant"] = !failure.any;
+    if (failure.any) {
+      Json first;
+      first["direction"] =
+          failure.direction == 0 ? Json(nullptr) : Json(failure.direction < 0 ? "left" : "right");
+      first["multiple"] = NumberOrNull(failure.multiple);
+      first["amplitude_deg"] = NumberOrNull(failure.amplitude_deg);
+      first["reason"] = failure.reason;
+      fmvss["first_failure"] = first;
+    } else {
+      fmvss["first_failure"] = nullptr;
+    }
+    j["fmvss126"] = fmvss;
+    for (size_t part = 0; part < 2; ++part) {
+      Json list = Json::array();
+      for (size_t mi = 0; mi < n_mu; ++mi) {
+        const SpeedSearch& s = c.lane_change[part * n_mu + mi];
+        Json e;
+        e["mu"] = NumberOrNull(s.mu);
+        e["highest_passed_kmh"] = NumberOrNull(s.highest_passed_kmh);
+        e["passed_at_max"] = s.passed_at_max;
+        list.push_back(e);
+      }
+      j[part == 0 ? "iso3888_1" : "iso3888_2"] = list;
+    }
+    const Iso7401Result& step = c.iso7401;
+    Json iso7401;
+    iso7401["amplitude_sw_deg"] = NumberOrNull(step.amplitude_deg);
+    iso7401["yaw_rate_gain_per_s"] = NumberOrNull(step.yaw_rate.gain);
+    iso7401["yaw_rate_response_time_s"] = NumberOrNull(step.yaw_rate.response_time_s);
+    iso7401["yaw_rate_overshoot_pct"] = NumberOrNull(100.0 * step.yaw_rate.overshoot);
+    j["iso7401"] = iso7401;
+    Json iso4138;
+    iso4138["understeer_gradient_left_deg_per_g"] =
+        NumberOrNull(c.iso4138[0].understeer_gradient_deg_per_g);
+    iso4138["understeer_gradient_right_deg_per_g"] =
+        NumberOrNull(c.iso4138[1].understeer_gradient_deg_per_g);
+    j["iso4138"] = iso4138;
+    Json paper = Json::array();
+    for (const ComparisonRun& r : result.paper.runs) {
+      if (r.controller != c.label) continue;
+      Json e;
+      e["scenario"] = r.scenario;
+      e["status"] = RunStatusName(r.status);
+      e["peak_abs_beta_rad"] = NumberOrNull(r.metrics.peak_abs_beta_rad);
+      e["yaw_rate_rms_error_radps"] = NumberOrNull(r.metrics.yaw_rate_rms_error_radps);
+      e["spun"] = r.metrics.spun;
+      paper.push_back(e);
+    }
+    j["paper"] = paper;
+    controllers.push_back(j);
+  }
+  Json root;
+  root["format"] = "yawlab suite summary 1";
+  root["controllers"] = controllers;
+  return root.dump(2) + "\n";
+}
 
 void ParallelFor(int jobs, size_t n, const std::function<void(size_t)>& fn) {
   std::vector<std::exception_ptr> errors(n);
@@ -145,6 +231,7 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     for (int k = 2; used.count(c.label); ++k) c.label = spec.name + "_" + std::to_string(k);
     used.insert(c.label);
     c.fmvss126.controller = c.label;
+    c.fmvss126.config = options.fmvss126;
     c.lane_change.resize(2 * options.lane_change_mu.size());
     result.controllers.push_back(std::move(c));
   }
@@ -579,14 +666,15 @@ SuiteResult RunSuite(const SuiteOptions& options) {
         "before the steering rate (0.1 s running average) exceeds 75 deg/s for 200 ms; BOS at "
         "5 deg; COS when the steering returns to zero after the dwell; the yaw-rate peak is the "
         "first local peak after the steering reversal; lateral displacement = double integral of "
-        "ay from BOS (the ground-frame Y change is listed beside it). Criteria: r(COS + 1.000 s) "
-        "<= 35 %, r(COS + 1.750 s) <= 20 % of that peak; displacement at BOS + 1.07 s >= 1.83 m "
-        "from 5A. ay is the body-frame acceleration at the CG, so no roll correction is needed; "
+        "ay from BOS (the ground-frame Y change is listed beside it). Criteria: |r(COS + 1.000 s)| "
+        "<= 35 %, |r(COS + 1.750 s)| <= 20 % of that peak (which must exist); displacement at "
+        "BOS + 1.07 s >= 1.83 m from 5A; no spin (peak |beta| < 15 deg). ay is the body-frame "
+        "acceleration at the CG, so no roll correction is needed; "
         "sensor offsets are zero in simulation.\n\n";
   md += Fmvss126SisMarkdown(fmvss) + "\n";
   md +=
-      "| controller | A (deg) | runs | PASS | FAIL | amplitudes failing "
-      "|\n|---|---:|---:|---:|---:|---|\n";
+      "| controller | A (deg) | runs | PASS | FAIL | verdict | first failure | amplitudes failing "
+      "|\n|---|---:|---:|---:|---:|---|---|---|\n";
   for (const SuiteControllerResult& c : result.controllers) {
     std::string failing;
     for (const SwdRun& r : c.fmvss126.runs) {
@@ -597,8 +685,18 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     md += "| " + c.label + " | " + FixedOrDash(c.fmvss126.a_deg, 1) + " | " +
           std::to_string(c.fmvss126.runs.size()) + " | " + std::to_string(c.fmvss126.passed()) +
           " | " + std::to_string(c.fmvss126.failed()) + " | " +
-          (c.fmvss126.error.empty() ? failing : c.fmvss126.error) + " |\n";
+          (c.fmvss126.compliant() ? "**COMPLIANT**" : "**NOT COMPLIANT**") + " | " +
+          MarkdownCell(FirstFailureText(c.fmvss126.first_failure())) + " | " +
+          MarkdownCell(c.fmvss126.error.empty() ? failing : c.fmvss126.error) + " |\n";
   }
+  md +=
+      "\nVerdict: COMPLIANT iff A was determined and every run from 1.5A in 0.5A steps up to the "
+      "larger of 6.5A and 270 deg (300 deg cap) exists in both directions and passes; a run "
+      "passes when it completes without a spin (peak |beta| < " +
+      FixedOrDash(fc.spin_beta_deg, 0) +
+      " deg), its first yaw-rate peak after the reversal exists, |r(COS + 1.000 s)| and |r(COS + "
+      "1.750 s)| are within the limits (a yaw rate swung through zero counts by its size) and, "
+      "from 5A, the displacement is reached.\n";
   md +=
       "\nEvery run: [fmvss126/fmvss126_runs.csv](fmvss126/fmvss126_runs.csv) (SIS fits: "
       "[fmvss126/fmvss126_sis.csv](fmvss126/fmvss126_sis.csv)).\n\n";
@@ -632,10 +730,15 @@ SuiteResult RunSuite(const SuiteOptions& options) {
         " s, following the lane centres joined by "
         "half-cosine blends across the free sections; it starts " +
         FixedOrDash(lc.run_up_m, 0) +
-        " m before section 1. Highest entry speed passed: bisection on whole km/h between " +
-        FixedOrDash(lc.min_speed_kmh, 0) + " and " + FixedOrDash(lc.max_speed_kmh, 0) +
-        " km/h (every speed "
-        "tried is listed: + pass, - fail). The numbers rate the car, its controller and this one "
+        " m before section 1. A run passes when no cone is hit, the rear of the body passes the "
+        "track end and the car has not spun (|beta| > 15 deg) before it; stopping or spinning "
+        "after the end does not count (ISO 3888-2 coasts). Highest entry speed passed: every " +
+        FixedOrDash(lc.coarse_step_kmh, 0) + " km/h from " + FixedOrDash(lc.min_speed_kmh, 0) +
+        " to " + FixedOrDash(lc.max_speed_kmh, 0) + " km/h, then every " +
+        FixedOrDash(lc.resolution_kmh, 0) +
+        " km/h between the highest passing one and the next; the highest speed passed of all "
+        "(no monotonicity assumed; every speed tried is listed in the order tried: + pass, - "
+        "fail). The numbers rate the car, its controller and this one "
         "fixed driver together; they are not a professional driver's figures.\n\n";
   for (const Track& t : tracks) md += TrackMarkdown(t) + "\n";
   md +=
@@ -728,6 +831,10 @@ SuiteResult RunSuite(const SuiteOptions& options) {
       "\nTables: [iso7401/iso7401_step.csv](iso7401/iso7401_step.csv), "
       "[iso7401/iso4138.csv](iso7401/iso4138.csv).\n\n";
   md += plot_link(ramp_plot.path) + plot_link(step_yaw.path) + plot_link(step_ay.path);
+  write(out + "/suite_summary.json", SuiteSummaryJson(result, options));
+  md +=
+      "\nMachine-readable summary of every verdict above: "
+      "[suite_summary.json](suite_summary.json).\n";
   write(out + "/report.md", md);
   return result;
 }
@@ -737,9 +844,10 @@ std::string SuiteSummary(const SuiteResult& result, const SuiteOptions& options)
   char line[256];
   for (const SuiteControllerResult& c : result.controllers) {
     std::snprintf(line, sizeof line,
-                  "FMVSS 126   %-16s A = %5.1f deg  %2d runs: %2d PASS, %2d FAIL%s\n",
+                  "FMVSS 126   %-16s A = %5.1f deg  %2d runs: %2d PASS, %2d FAIL, %s%s\n",
                   c.label.c_str(), c.fmvss126.a_deg, static_cast<int>(c.fmvss126.runs.size()),
                   c.fmvss126.passed(), c.fmvss126.failed(),
+                  c.fmvss126.compliant() ? "COMPLIANT" : "NOT COMPLIANT",
                   c.fmvss126.error.empty() ? "" : ("  (" + c.fmvss126.error + ")").c_str());
     s += line;
   }
