@@ -153,6 +153,9 @@ class CostEvaluator : public TuneEvaluator {
   std::vector<bool> spun_at_start_;
 };
 
+// What NLopt sees for a decision vector that is no controller (ControllerSpecProblem).
+constexpr double kInvalidObjective = 1e6;
+
 // Whether `a` ranks before `b` (see tune.h).
 bool Better(const TunePoint& a, const TunePoint& b, bool by_violation) {
   const bool fa = a.feasible(), fb = b.feasible();
@@ -291,6 +294,19 @@ class Search {
     Cached c;
     c.u = u;
     bool better = false;
+    if (const std::string problem = ControllerSpecProblem(spec); !problem.empty()) {
+      // Not a controller at all (e.g. chi_low >= chi_high): never a candidate, never written.
+      c.point.valid = false;
+      c.point.objective = kInvalidObjective;
+      c.point.constraints.assign(ConstraintCount(), 1.0);
+      if (count_against_budget) {
+        ++evaluations_;
+        ++stage_evaluations_;
+      }
+      last_ = std::move(c);
+      have_last_ = true;
+      return last_.point;
+    }
     try {
       c.point = evaluator_->Evaluate(spec);
       c.point.constraints.resize(ConstraintCount(), 0.0);

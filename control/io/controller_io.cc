@@ -99,6 +99,23 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
   return f;
 }
 
+std::string ControllerSpecProblem(const ControllerSpec& spec) {
+  if (spec.type != "msmc" && spec.type != "mac") return "";
+  const bool msmc = spec.type == "msmc";
+  const CoordinationConfig& c = msmc ? spec.msmc.coordination : spec.mac.coordination;
+  if (!(c.chi_low < c.chi_high)) {
+    return "key 'phase_plane.chi_high': must be greater than chi_low (" +
+           FormatNumberForMessage(c.chi_low) + "), got " + FormatNumberForMessage(c.chi_high);
+  }
+  const FrictionEstimatorConfig& e = (msmc ? spec.msmc.friction : spec.mac.friction).estimator;
+  if (!(e.min_mu <= e.initial_mu && e.initial_mu <= e.max_mu)) {
+    return "key 'friction_estimator.initial_mu': must lie in [min_mu, max_mu] (" +
+           FormatNumberForMessage(e.min_mu) + ", " + FormatNumberForMessage(e.max_mu) + "), got " +
+           FormatNumberForMessage(e.initial_mu);
+  }
+  return "";
+}
+
 ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
   ControllerSpec spec;
   if (name_or_path == "none") return spec;
@@ -202,11 +219,7 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
       }
     }
   }
-  if (!(coordination.chi_low < coordination.chi_high)) {
-    throw InputError(name_or_path + ": key 'phase_plane.chi_high': must be greater than chi_low (" +
-                     FormatNumberForMessage(coordination.chi_low) + "), got " +
-                     FormatNumberForMessage(coordination.chi_high));
-  }
+
   if (spec.type == "msmc") {
     if (JsonObjectReader* s = section("upper_layer"); s != nullptr && s->Has("sideslip_channel")) {
       spec.msmc.sideslip_channel =
@@ -215,16 +228,8 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
               : SideslipChannel::kYawRate;
     }
   }
-  {
-    const FrictionEstimatorConfig& e =
-        (spec.type == "msmc" ? spec.msmc.friction : spec.mac.friction).estimator;
-    if (!(e.min_mu <= e.initial_mu && e.initial_mu <= e.max_mu)) {
-      throw InputError(name_or_path +
-                       ": key 'friction_estimator.initial_mu': must lie in [min_mu, max_mu] (" +
-                       FormatNumberForMessage(e.min_mu) + ", " + FormatNumberForMessage(e.max_mu) +
-                       "), got " + FormatNumberForMessage(e.initial_mu));
-    }
-  }
+  const std::string problem = ControllerSpecProblem(spec);
+  if (!problem.empty()) throw InputError(name_or_path + ": " + problem);
   if (JsonObjectReader* s = section("observer")) {
     observer.saturation_weighting =
         s->BoolOr("saturation_weighting", observer.saturation_weighting);

@@ -72,6 +72,11 @@ struct SpecField {
 // Every numeric field of `spec` that its type uses, in file order.
 std::vector<SpecField> NumericFields(ControllerSpec* spec);
 
+// What makes a spec unloadable beyond single keys' ranges (chi_low < chi_high, min_mu <=
+// initial_mu <= max_mu): "" when none, else the message naming the key. The loader and the tuner
+// (whose decision vector can cross those lines) both use it.
+std::string ControllerSpecProblem(const ControllerSpec& spec);
+
 // "none" (the uncontrolled car) or a path to a controller file.
 ControllerSpec LoadControllerSpec(const std::string& name_or_path);
 nlohmann::json ControllerSpecToJson(const ControllerSpec& spec);

@@ -7,8 +7,10 @@
 #include <cmath>
 
 #include "control/io/controller_io.h"
+#include "control/nominal_model.h"
 #include "control/simulator.h"
 #include "model/io/scenario_io.h"
+#include "model/units.h"
 
 namespace yawlab {
 namespace {
@@ -138,6 +140,102 @@ TEST(Msmc, DrivesTheYawSurfaceIntoTheBoundaryLayerOnTheNominalModel) {
   }
   EXPECT_GT(checked, 300);
   EXPECT_LT(r.metrics.yaw_rate_rms_error_radps, 0.01);
+}
+
+// A car sliding out of a right turn (beta below -bound) whose yaw rate is below the reference:
+// the yaw row alone would ask for more yaw, which grows the slide. Beyond the sideslip bound no
+// actuator yaws the car that way: the brakes' moment and the total moment have the sign of S1.
+TEST(Msmc, BeyondTheSideslipBoundNothingYawsTheCarIntoTheSpin) {
+  const Scenario s = Shipped("jturn_slippery");
+  for (SideslipChannel channel : {SideslipChannel::kYawRate, SideslipChannel::kLateralForce}) {
+    MsmcConfig c;
+    c.use_true_beta = true;
+    c.friction.source = FrictionSource::kTrue;
+    c.sideslip_channel = channel;
+    MsmcController ctl(c);
+    ctl.Reset(s);
+    Measurement m;
+    m.vx_mps = 22.0;
+    m.yaw_rate_radps = 0.05;  // below the 0.15 rad/s reference
+    m.ay_mps2 = 3.5;
+    m.delta_driver_rad = 0.07;
+    m.truth.mu = {0.4, 0.4, 0.4, 0.4};
+    m.truth.beta_rad = -0.15;  // the bound is atan(0.02*0.4*g) = 0.078 rad
+    for (double& w : m.omega_radps) w = 22.0 / 0.3;
+    ControllerDiagnostics d;
+    for (int k = 0; k < 200; ++k) ctl.Step(m, 1e-3, &d);
+    SCOPED_TRACE(SideslipChannelName(channel));
+    ASSERT_LT(d.s1, 0.0);
+    EXPECT_GE(d.u2_Nm * d.s1, 0.0) << "u2 " << d.u2_Nm;
+    EXPECT_GE((s.vehicle.cg_to_front_axle_m * d.u1_N + d.u2_Nm) * d.s1, 0.0);
+  }
+}
+
+// Inside the bound a small yaw-rate error within the deadband leaves the car alone, and the brakes
+// join only once the error exceeds brake_engage_radps, then stay until it falls below the release
+// level (hysteresis).
+TEST(Msmc, TheDeadbandLeavesSmallErrorsAloneAndTheBrakesEngageWithHysteresis) {
+  const Scenario s = Shipped("jturn_slippery");
+  MsmcConfig c;
+  c.use_true_beta = true;
+  c.friction.source = FrictionSource::kTrue;
+  c.yaw_rate_deadband_radps = 0.02;
+  c.brake_engage_radps = 0.1;
+  c.brake_release_ratio = 0.5;
+  c.coordination.chi_low = 0.0;  // rho = 1: the allocation prefers the brakes when it may
+  c.coordination.chi_high = 0.01;
+  MsmcController ctl(c);
+  ctl.Reset(s);
+  Measurement m;
+  m.vx_mps = 22.0;
+  m.ay_mps2 = 3.0;
+  m.delta_driver_rad = 0.07;
+  m.truth.mu = {0.4, 0.4, 0.4, 0.4};
+  m.truth.beta_rad = -0.02;
+  for (double& w : m.omega_radps) w = 22.0 / 0.3;
+  ControllerDiagnostics d;
+  const auto settle = [&](double r) {
+    m.yaw_rate_radps = r;
+    ActuatorCommand cmd;
+    for (int k = 0; k < 200; ++k) cmd = ctl.Step(m, 1e-3, &d);
+    return cmd;
+  };
+  const double r_d = 0.85 * 0.4 * 9.81 / 22.0;
+  ActuatorCommand cmd = settle(r_d + 0.015);  // within the band
+  EXPECT_EQ(d.s2, 0.0);
+  EXPECT_EQ(cmd.afs_rad, 0.0);
+  EXPECT_EQ(d.mz_cmd_Nm, 0.0);
+  cmd = settle(r_d + 0.07);  // beyond the band, below the engagement level: AFS only
+  EXPECT_GT(d.s2, 0.0);
+  EXPECT_LT(cmd.afs_rad, 0.0);
+  EXPECT_EQ(d.mz_cmd_Nm, 0.0);
+  cmd = settle(r_d + 0.15);  // engaged
+  EXPECT_LT(d.mz_cmd_Nm, 0.0);
+  cmd = settle(r_d + 0.07);  // still engaged: above the release level 0.05
+  EXPECT_LT(d.mz_cmd_Nm, 0.0);
+  cmd = settle(r_d + 0.04);  // released
+  EXPECT_EQ(d.mz_cmd_Nm, 0.0);
+}
+
+// The vehicle boundary of eq. 50: beta_max is where the rear axle's parabola (eq. 28) peaks at its
+// static load, so its slope there is zero and just below it positive; it scales with mu.
+TEST(PhasePlane, TheVehicleBoundaryPassesThroughTheRearAxlesPeakSlipAngle) {
+  const VehicleParamsd p;
+  const double rear_load = p.mass_kg * p.gravity_mps2 * p.cg_to_front_axle_m / p.wheelbase_m();
+  for (double mu : {0.2, 0.4, 1.0}) {
+    const PhasePlaneCoefficients c = VehiclePhasePlane(p, mu, 22.2);
+    const double beta_max = 1.0 / c.beta_coefficient;
+    const double c_axle = 2.0 * p.cornering_stiffness_N_per_rad;
+    EXPECT_NEAR(ParabolicAxleSlope(0.9999 * beta_max, c_axle, rear_load, mu), 0.0, 2e-4 * c_axle);
+    EXPECT_GT(ParabolicAxleSlope(0.9 * beta_max, c_axle, rear_load, mu), 0.05 * c_axle);
+    EXPECT_NEAR(ParabolicAxleForce(beta_max, c_axle, rear_load, mu), mu * rear_load, 1e-6);
+    // beta_dot_max: a sideslip of beta_max removed in one sideslip time constant m*vx/(Cf + Cr).
+    EXPECT_NEAR(beta_max / (1.0 / c.beta_dot_coefficient_s), p.mass_kg * 22.2 / (2 * c_axle), 1e-9);
+  }
+  // The paper's car on a dry road: a boundary near the paper's (6 deg, 0.4 rad/s), not equal to it.
+  const PhasePlaneCoefficients dry = VehiclePhasePlane(p, 1.0, 80.0 / 3.6);
+  EXPECT_NEAR(1.0 / dry.beta_coefficient / kDegToRad, 8.9, 0.1);
+  EXPECT_NEAR(1.0 / dry.beta_dot_coefficient_s, 0.88, 0.01);
 }
 
 // Issue acceptance 1 and 2, with the shipped default and the observer's beta.

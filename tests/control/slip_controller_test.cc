@@ -112,5 +112,46 @@ TEST(NominalModel, ParabolaPeaksAtMuFzAndItsInverseRoundTrips) {
   }
 }
 
+// Four-wheel braking: a moment against the yaw rate (oversteer correction) goes to the outer
+// front wheel with front_share_oversteer = 1; a moment with the yaw rate (understeer) to the inner
+// rear wheel with front_share_understeer = 0; shares in between split it, and each axle keeps its
+// own slip cap.
+TEST(SlipController, SharesTheMomentBetweenTheFrontAndRearWheelOfTheBrakedSide) {
+  const Scenario s = StraightAhead(0.9);
+  SlipControllerConfig config;
+  config.front_share_oversteer = 1.0;
+  config.front_share_understeer = 0.0;
+  config.max_front_brake_slip = 0.12;
+  config.max_brake_slip = 0.03;
+  SlipController slip(s.vehicle, config);
+  Measurement m;
+  m.vx_mps = 20.0;
+  m.yaw_rate_radps = 0.3;  // a right turn
+  m.ay_mps2 = 6.0;
+  for (double& w : m.omega_radps) w = 20.0 / s.vehicle.wheel_radius_m;
+  LowerLayerContext ctx;
+  ctx.mu = 0.9;
+  ControllerDiagnostics d;
+  std::array<double, kNumWheels> t{};
+  for (int k = 0; k < 100; ++k) t = slip.Step(-3000.0, m, ctx, 1e-3, &d);  // less yaw: oversteer
+  EXPECT_GT(t[kFl], 0.0);                                                  // the outer front wheel
+  EXPECT_EQ(t[kRl], 0.0);
+  EXPECT_EQ(t[kFr] + t[kRr], 0.0);
+  EXPECT_GE(d.lambda_d[kFl], -0.12 - 1e-12);
+  EXPECT_LT(d.lambda_d[kFl], -0.03);  // beyond the rear cap: the front has its own
+  slip.Reset();
+  d = ControllerDiagnostics();
+  for (int k = 0; k < 100; ++k) t = slip.Step(3000.0, m, ctx, 1e-3, &d);  // more yaw: understeer
+  EXPECT_GT(t[kRr], 0.0);                                                 // the inner rear wheel
+  EXPECT_EQ(t[kFr], 0.0);
+  EXPECT_EQ(t[kFl] + t[kRl], 0.0);
+  EXPECT_GE(d.lambda_d[kRr], -0.03 - 1e-12);
+  config.front_share_oversteer = 0.5;
+  SlipController half(s.vehicle, config);
+  for (int k = 0; k < 100; ++k) t = half.Step(-3000.0, m, ctx, 1e-3, &d);
+  EXPECT_GT(t[kFl], 0.0);
+  EXPECT_GT(t[kRl], 0.0);
+}
+
 }  // namespace
 }  // namespace yawlab

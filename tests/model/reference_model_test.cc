@@ -5,6 +5,9 @@
 
 #include <cmath>
 
+#include "control/simulator.h"
+#include "model/io/scenario_io.h"
+
 namespace yawlab {
 namespace {
 
@@ -53,6 +56,26 @@ TEST(ReferenceModel, DerivativeIsAnalyticAndMatchesTheFilteredSignal) {
   EXPECT_NEAR((next.yaw_rate_radps - prev.yaw_rate_radps) / dt,
               0.5 * (prev.yaw_rate_dot_radps2 + next.yaw_rate_dot_radps2),
               1e-6 * std::abs(prev.yaw_rate_dot_radps2));
+}
+
+// With the roll steer the reference is the car's own linear response: the 8-DOF nominal car (no
+// plant mismatch) in a gentle steady turn at 80 km/h yaws as the reference says, within 3 %, while
+// eq. 22 as printed (tire stiffnesses only) misses it by far, as the car's roll steer oversteers.
+TEST(ReferenceModel, WithRollSteerItIsTheNominalCarsOwnSteadyYawGain) {
+  Scenario s = LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/jturn_slippery.json");
+  s.plant_factors.clear();
+  s.friction.mu = 1.0;
+  s.steering.amplitude_deg = 3.0;  // about 0.1 g: linear tires
+  s.duration_s = 10.0;
+  const SimulationResult r = Simulate(s, nullptr);
+  ASSERT_EQ(r.status, RunStatus::kCompleted);
+  const TraceRow& end = r.trace.back();
+  const double gain = end.yaw_rate_radps / end.delta_rw_rad;
+  const ReferenceModel with(s.vehicle, 0.05, true), without(s.vehicle, 0.05, false);
+  const double with_gain = with.Targets(1e-3, end.vx_mps, 1.0).yaw_rate_ss_radps / 1e-3;
+  const double without_gain = without.Targets(1e-3, end.vx_mps, 1.0).yaw_rate_ss_radps / 1e-3;
+  EXPECT_NEAR(with_gain / gain, 1.0, 0.03);
+  EXPECT_GT(std::abs(without_gain / gain - 1.0), 0.2);
 }
 
 }  // namespace

@@ -19,8 +19,8 @@ const std::string kData = YAWLAB_DATA_DIR;
 nlohmann::json TinySpec() {
   return nlohmann::json::parse(R"({
     "name": "tiny",
-    "start_controller": ")" + kData +
-                               R"(/controllers/msmc_start.json",
+    "start_controller": ")" + std::string(YAWLAB_TEST_DIR) +
+                               R"(/data/controllers/tune_test_start.json",
     "variables": [{"path": "upper_layer.k2_radps2", "min": 1.0, "max": 20.0, "log_scale": true}],
     "evaluation": {
       "scenarios": [")" + kData +
