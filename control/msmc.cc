@@ -77,7 +77,8 @@ MsmcController::MsmcController(const MsmcConfig& config, std::string name)
 void MsmcController::Reset(const Scenario& scenario) {
   p_ = scenario.vehicle;
   reference_ = std::make_unique<ReferenceModel>(p_, config_.reference_time_constant_s,
-                                                config_.reference_roll_steer);
+                                                config_.reference_roll_steer,
+                                                config_.reference_bicycle_dynamics);
   observer_ = std::make_unique<SideslipObserver>(p_, config_.observer);
   slip_ = std::make_unique<SlipController>(p_, config_.slip);
   friction_ = std::make_unique<FrictionBelief>(p_, config_.friction);
@@ -112,7 +113,11 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   // that makes S1 decay at K1 (its derivative is left out of zeta2).
   const double r_target = ref.yaw_rate_radps + (yaw_channel ? config_.k1_radps * t1 : 0.0);
   const double error = r - r_target;
-  const double db = config_.yaw_rate_deadband_radps;
+  // Understeer (the car yaws less than its target: error against the target's sign) has its own
+  // band: a car lags its reference in every quick transient, which is no instability.
+  const bool understeer = error * r_target < 0.0;
+  const double db =
+      understeer ? config_.understeer_deadband_radps : config_.yaw_rate_deadband_radps;
   const double s2 = error - std::clamp(error, -db, db);
   const double zeta2 = ref.yaw_rate_dot_radps2;
   const double t2 = std::tanh(s2 / config_.phi2_radps);

@@ -75,6 +75,7 @@ struct MsmcConfig {
   // inside the band U = 0, the law fades in over the next band width (S2 measured from the band's
   // edge), and beyond the sideslip bound it always acts in full.
   double yaw_rate_deadband_radps = 0.0;
+  double understeer_deadband_radps = 0.0;  // the band where the car yaws less than its target
   SlipControllerConfig slip;
   ObserverConfig observer;
   bool use_true_beta = false;  // ablation: the plant's beta instead of the observer's
@@ -83,6 +84,9 @@ struct MsmcConfig {
   // The reference's K_US holds the nominal vehicle's roll steer (model/reference_model.h): the
   // car's own linear response is the target, not a neutral car's.
   bool reference_roll_steer = false;
+  // The reference's dynamics: first-order lags of eqs. 20-21 (false, the paper's) or the linear
+  // bicycle model's own states (true; model/reference_model.h).
+  bool reference_bicycle_dynamics = false;
   // First-order filter on the measured yaw rate before the upper layer's surface S2 (0 = none):
   // the boundary layer turns K2/phi2 into a high-gain loop that amplifies gyro noise into AFS and
   // brake chattering.

@@ -12,8 +12,11 @@ double SignedMin(double value, double limit) {
 }  // namespace
 
 ReferenceModel::ReferenceModel(const VehicleParamsd& nominal, double time_constant_s,
-                               bool include_roll_steer)
-    : nominal_(nominal), time_constant_s_(time_constant_s) {
+                               bool include_roll_steer, bool bicycle_dynamics)
+    : nominal_(nominal),
+      time_constant_s_(time_constant_s),
+      k_phi_(0.0),
+      bicycle_(bicycle_dynamics) {
   if (!(time_constant_s > 0.0)) {
     throw std::invalid_argument("reference_time_constant_s must be > 0");
   }
@@ -26,6 +29,7 @@ ReferenceModel::ReferenceModel(const VehicleParamsd& nominal, double time_consta
   if (include_roll_steer) {
     const double ms_hc = p.sprung_mass_kg * p.roll_arm_m;
     const double k_phi = ms_hc / (p.roll_stiffness_Nm_per_rad - ms_hc * p.gravity_mps2);
+    k_phi_ = k_phi;
     k_us_ += (p.front_roll_steer_rad_per_rad - p.rear_roll_steer_rad_per_rad) * k_phi;
     beta_k_ += p.rear_roll_steer_rad_per_rad * k_phi;
   }
@@ -52,6 +56,38 @@ ReferenceOutput ReferenceModel::Targets(double delta_rw_rad, double vx_mps, doub
 
 ReferenceOutput ReferenceModel::Step(double delta_rw_rad, double vx_mps, double mu, double dt_s) {
   ReferenceOutput out = Targets(delta_rw_rad, vx_mps, mu);
+  if (bicycle_) {
+    const VehicleParamsd& p = nominal_;
+    const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m;
+    const double c = 2.0 * p.cornering_stiffness_N_per_rad;  // an axle
+    const double vx = std::max(std::abs(vx_mps), p.min_speed_mps);
+    const double phi = -k_phi_ * model_ay_;
+    const double alpha_f = delta_rw_rad + p.front_roll_steer_rad_per_rad * phi - beta_state_ -
+                           a * yaw_rate_state_ / vx;
+    const double alpha_r =
+        p.rear_roll_steer_rad_per_rad * phi - beta_state_ + b * yaw_rate_state_ / vx;
+    // The axle forces lag their slip angles as the tires do (eq. 19, tau = RL/vx).
+    const double lag = 1.0 - std::exp(-dt_s * vx / p.relaxation_length_m);
+    const double fy_f = front_force_N_, fy_r = rear_force_N_;
+    front_force_N_ += lag * (c * alpha_f - front_force_N_);
+    rear_force_N_ += lag * (c * alpha_r - rear_force_N_);
+    double r_dot = (a * fy_f - b * fy_r) / p.yaw_inertia_kgm2;
+    double beta_dot = (fy_f + fy_r) / (p.mass_kg * vx) - yaw_rate_state_;
+    const double r_max = 0.85 * mu * p.gravity_mps2 / vx;
+    // Held at the adhesion limit (eq. 23): no derivative pushing beyond it.
+    if (std::abs(yaw_rate_state_) >= r_max && r_dot * yaw_rate_state_ > 0.0) r_dot = 0.0;
+    out.yaw_rate_radps = yaw_rate_state_;
+    out.yaw_rate_dot_radps2 = r_dot;
+    out.beta_rad = SignedMin(beta_state_, out.beta_bound_rad);
+    out.beta_dot_radps = std::abs(beta_state_) < out.beta_bound_rad ? beta_dot : 0.0;
+    model_ay_ = vx * (beta_dot + yaw_rate_state_);
+    yaw_rate_state_ = SignedMin(yaw_rate_state_ + dt_s * r_dot, r_max);
+    beta_state_ += dt_s * beta_dot;
+    // An oversteering model beyond its critical speed diverges in beta; the adhesion limits bound
+    // what a car can do, so the state is kept within twice the bound.
+    beta_state_ = SignedMin(beta_state_, 2.0 * out.beta_bound_rad);
+    return out;
+  }
   out.yaw_rate_radps = yaw_rate_state_;
   out.beta_rad = beta_state_;
   out.yaw_rate_dot_radps2 = (out.yaw_rate_target_radps - yaw_rate_state_) / time_constant_s_;
@@ -65,6 +101,8 @@ ReferenceOutput ReferenceModel::Step(double delta_rw_rad, double vx_mps, double 
 void ReferenceModel::Reset(double yaw_rate_radps, double beta_rad) {
   yaw_rate_state_ = yaw_rate_radps;
   beta_state_ = beta_rad;
+  model_ay_ = 0.0;
+  front_force_N_ = rear_force_N_ = 0.0;
 }
 
 }  // namespace yawlab

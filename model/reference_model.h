@@ -13,6 +13,15 @@
 //   k_phi = m_s*h_c / (K_theta - m_s*g*h_c)      (steady roll phi = -k_phi*ay, eqs. 4, 10, 11)
 // and the denominator l + K_US*vx^2 is kept >= l/2 (an oversteering car has a critical speed, where
 // the linear model's yaw gain is infinite; the target keeps the gain of twice a neutral car's).
+// [decision] With bicycle_dynamics (a controller option; the scoring reference never uses it) the
+// targets are not first-order lags of the steady state but the states of the linear bicycle model
+// itself (the nominal axle stiffnesses 2*C_alpha, axle forces lagging their slip angles as the
+// tires do (eq. 19), roll steer as above with the roll angle of the model's own last ay), driven by
+// the road-wheel angle:
+//   m*vx*(beta_dot + r) = Cf*alpha_f + Cr*alpha_r,   Izz*r_dot = a*Cf*alpha_f - b*Cr*alpha_r
+// saturated as eqs. 23-24 (the yaw-rate state is held at 0.85*mu*g/vx, the sideslip output at the
+// bound). In the linear range the car then matches its reference through a transient too, so a
+// controller tracking it acts on what the limit changes, not on the car's own yaw lag.
 // [decision] (MODEL.md) both targets pass a first-order filter (time constant
 // reference_time_constant_s, default 0.05 s), so the derivatives that eq. 32 needs exist and are
 // computed analytically ((target - filtered) / tau), never by differencing. mu is the friction
@@ -39,7 +48,7 @@ struct ReferenceOutput {
 class ReferenceModel {
  public:
   ReferenceModel(const VehicleParamsd& nominal, double time_constant_s,
-                 bool include_roll_steer = false);
+                 bool include_roll_steer = false, bool bicycle_dynamics = false);
 
   // Steady-state targets and the bound at road-wheel angle delta_rw_rad, speed vx_mps, friction mu.
   ReferenceOutput Targets(double delta_rw_rad, double vx_mps, double mu) const;
@@ -56,6 +65,10 @@ class ReferenceModel {
   double time_constant_s_;
   double k_us_;    // understeer gradient, rad per m/s^2
   double beta_k_;  // the v^2 coefficient of beta_ss's numerator
+  double k_phi_;   // steady roll per lateral acceleration (0 without roll steer)
+  bool bicycle_;
+  double model_ay_ = 0.0;  // the bicycle model's last lateral acceleration
+  double front_force_N_ = 0.0, rear_force_N_ = 0.0;  // its lagged axle forces
   double yaw_rate_state_ = 0.0;
   double beta_state_ = 0.0;
   FirstOrderBlend blend_;

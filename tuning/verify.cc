@@ -461,7 +461,7 @@ class Probe final : public Controller {
         config_(context->spec->msmc),
         run_(run),
         reference_(scenario.vehicle, config_.reference_time_constant_s,
-                   config_.reference_roll_steer) {}
+                   config_.reference_roll_steer, config_.reference_bicycle_dynamics) {}
 
   std::string Name() const override { return inner_->Name(); }
   void Reset(const Scenario& scenario) override {

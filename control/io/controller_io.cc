@@ -71,6 +71,8 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
                  0.0, 1.0, "s"});
     f.push_back(
         {"upper_layer.yaw_rate_deadband_radps", &m.yaw_rate_deadband_radps, 0.0, 1.0, "rad/s"});
+    f.push_back(
+        {"upper_layer.understeer_deadband_radps", &m.understeer_deadband_radps, 0.0, 1.0, "rad/s"});
     f.push_back({"upper_layer.brake_engage_radps", &m.brake_engage_radps, 0.0, 2.0, "rad/s"});
     f.push_back({"upper_layer.brake_release_ratio", &m.brake_release_ratio, 0.0, 1.0, ""});
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
@@ -171,6 +173,10 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
     spec.msmc.gain_placement =
         placement == "outside" ? GainPlacement::kOutside : GainPlacement::kInside;
     spec.msmc.reference_roll_steer = r.BoolOr("reference_roll_steer", false);
+    if (r.Has("reference_dynamics")) {
+      spec.msmc.reference_bicycle_dynamics =
+          r.String("reference_dynamics", {"first_order", "bicycle"}) == "bicycle";
+    }
     spec.msmc.friction.source = belief.source;
     spec.msmc.friction.fixed_mu = belief.fixed_mu;
   } else {
@@ -267,6 +273,7 @@ nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
     j["coordination"] = CoordinationModeName(spec.msmc.mode);
     j["gain_placement"] = GainPlacementName(spec.msmc.gain_placement);
     j["reference_roll_steer"] = spec.msmc.reference_roll_steer;
+    j["reference_dynamics"] = spec.msmc.reference_bicycle_dynamics ? "bicycle" : "first_order";
   } else {
     j["allocation_mode"] = MacAllocationName(spec.mac.allocation);
   }

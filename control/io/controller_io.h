@@ -22,6 +22,7 @@
 //   observer             {beta_source ("observer" | "truth"), blend_time_constant_s,
 //                         yaw_accel_time_constant_s, min_speed_mps, saturation_weighting}
 //   msmc only:  reference_roll_steer (bool, default false: model/reference_model.h),
+//               reference_dynamics ("first_order" (default, the paper's) | "bicycle"),
 //               coordination ("paper" | "bounded_beta" | "full"), gain_placement ("inside" |
 //               "outside"), upper_layer {k1_radps, k2_radps2, phi1_rad, phi2_radps,
 //               sideslip_channel ("yaw_rate" | "lateral_force"), yaw_rate_deadband_radps,

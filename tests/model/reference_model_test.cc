@@ -78,5 +78,44 @@ TEST(ReferenceModel, WithRollSteerItIsTheNominalCarsOwnSteadyYawGain) {
   EXPECT_GT(std::abs(without_gain / gain - 1.0), 0.2);
 }
 
+// With the bicycle dynamics the reference follows the nominal 8-DOF car through a quick steer
+// (0.2 s ramp at 80 km/h, linear tires) to a few percent of its steady yaw rate, where the
+// first-order lag of the steady state leads it by far more: the car's own yaw lag is no error.
+TEST(ReferenceModel, WithBicycleDynamicsItFollowsTheNominalCarThroughATransient) {
+  Scenario s = LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/jturn_slippery.json");
+  s.plant_factors.clear();
+  s.friction.mu = 1.0;
+  s.steering.amplitude_deg = 3.0;
+  s.steering.end_s = s.steering.start_s + 0.2;
+  s.duration_s = 4.0;
+  s.log_dt_s = s.dt_s;
+  const SimulationResult r = Simulate(s, nullptr);
+  ASSERT_EQ(r.status, RunStatus::kCompleted);
+  ReferenceModel bicycle(s.vehicle, 0.05, true, true), lag(s.vehicle, 0.05, true, false);
+  double worst_bicycle = 0.0, worst_lag = 0.0;
+  for (const TraceRow& row : r.trace) {
+    const double rb = bicycle.Step(row.delta_rw_rad, row.vx_mps, 1.0, s.dt_s).yaw_rate_radps;
+    const double rl = lag.Step(row.delta_rw_rad, row.vx_mps, 1.0, s.dt_s).yaw_rate_radps;
+    worst_bicycle = std::max(worst_bicycle, std::abs(rb - row.yaw_rate_radps));
+    worst_lag = std::max(worst_lag, std::abs(rl - row.yaw_rate_radps));
+  }
+  const double steady = std::abs(r.trace.back().yaw_rate_radps);
+  ASSERT_GT(steady, 0.02);
+  EXPECT_LT(worst_bicycle, 0.05 * steady);
+  EXPECT_GT(worst_lag, 3.0 * worst_bicycle);
+}
+
+// The bicycle reference saturates as eq. 23: a large steer at 80 km/h on mu = 0.4 is held at
+// 0.85*mu*g/vx, and its derivative is zero there.
+TEST(ReferenceModel, TheBicycleReferenceIsHeldAtTheAdhesionLimit) {
+  const VehicleParamsd p;
+  ReferenceModel bicycle(p, 0.05, false, true);
+  ReferenceOutput out;
+  for (int k = 0; k < 3000; ++k) out = bicycle.Step(0.07, 22.0, 0.4, 1e-3);
+  EXPECT_NEAR(out.yaw_rate_radps, 0.85 * 0.4 * 9.81 / 22.0, 1e-9);
+  EXPECT_EQ(out.yaw_rate_dot_radps2, 0.0);
+  EXPECT_LE(std::abs(out.beta_rad), out.beta_bound_rad);
+}
+
 }  // namespace
 }  // namespace yawlab

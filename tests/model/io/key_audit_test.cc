@@ -485,6 +485,7 @@ std::vector<Edit> ControllerEdits(const std::string& type) {
     AddString(&edits, "coordination", /*enumerated=*/true);
     AddString(&edits, "gain_placement", /*enumerated=*/true);
     edits.push_back({"reference_roll_steer", "12"});
+    AddString(&edits, "reference_dynamics", /*enumerated=*/true);
     AddString(&edits, "upper_layer.sideslip_channel", /*enumerated=*/true);
   } else {
     AddString(&edits, "allocation_mode", /*enumerated=*/true);
