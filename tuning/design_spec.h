@@ -32,6 +32,9 @@
 //                        max_wheel_lock_s: number, the longest wheel lock of any scenario run and
 //                          any SWD run
 //                        peak_beta_rad: {scenario name: limit}, on every corner
+//                        peak_beta_rad_as_shipped: {scenario name: limit}, on the scenario as
+//                          its file gives it (the corner without factors or friction offset;
+//                          none such: every corner)
 //                        iso7401_yaw_gain_floor: fraction, the steady-state yaw-rate gain of the
 //                          step steer >= this times the uncontrolled car's
 //                        scenario names are the scenario files' `name`s; one not in the
@@ -67,6 +70,7 @@ struct DesignRequirements {
   bool has_max_wheel_lock = false;
   double max_wheel_lock_s = 0.0;
   std::vector<std::pair<std::string, double>> peak_beta_rad;  // in key order
+  std::vector<std::pair<std::string, double>> peak_beta_rad_as_shipped;
   bool has_iso7401_gain_floor = false;
   double iso7401_yaw_gain_floor = 0.0;
 };

@@ -117,7 +117,7 @@ size_t StandardsEvaluator::RequirementCount() const {
   const DesignRequirements& q = spec_.requirements;
   return (q.fmvss126_compliant ? 1 : 0) + (q.has_iso3888_margin ? spec_.iso3888.size() : 0) +
          q.no_spin.size() + (q.has_max_wheel_lock ? 1 : 0) + q.peak_beta_rad.size() +
-         (q.has_iso7401_gain_floor ? 1 : 0);
+         q.peak_beta_rad_as_shipped.size() + (q.has_iso7401_gain_floor ? 1 : 0);
 }
 
 void StandardsEvaluator::ComputeUncontrolled() {
@@ -384,6 +384,36 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
     r.limit = limit;
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = "max over " + std::to_string(n_corners) + " corner(s)";
+    add(r, false);
+  }
+  // The corner that leaves the scenario as its file gives it (none: every corner).
+  size_t shipped = n_corners;
+  for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
+    const UncertaintyCorner& k = spec_.uncertainty.corners[c];
+    bool plain = k.friction_offset == 0.0;
+    for (const auto& [field, factor] : k.plant_factors) plain = plain && factor == 1.0;
+    if (plain) {
+      shipped = c;
+      break;
+    }
+  }
+  for (const auto& [name, limit] : q.peak_beta_rad_as_shipped) {
+    RequirementResult r;
+    r.name = "peak_beta_rad_as_shipped." + name;
+    r.unit = "rad";
+    double peak = 0.0;
+    size_t index = 0;
+    scenario_peak(name, &peak, &index);
+    if (shipped < n_corners) {
+      const size_t i = index * n_corners + shipped;
+      if (i < f->cost.peak_beta_rad.size()) peak = f->cost.peak_beta_rad[i];
+    }
+    r.value = peak;
+    r.limit = limit;
+    r.constraint = (r.value - r.limit) / r.limit;
+    r.detail = shipped < n_corners
+                   ? "the scenario as shipped"
+                   : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
     add(r, false);
   }
   if (q.has_iso7401_gain_floor) {

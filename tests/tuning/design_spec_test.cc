@@ -51,7 +51,7 @@ std::string LoadError(const std::string& name, const nlohmann::json& j) {
 
 TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   const DesignSpec s = LoadDesignSpec(kData + "/tune/standards.json", kData);
-  EXPECT_EQ(s.variables.size(), 10u);
+  EXPECT_EQ(s.variables.size(), 18u);
   EXPECT_EQ(s.scenarios.size(), 3u);
   EXPECT_EQ(s.uncertainty.corners.size(), 8u);
   EXPECT_TRUE(s.fmvss126);
@@ -59,7 +59,7 @@ TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   EXPECT_EQ(s.iso3888.size(), 4u);
   EXPECT_TRUE(s.requirements.fmvss126_compliant);
   EXPECT_EQ(s.requirements.no_spin.size(), 3u);
-  EXPECT_EQ(s.requirements.peak_beta_rad.size(), 3u);
+  EXPECT_EQ(s.requirements.peak_beta_rad_as_shipped.size(), 3u);
   EXPECT_DOUBLE_EQ(s.requirements.iso7401_yaw_gain_floor, 0.8);
   EXPECT_EQ(s.search.global_algorithm, "GN_ISRES");
   EXPECT_EQ(s.search.local_algorithm, "LN_BOBYQA");
