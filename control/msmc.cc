@@ -116,8 +116,11 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   // Understeer (the car yaws less than its target: error against the target's sign) has its own
   // band: a car lags its reference in every quick transient, which is no instability.
   const bool understeer = error * r_target < 0.0;
+  // Both bands are shares of the adhesion-limited yaw rate 0.85*mu*g/vx (eq. 23 at the belief): the
+  // same share is a wide band on a dry road and a narrow one on ice.
+  const double r_limit = 0.85 * mu * p_.gravity_mps2 / vx;
   const double db =
-      understeer ? config_.understeer_deadband_radps : config_.yaw_rate_deadband_radps;
+      r_limit * (understeer ? config_.understeer_deadband_share : config_.oversteer_deadband_share);
   const double s2 = error - std::clamp(error, -db, db);
   const double zeta2 = ref.yaw_rate_dot_radps2;
   const double t2 = std::tanh(s2 / config_.phi2_radps);

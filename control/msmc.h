@@ -71,11 +71,13 @@ struct MsmcConfig {
   // self-sustained brake oscillation of a high-gain yaw loop around a small yaw-rate error.
   double brake_engage_radps = 0.0;
   double brake_release_ratio = 0.5;
-  // bounded_beta: yaw-rate errors within +-yaw_rate_deadband_radps are the car's own (0: none):
+  // bounded_beta: yaw-rate errors within the deadband are the car's own (0: none); the band is
+  // oversteer_deadband_share (the car yaws more than its target) or understeer_deadband_share
+  // (less) of the adhesion-limited yaw rate 0.85*mu*g/vx:
   // inside the band U = 0, the law fades in over the next band width (S2 measured from the band's
   // edge), and beyond the sideslip bound it always acts in full.
-  double yaw_rate_deadband_radps = 0.0;
-  double understeer_deadband_radps = 0.0;  // the band where the car yaws less than its target
+  double oversteer_deadband_share = 0.0;
+  double understeer_deadband_share = 0.0;
   SlipControllerConfig slip;
   ObserverConfig observer;
   bool use_true_beta = false;  // ablation: the plant's beta instead of the observer's

@@ -197,6 +197,10 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
     if (q.Has("iso7401_yaw_gain_floor")) {
       req.has_iso7401_gain_floor = true;
       req.iso7401_yaw_gain_floor = q.Number("iso7401_yaw_gain_floor", 0.0, 10.0);
+      if (q.Has("iso7401_yaw_gain_of")) {
+        req.iso7401_gain_of_neutral_steer =
+            q.String("iso7401_yaw_gain_of", {"uncontrolled", "neutral_steer"}) == "neutral_steer";
+      }
       if (!spec.iso7401)
         q.Fail("iso7401_yaw_gain_floor", "needs evaluation.standard_tests.iso7401");
     }

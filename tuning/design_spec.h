@@ -35,6 +35,10 @@
 //                        peak_beta_rad_as_shipped: {scenario name: limit}, on the scenario as
 //                          its file gives it (the corner without factors or friction offset;
 //                          none such: every corner)
+//                        iso7401_yaw_gain_of: "uncontrolled" (default) or "neutral_steer": what
+//                          the floor below is a fraction of; a neutral-steer car's gain is
+//                          vx/(l*i_s) at the test speed (the nominal vehicle's wheelbase and
+//                          steering ratio), which an oversteering car's own gain exceeds
 //                        iso7401_yaw_gain_floor: fraction, the steady-state yaw-rate gain of the
 //                          step steer >= this times the uncontrolled car's
 //                        scenario names are the scenario files' `name`s; one not in the
@@ -73,6 +77,7 @@ struct DesignRequirements {
   std::vector<std::pair<std::string, double>> peak_beta_rad_as_shipped;
   bool has_iso7401_gain_floor = false;
   double iso7401_yaw_gain_floor = 0.0;
+  bool iso7401_gain_of_neutral_steer = false;  // iso7401_yaw_gain_of: "neutral_steer"
 };
 
 struct DesignSearch {

@@ -419,13 +419,18 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
   if (q.has_iso7401_gain_floor) {
     RequirementResult r;
     r.name = "iso7401_yaw_gain";
-    r.unit = "of uncontrolled";
     r.limit = q.iso7401_yaw_gain_floor;
     const double g = f->iso7401.yaw_rate.ok ? f->iso7401.yaw_rate.gain : NAN;
-    r.value = g / uncontrolled_.iso7401_gain;
+    const VehicleParamsd& v = spec_.base.vehicle;
+    const double neutral =
+        iso7401_.speed_kmh / 3.6 / (v.wheelbase_m() * v.steering_ratio);  // (deg/s)/deg
+    const double of = q.iso7401_gain_of_neutral_steer ? neutral : uncontrolled_.iso7401_gain;
+    r.unit = q.iso7401_gain_of_neutral_steer ? "of neutral steer" : "of uncontrolled";
+    r.value = g / of;
     r.constraint = std::isfinite(r.value) ? (r.limit - r.value) / r.limit : 1.0;
     r.detail = "gain " + Number(g, 4) + " 1/s, uncontrolled " +
-               Number(uncontrolled_.iso7401_gain, 4) + " 1/s";
+               Number(uncontrolled_.iso7401_gain, 4) + " 1/s, neutral steer " + Number(neutral, 4) +
+               " 1/s";
     add(r, true);
   }
 }

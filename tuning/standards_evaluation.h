@@ -17,7 +17,8 @@
 //                           spin_beta_deg. Constraint (value - limit) / limit.
 //   max_wheel_lock_s        value: longest lock of any scenario run and any SWD run evaluated.
 //   peak_beta_rad.<scenario> value: max peak |beta| over the corners. (value - limit) / limit.
-//   iso7401_yaw_gain        value: steady-state yaw-rate gain / the uncontrolled car's,
+//   iso7401_yaw_gain        value: steady-state yaw-rate gain / the uncontrolled car's (or a
+//                           neutral-steer car's, vx/(l*i_s), with iso7401_yaw_gain_of),
 //                           limit: the floor. Constraint (limit - value) / limit; no steady
 //                           state: 1.
 // The objective is the scenario cost (tuning/cost.h); with no scenarios it is 0.

@@ -160,6 +160,9 @@ constexpr double kInvalidObjective = 1e6;
 bool Better(const TunePoint& a, const TunePoint& b, bool by_violation) {
   const bool fa = a.feasible(), fb = b.feasible();
   if (fa != fb) return fa;
+  // Among infeasible points: fewer requirements failed first (one that cannot be met must not buy
+  // its smaller shortfall with the others), then the smaller total violation.
+  if (!fa && by_violation && a.violated() != b.violated()) return a.violated() < b.violated();
   if (!fa && by_violation && a.violation() != b.violation()) return a.violation() < b.violation();
   return a.objective < b.objective;
 }
@@ -510,6 +513,12 @@ bool TunePoint::feasible() const {
     if (!(g <= 0.0)) return false;
   }
   return true;
+}
+
+int TunePoint::violated() const {
+  int n = valid ? 0 : 1;
+  for (double g : constraints) n += std::isnan(g) || g > 0.0 ? 1 : 0;
+  return n;
 }
 
 double TunePoint::violation() const {

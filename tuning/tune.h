@@ -30,7 +30,8 @@
 // when its search numbers beat those, so the expensive check runs at improvements only.
 // Ranking: a feasible point beats an infeasible one; two feasible points (or two infeasible ones,
 // unless the evaluator ranks them by violation) compare by objective; ranked by violation, two
-// infeasible points compare by the sum of their positive constraint values, then by objective.
+// infeasible points compare by how many constraints they fail, then by the sum of their positive
+// constraint values, then by objective.
 
 #pragma once
 
@@ -81,6 +82,7 @@ struct TunePoint {
   nlohmann::json report;            // the evaluator's figures (e.g. requirements), provenance
   bool feasible() const;
   double violation() const;  // sum of the positive constraint values
+  int violated() const;      // how many constraints are not met (an invalid point counts one more)
 };
 
 class TuneEvaluator {

@@ -70,9 +70,9 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
     f.push_back({"upper_layer.yaw_rate_filter_time_constant_s", &m.yaw_rate_filter_time_constant_s,
                  0.0, 1.0, "s"});
     f.push_back(
-        {"upper_layer.yaw_rate_deadband_radps", &m.yaw_rate_deadband_radps, 0.0, 1.0, "rad/s"});
+        {"upper_layer.oversteer_deadband_share", &m.oversteer_deadband_share, 0.0, 2.0, ""});
     f.push_back(
-        {"upper_layer.understeer_deadband_radps", &m.understeer_deadband_radps, 0.0, 1.0, "rad/s"});
+        {"upper_layer.understeer_deadband_share", &m.understeer_deadband_share, 0.0, 2.0, ""});
     f.push_back({"upper_layer.brake_engage_radps", &m.brake_engage_radps, 0.0, 2.0, "rad/s"});
     f.push_back({"upper_layer.brake_release_ratio", &m.brake_release_ratio, 0.0, 1.0, ""});
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});

@@ -179,7 +179,7 @@ TEST(Msmc, TheDeadbandLeavesSmallErrorsAloneAndTheBrakesEngageWithHysteresis) {
   MsmcConfig c;
   c.use_true_beta = true;
   c.friction.source = FrictionSource::kTrue;
-  c.yaw_rate_deadband_radps = 0.02;
+  c.oversteer_deadband_share = 0.13;  // of 0.85*0.4*g/22 = 0.149 rad/s: 0.019 rad/s
   c.brake_engage_radps = 0.1;
   c.brake_release_ratio = 0.5;
   c.coordination.chi_low = 0.0;  // rho = 1: the allocation prefers the brakes when it may
