@@ -52,9 +52,9 @@ int Simulate(const std::vector<std::string>& argv) {
   std::cout << "wrote " << out_dir << "/trace.csv, " << out_dir << "/metrics.json\n";
   if (args.Flag("plot")) {
     std::vector<std::string> errors;
-    const auto written = RenderStandardPlots({{result.controller_name, out_dir + "/trace.csv"}},
-                                             out_dir, scenario.name + ": ",
-                                             /*with_coordination=*/spec.type != "none", &errors);
+    const auto written = RenderStandardPlots(
+        {{result.controller_name, out_dir + "/trace.csv"}}, out_dir, scenario.name + ": ",
+        /*with_coordination=*/spec.type != "none", ScenarioPhasePlane(scenario), &errors);
     std::cout << "plots: " << written.size() << " PNG files in " << out_dir << "\n";
     for (const auto& e : errors) std::cerr << "yawlab: warning: " << e << "\n";
   }

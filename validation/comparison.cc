@@ -51,8 +51,9 @@ ComparisonResult RunComparison(const std::vector<Scenario>& scenarios,
     report += "## " + scenario.name + "\n\n" + scenario.description + "\n\n";
     if (plots) {
       const std::string dir = out_dir + "/" + scenario.name;
-      const std::vector<std::string> pngs = RenderStandardPlots(
-          traces, dir, scenario.name + ": ", /*with_coordination=*/true, &result.warnings);
+      const std::vector<std::string> pngs =
+          RenderStandardPlots(traces, dir, scenario.name + ": ", /*with_coordination=*/true,
+                              ScenarioPhasePlane(scenario), &result.warnings);
       for (const std::string& png : pngs) {
         result.plot_files.push_back(png);
         const std::string rel = png.substr(out_dir.size() + 1);

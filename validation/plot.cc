@@ -146,7 +146,8 @@ bool RenderPlot(const PlotSpec& spec, const std::string& png_path, std::string* 
 
 std::vector<std::string> RenderStandardPlots(
     const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
-    const std::string& title_prefix, bool with_coordination, std::vector<std::string>* errors) {
+    const std::string& title_prefix, bool with_coordination, const PhasePlaneCoefficients& boundary,
+    std::vector<std::string>* errors) {
   struct Figure {
     const char* file;
     const char* title;
@@ -207,9 +208,10 @@ std::vector<std::string> RenderStandardPlots(
       errors->push_back(error);
     }
   }
-  // The beta - beta_dot phase plane with the stability region of eq. 50: |2.4979*bd + 9.549*b| < 1.
+  // The beta - beta_dot phase plane with the stability region of eq. 50: |c_bd*bd + c_b*b| < 1.
   PlotSpec phase;
-  phase.title = title_prefix + "phase plane (eq. 50 stability region between the dashed lines)";
+  phase.title =
+      title_prefix + "phase plane (eq. 50 region of the vehicle between the dashed lines)";
   phase.x_label = "beta (rad)";
   phase.y_label = "beta_dot (rad/s)";
   phase.extra_commands = {"set key outside right top", "set xrange [-0.3:0.3]",
@@ -217,9 +219,14 @@ std::vector<std::string> RenderStandardPlots(
   for (const auto& [label, csv] : traces) {
     phase.series.push_back({csv, "beta_rad", "beta_dot_radps", label, 1.0});
   }
-  // The two boundary lines beta_dot = (+-1 - 9.549*beta)/2.4979, drawn as arrows over the range.
-  phase.extra_commands.push_back("f1(x) = (1 - 9.549*x)/2.4979");
-  phase.extra_commands.push_back("f2(x) = (-1 - 9.549*x)/2.4979");
+  // The two boundary lines beta_dot = (+-1 - c_b*beta)/c_bd, drawn as arrows over the range.
+  char f1[128], f2[128];
+  std::snprintf(f1, sizeof f1, "f1(x) = (1 - %.6g*x)/%.6g", boundary.beta_coefficient,
+                boundary.beta_dot_coefficient_s);
+  std::snprintf(f2, sizeof f2, "f2(x) = (-1 - %.6g*x)/%.6g", boundary.beta_coefficient,
+                boundary.beta_dot_coefficient_s);
+  phase.extra_commands.push_back(f1);
+  phase.extra_commands.push_back(f2);
   phase.extra_commands.push_back(
       "set arrow from -0.3,f1(-0.3) to 0.3,f1(0.3) nohead dt 2 lc rgb 'black'");
   phase.extra_commands.push_back(
@@ -232,6 +239,11 @@ std::vector<std::string> RenderStandardPlots(
     errors->push_back(error);
   }
   return written;
+}
+
+PhasePlaneCoefficients ScenarioPhasePlane(const Scenario& scenario) {
+  return VehiclePhasePlane(scenario.vehicle, scenario.friction.Nominal(0.0, 0.0),
+                           scenario.initial_speed_mps);
 }
 
 }  // namespace yawlab

@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "control/coordination.h"
+#include "model/scenario.h"
+
 namespace yawlab {
 
 struct PlotSeries {
@@ -46,9 +49,15 @@ std::vector<PlotSeries> YawRateSeries(
 // The standard figures of one or more runs overlaid (yaw rate vs each run's own reference, sideslip
 // with its bounds, lateral acceleration, brake torques, AFS angle, chi/rho, the beta-beta_dot phase
 // plane). `traces` are (label, csv path) pairs; `with_coordination` adds the chi/rho figure (no
-// trace of an uncontrolled run has those columns). Returns the PNG paths written.
+// trace of an uncontrolled run has those columns). The phase plane draws the eq. 50 boundary
+// chi = 1 of `boundary` (ScenarioPhasePlane). Returns the PNG paths written.
 std::vector<std::string> RenderStandardPlots(
     const std::vector<std::pair<std::string, std::string>>& traces, const std::string& out_dir,
-    const std::string& title_prefix, bool with_coordination, std::vector<std::string>* errors);
+    const std::string& title_prefix, bool with_coordination, const PhasePlaneCoefficients& boundary,
+    std::vector<std::string>* errors);
+
+// The phase-plane boundary to draw for a scenario: the vehicle boundary of control/coordination.h
+// for its nominal vehicle at its friction and speed at the start.
+PhasePlaneCoefficients ScenarioPhasePlane(const Scenario& scenario);
 
 }  // namespace yawlab
