@@ -22,14 +22,29 @@ if(YAWLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 # Warnings are errors on our own targets only (not on third-party headers, which are SYSTEM).
 function(yawlab_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Werror -Wshadow
                                            -Wnon-virtual-dtor -Wno-unused-parameter)
 endfunction()
 
+# A library's headers: the source tree when building, <prefix>/include when installed (each header
+# keeps its model/, control/, tuning/, validation/ path). Its exported name drops the prefix:
+# yawlab_control_io is yawlab::control_io in the installed package.
+function(yawlab_library_includes target)
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  string(REGEX REPLACE "^yawlab_" "" export_name ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+endfunction()
+
 # Where the shipped data lives, so every command runs with no arguments beyond the verb.
 set(YAWLAB_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+# ... and where it is installed (relative to the prefix).
+set(YAWLAB_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/yawlab/data")
 add_compile_definitions(YAWLAB_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(model)
@@ -37,6 +52,33 @@ add_subdirectory(control)
 add_subdirectory(tuning)
 add_subdirectory(validation)
 add_subdirectory(cli)
+
+if(YAWLAB_SANITIZE)
+  # The libraries are instrumented: whatever links them (an installed package's consumer too)
+  # needs the sanitizer runtimes.
+  target_link_options(yawlab_model INTERFACE -fsanitize=address,undefined)
+endif()
+
+# Install: `cmake --install build --prefix P` (docs/install.md).
+set(YAWLAB_LIBRARIES yawlab_model yawlab_model_io yawlab_control yawlab_control_io
+                     yawlab_uncertainty yawlab_tuning yawlab_validation yawlab_design)
+set(YAWLAB_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/yawlab")
+install(TARGETS ${YAWLAB_LIBRARIES} yawlab EXPORT yawlabTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY model control tuning validation DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h")
+install(DIRECTORY data/ DESTINATION ${YAWLAB_INSTALL_DATADIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(EXPORT yawlabTargets NAMESPACE yawlab:: DESTINATION ${YAWLAB_CMAKE_DIR})
+configure_package_config_file(cmake/yawlabConfig.cmake.in
+                              "${PROJECT_BINARY_DIR}/yawlabConfig.cmake"
+                              INSTALL_DESTINATION ${YAWLAB_CMAKE_DIR}
+                              PATH_VARS YAWLAB_INSTALL_DATADIR)
+write_basic_package_version_file("${PROJECT_BINARY_DIR}/yawlabConfigVersion.cmake"
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES "${PROJECT_BINARY_DIR}/yawlabConfig.cmake" "${PROJECT_BINARY_DIR}/yawlabConfigVersion.cmake"
+        DESTINATION ${YAWLAB_CMAKE_DIR})
 
 set(YAWLAB_TEST_LIBS yawlab_design yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io yawlab_model)
 

@@ -12,7 +12,7 @@ add_library(yawlab_control
   simulator.cc
   slip_controller.cc
 )
-target_include_directories(yawlab_control PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_control)
 target_link_libraries(yawlab_control PUBLIC yawlab_model)
 yawlab_warnings(yawlab_control)
 add_subdirectory(io)

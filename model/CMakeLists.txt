@@ -5,7 +5,7 @@ add_library(yawlab_model
   reference_model.cc
   scenario.cc
 )
-target_include_directories(yawlab_model PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_model)
 target_link_libraries(yawlab_model PUBLIC Eigen3::Eigen)
 yawlab_warnings(yawlab_model)
 

@@ -5,7 +5,7 @@ find_package(NLopt REQUIRED)
 # Uncertainty sets are a library of their own (no Ceres, no NLopt): the fuzz build instruments
 # their loader without compiling the fitter.
 add_library(yawlab_uncertainty uncertainty.cc)
-target_include_directories(yawlab_uncertainty PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_uncertainty)
 target_link_libraries(yawlab_uncertainty PUBLIC yawlab_model_io yawlab_model)
 yawlab_warnings(yawlab_uncertainty)
 
@@ -15,7 +15,7 @@ add_library(yawlab_tuning
   tune.cc
   verify.cc
 )
-target_include_directories(yawlab_tuning PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_tuning)
 target_link_libraries(yawlab_tuning PUBLIC yawlab_uncertainty yawlab_control_io yawlab_control
                                            yawlab_model_io yawlab_model Ceres::ceres NLopt::nlopt)
 yawlab_warnings(yawlab_tuning)
@@ -24,6 +24,6 @@ yawlab_warnings(yawlab_tuning)
 # A target of its own because it runs the standard tests of yawlab_validation, which itself
 # links yawlab_tuning (so yawlab_tuning stays free of validation).
 add_library(yawlab_design design_spec.cc standards_evaluation.cc)
-target_include_directories(yawlab_design PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_design)
 target_link_libraries(yawlab_design PUBLIC yawlab_validation yawlab_tuning)
 yawlab_warnings(yawlab_design)

@@ -9,7 +9,7 @@ add_library(yawlab_validation
   report.cc
   suite.cc
 )
-target_include_directories(yawlab_validation PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_validation)
 target_link_libraries(yawlab_validation PUBLIC yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io
                                                nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_validation)

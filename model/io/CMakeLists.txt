@@ -8,6 +8,6 @@ add_library(yawlab_model_io
   vehicle_io.cc
   scenario_io.cc
 )
-target_include_directories(yawlab_model_io PUBLIC ${PROJECT_SOURCE_DIR})
+yawlab_library_includes(yawlab_model_io)
 target_link_libraries(yawlab_model_io PUBLIC yawlab_model nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_model_io)
