@@ -7,7 +7,8 @@
 
 namespace yawlab::cli {
 
-// Where the shipped data lives (compiled in; YAWLAB_DATA_DIR in the environment overrides it).
+// Where the shipped data lives: YAWLAB_DATA_DIR in the environment; else, for an installed command,
+// ../share/yawlab/data beside its binary; else the source tree's data/ (compiled in).
 std::string DataDir();
 
 int Simulate(const std::vector<std::string>& args);

@@ -127,4 +127,24 @@ TEST(Cli, AnUnwritableOutputFolderIsAClearErrorAndLeavesNoFile) {
   EXPECT_FALSE(Exists(dir + "/blocker/run"));
 }
 
+// The data folder: a build-tree command uses the source tree's data/, and YAWLAB_DATA_DIR in the
+// environment overrides it (an installed command's lookup beside its binary is checked by
+// tests/install/consumer_test.cmake). Each case is a process of its own, so setenv is local to it.
+TEST(Cli, ABuildTreeCommandUsesTheSourceDataAndYawlabDataDirOverridesIt) {
+  const std::string dir = Scratch("data_dir");
+  ::unsetenv("YAWLAB_DATA_DIR");
+  const YawlabRun built = RunYawlab("simulate --out built", dir);
+  ASSERT_EQ(built.exit_code, 0) << built.err;
+  EXPECT_NE(built.out.find("(" YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json)"),
+            std::string::npos)
+      << built.out;
+  ::setenv("YAWLAB_DATA_DIR", (dir + "/data").c_str(), 1);
+  const YawlabRun overridden = RunYawlab("simulate --out overridden", dir);
+  ::unsetenv("YAWLAB_DATA_DIR");
+  ASSERT_EQ(overridden.exit_code, 0) << overridden.err;
+  EXPECT_NE(overridden.out.find("(" + dir + "/data/scenarios/jturn_slippery.json)"),
+            std::string::npos)
+      << overridden.out;
+}
+
 }  // namespace
