@@ -19,3 +19,12 @@ foreach(src ${YAWLAB_TEST_SOURCES})
                                              YAWLAB_BINARY="$<TARGET_FILE:yawlab>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The installed package (docs/install.md): install into a prefix inside the build tree, build
+# examples/consumer against it with only CMAKE_PREFIX_PATH, check its peak |beta| against the
+# installed `yawlab simulate`'s metrics.json.
+add_test(NAME install_consumer
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+set_tests_properties(install_consumer PROPERTIES TIMEOUT 180)
