@@ -97,7 +97,7 @@ void BM_MsmcDefaultControllerSteps(benchmark::State& state) {
    public:
     explicit Recorder(std::unique_ptr<Controller> inner) : inner_(std::move(inner)) {}
     std::string Name() const override { return "recorder"; }
-    void Reset(const Scenario& sc) override { inner_->Reset(sc); }
+    void Reset(const VehicleParamsd& nominal) override { inner_->Reset(nominal); }
     ActuatorCommand Step(const Measurement& m, double dt, ControllerDiagnostics* d) override {
       seen.push_back(m);
       return inner_->Step(m, dt, d);

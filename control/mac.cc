@@ -98,11 +98,11 @@ void AxleStiffnessEstimator::Update(const StiffnessRegression& x, double dt_s) {
 
 MacController::MacController(const MacConfig& config, std::string name)
     : config_(config), name_(std::move(name)) {
-  Reset(Scenario{});
+  Reset(VehicleParamsd{});
 }
 
-void MacController::Reset(const Scenario& scenario) {
-  p_ = scenario.vehicle;
+void MacController::Reset(const VehicleParamsd& nominal) {
+  p_ = nominal;
   reference_ = std::make_unique<ReferenceModel>(p_, config_.reference_time_constant_s);
   observer_ = std::make_unique<SideslipObserver>(p_, config_.observer);
   slip_ = std::make_unique<SlipController>(p_, config_.slip);

@@ -226,8 +226,9 @@ class MacController final : public Controller {
  public:
   explicit MacController(const MacConfig& config = {}, std::string name = "mac");
   std::string Name() const override { return name_; }
-  // The nominal vehicle is scenario.vehicle; the estimates restart at 2*C_alpha.
-  void Reset(const Scenario& scenario) override;
+  // `nominal` is the controller's model (a scenario's vehicle); the estimates restart at 2*C_alpha.
+  using Controller::Reset;
+  void Reset(const VehicleParamsd& nominal) override;
   ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override;
   void Applied(const ActuatorCommand& applied) override;
   const MacConfig& config() const { return config_; }

@@ -74,8 +74,8 @@ void SolveAllocation(const AllocationProblem& q, double* u1, double* u2) {
 MsmcController::MsmcController(const MsmcConfig& config, std::string name)
     : config_(config), name_(std::move(name)) {}
 
-void MsmcController::Reset(const Scenario& scenario) {
-  p_ = scenario.vehicle;
+void MsmcController::Reset(const VehicleParamsd& nominal) {
+  p_ = nominal;
   reference_ = std::make_unique<ReferenceModel>(p_, config_.reference_time_constant_s,
                                                 config_.reference_roll_steer);
   observer_ = std::make_unique<SideslipObserver>(p_, config_.observer);

@@ -94,7 +94,8 @@ class MsmcController final : public Controller {
  public:
   explicit MsmcController(const MsmcConfig& config, std::string name = "msmc");
   std::string Name() const override { return name_; }
-  void Reset(const Scenario& scenario) override;
+  using Controller::Reset;
+  void Reset(const VehicleParamsd& nominal) override;
   ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override;
   void Applied(const ActuatorCommand& applied) override { applied_ = applied; }
   const MsmcConfig& config() const { return config_; }

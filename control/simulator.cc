@@ -58,7 +58,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
                           const SimulationOptions& options) {
   NoController uncontrolled;
   if (controller == nullptr) controller = &uncontrolled;
-  controller->Reset(scenario);
+  controller->Reset(scenario.vehicle);
 
   const VehicleParamsd plant = scenario.Plant();
   const double dt = scenario.dt_s;

@@ -464,8 +464,8 @@ class Probe final : public Controller {
                    config_.reference_roll_steer) {}
 
   std::string Name() const override { return inner_->Name(); }
-  void Reset(const Scenario& scenario) override {
-    inner_->Reset(scenario);
+  void Reset(const VehicleParamsd& nominal) override {
+    inner_->Reset(nominal);
     reference_.Reset();
     previous_applied_ = ActuatorCommand();
     previous_lambda_d_.fill(std::nan(""));

@@ -1,6 +1,9 @@
 #include "control/io/controller_io.h"
 
 #include <cmath>
+#include <mutex>
+#include <stdexcept>
+#include <utility>
 
 #include "model/io/errors.h"
 #include "model/io/json_reader.h"
@@ -57,9 +60,8 @@ void AddCommonFields(ControllerSpec* s, CoordinationConfig* c, SlipControllerCon
       {"actuators.brake_rate_max_Nm_per_s", &s->limits.brake_rate_max_Nm_per_s, 1.0, 1e7, "N*m/s"});
 }
 
-}  // namespace
-
-std::vector<SpecField> NumericFields(ControllerSpec* s) {
+// msmc's and mac's numeric fields.
+std::vector<SpecField> BuiltinNumericFields(ControllerSpec* s) {
   std::vector<SpecField> f;
   if (s->type == "msmc") {
     MsmcConfig& m = s->msmc;
@@ -99,21 +101,10 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
   return f;
 }
 
-ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
-  ControllerSpec spec;
-  if (name_or_path == "none") return spec;
-  const nlohmann::json doc = ParseJsonFile(name_or_path);
-  JsonObjectReader r(doc, name_or_path);
-  spec.file = name_or_path;
-  spec.type = r.String("type", {"msmc", "mac"});
-  spec.name = r.StringOr("name", spec.type);
-  spec.description = r.StringOr("description", "");
-  if (r.Has("provenance")) {
-    spec.provenance = r.Get("provenance");
-    if (!spec.provenance.is_object()) {
-      throw InputError(name_or_path + ": key 'provenance': expected an object");
-    }
-  }
+// msmc's and mac's keys (all but type, name, description and provenance).
+void ReadBuiltin(JsonObjectReader& r, ControllerSpec* spec_out) {
+  ControllerSpec& spec = *spec_out;
+  const std::string& name_or_path = r.file();
   // friction_belief: "estimated" (default), "true" or a number.
   FrictionBeliefConfig belief;
   if (r.Has("friction_belief")) {
@@ -171,7 +162,7 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
     spec.mac.friction.source = belief.source;
     spec.mac.friction.fixed_mu = belief.fixed_mu;
   }
-  for (SpecField& f : NumericFields(&spec)) {
+  for (SpecField& f : BuiltinNumericFields(&spec)) {
     const std::string path = f.path;
     const size_t dot = path.find('.');
     if (dot == std::string::npos) {
@@ -243,20 +234,11 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
   spec.msmc.limits = spec.limits;
   spec.mac.limits = spec.limits;
   for (auto& [name, s] : sections) s->Finish();
-  r.Finish();
-  return spec;
 }
 
-nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
-  ControllerSpec spec = spec_in;  // NumericFields wants pointers
-  nlohmann::json j = nlohmann::json::object();
-  if (spec.type == "none") {
-    j["type"] = "none";
-    return j;
-  }
-  j["type"] = spec.type;
-  j["name"] = spec.name;
-  if (!spec.description.empty()) j["description"] = spec.description;
+void WriteBuiltin(const ControllerSpec& spec_in, nlohmann::json* j_out) {
+  ControllerSpec spec = spec_in;  // BuiltinNumericFields wants pointers
+  nlohmann::json& j = *j_out;
   const bool msmc = spec.type == "msmc";
   if (msmc) {
     j["coordination"] = CoordinationModeName(spec.msmc.mode);
@@ -269,7 +251,7 @@ nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
   j["friction_belief"] = belief.source == FrictionSource::kFixed
                              ? nlohmann::json(belief.fixed_mu)
                              : nlohmann::json(FrictionSourceName(belief.source));
-  for (const SpecField& f : NumericFields(&spec)) {
+  for (const SpecField& f : BuiltinNumericFields(&spec)) {
     const std::string path = f.path;
     const size_t dot = path.find('.');
     if (dot == std::string::npos) {
@@ -289,22 +271,133 @@ nlohmann::json ControllerSpecToJson(const ControllerSpec& spec_in) {
       (msmc ? spec.msmc.use_true_beta : spec.mac.use_true_beta) ? "truth" : "observer";
   j["actuators"]["afs_max_deg"] = spec.limits.afs_max_rad / kDegToRad;
   j["actuators"]["afs_rate_max_deg_per_s"] = spec.limits.afs_rate_max_radps / kDegToRad;
+}
+
+// The registry: types in registration order, msmc and mac first (registered on first use, so no
+// static initialisation order matters).
+struct Registry {
+  std::mutex mutex;
+  std::vector<std::pair<std::string, ControllerType>> types;
+};
+
+Registry& TheRegistry() {
+  static Registry* registry = [] {
+    auto* r = new Registry;  // never destroyed: a load may run while statics are destroyed
+    ControllerType msmc;
+    msmc.read = ReadBuiltin;
+    msmc.write = WriteBuiltin;
+    msmc.numeric_fields = BuiltinNumericFields;
+    msmc.make = [](const ControllerSpec& spec) -> std::unique_ptr<Controller> {
+      MsmcConfig config = spec.msmc;
+      config.limits = spec.limits;
+      return std::make_unique<MsmcController>(config, spec.name);
+    };
+    ControllerType mac = msmc;
+    mac.make = [](const ControllerSpec& spec) -> std::unique_ptr<Controller> {
+      MacConfig config = spec.mac;
+      config.limits = spec.limits;
+      return std::make_unique<MacController>(config, spec.name);
+    };
+    r->types.emplace_back("msmc", std::move(msmc));
+    r->types.emplace_back("mac", std::move(mac));
+    return r;
+  }();
+  return *registry;
+}
+
+// The type registered as `name`, or nullptr.
+std::unique_ptr<ControllerType> FindType(const std::string& name) {
+  Registry& registry = TheRegistry();
+  std::lock_guard<std::mutex> lock(registry.mutex);
+  for (const auto& [n, type] : registry.types) {
+    if (n == name) return std::make_unique<ControllerType>(type);
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void RegisterControllerType(const std::string& name, ControllerType type) {
+  if (name.empty() || name == "none") {
+    throw std::invalid_argument("RegisterControllerType: '" + name + "' cannot be a type name");
+  }
+  if (!type.read || !type.make) {
+    throw std::invalid_argument("RegisterControllerType: type '" + name +
+                                "' needs a read and a make function");
+  }
+  Registry& registry = TheRegistry();
+  std::lock_guard<std::mutex> lock(registry.mutex);
+  for (const auto& entry : registry.types) {
+    if (entry.first == name) {
+      throw std::invalid_argument("RegisterControllerType: type '" + name +
+                                  "' is already registered");
+    }
+  }
+  registry.types.emplace_back(name, std::move(type));
+}
+
+std::vector<std::string> ControllerTypeNames() {
+  Registry& registry = TheRegistry();
+  std::lock_guard<std::mutex> lock(registry.mutex);
+  std::vector<std::string> names;
+  for (const auto& entry : registry.types) names.push_back(entry.first);
+  return names;
+}
+
+std::vector<SpecField> NumericFields(ControllerSpec* s) {
+  const std::unique_ptr<ControllerType> type = FindType(s->type);
+  if (type == nullptr || !type->numeric_fields) return {};
+  return type->numeric_fields(s);
+}
+
+ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
+  ControllerSpec spec;
+  if (name_or_path == "none") return spec;
+  const nlohmann::json doc = ParseJsonFile(name_or_path);
+  JsonObjectReader r(doc, name_or_path);
+  spec.file = name_or_path;
+  spec.type = r.String("type", ControllerTypeNames());
+  spec.name = r.StringOr("name", spec.type);
+  spec.description = r.StringOr("description", "");
+  if (r.Has("provenance")) {
+    spec.provenance = r.Get("provenance");
+    if (!spec.provenance.is_object()) {
+      throw InputError(name_or_path + ": key 'provenance': expected an object");
+    }
+  }
+  const std::unique_ptr<ControllerType> type = FindType(spec.type);
+  type->read(r, &spec);  // registered: String() checked it
+  r.Finish();
+  return spec;
+}
+
+nlohmann::json ControllerSpecToJson(const ControllerSpec& spec) {
+  nlohmann::json j = nlohmann::json::object();
+  if (spec.type == "none") {
+    j["type"] = "none";
+    return j;
+  }
+  j["type"] = spec.type;
+  j["name"] = spec.name;
+  if (!spec.description.empty()) j["description"] = spec.description;
+  const std::unique_ptr<ControllerType> type = FindType(spec.type);
+  if (type != nullptr && type->write) {
+    type->write(spec, &j);
+  } else if (spec.settings.is_object()) {
+    for (const auto& [key, value] : spec.settings.items()) j[key] = value;
+  }
   if (!spec.provenance.is_null()) j["provenance"] = spec.provenance;
   return j;
 }
 
 std::unique_ptr<Controller> MakeController(const ControllerSpec& spec) {
-  if (spec.type == "msmc") {
-    MsmcConfig config = spec.msmc;
-    config.limits = spec.limits;
-    return std::make_unique<MsmcController>(config, spec.name);
+  if (spec.type == "none") return std::make_unique<NoController>();
+  const std::unique_ptr<ControllerType> type = FindType(spec.type);
+  if (type == nullptr) {
+    throw std::invalid_argument("MakeController: controller type '" + spec.type +
+                                "' is not registered");
   }
-  if (spec.type == "mac") {
-    MacConfig config = spec.mac;
-    config.limits = spec.limits;
-    return std::make_unique<MacController>(config, spec.name);
-  }
-  return std::make_unique<NoController>();
+  return type->make(spec);
 }
 
 }  // namespace yawlab

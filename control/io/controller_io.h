@@ -3,7 +3,7 @@
 // of the config structs (control/msmc.h, control/mac.h) when absent; unknown keys, wrong types and
 // out-of-range values are errors naming the file and the key path (json_reader.h). The format:
 //
-//   type                 "msmc" | "mac"
+//   type                 "msmc" | "mac" | a registered type (RegisterControllerType below)
 //   name, description    strings
 //   friction_belief      "estimated" (default: control/friction_estimator.h), "true" (the
 //                        scenario's mu, as in the paper) or a fixed number in [0.05, 1.5]
@@ -38,19 +38,23 @@
 // decision vector ("upper_layer.k1_radps", ...) share one list.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/actuators.h"
 #include "control/controller.h"
 #include "control/mac.h"
 #include "control/msmc.h"
+#include "model/io/json_reader.h"
 
 namespace yawlab {
 
 struct ControllerSpec {
-  std::string type = "none";  // "none", "msmc", "mac"
+  std::string type = "none";  // "none", "msmc", "mac" or a registered type
   std::string name = "none";
   std::string description;
   std::string file;  // where it was loaded from ("" for built-in)
@@ -58,6 +62,7 @@ struct ControllerSpec {
   MacConfig mac;
   ActuatorLimits limits;      // the plant's actuators for runs with this controller
   nlohmann::json provenance;  // null unless the file had one
+  nlohmann::json settings;    // a registered type's own settings (null for msmc and mac)
 };
 
 // Numeric field of a spec: dotted path in the file, its value, range and unit.
@@ -75,7 +80,42 @@ std::vector<SpecField> NumericFields(ControllerSpec* spec);
 // "none" (the uncontrolled car) or a path to a controller file.
 ControllerSpec LoadControllerSpec(const std::string& name_or_path);
 nlohmann::json ControllerSpecToJson(const ControllerSpec& spec);
-// A fresh controller for one run (controllers keep state).
+// A fresh controller for one run (controllers keep state). "none" is the uncontrolled car; a type
+// that is not registered is std::invalid_argument.
 std::unique_ptr<Controller> MakeController(const ControllerSpec& spec);
+
+// A controller type: how a file of its type is read, written and run. msmc and mac are registered
+// by controller_io.cc itself; a new type registers itself with RegisterControllerType (or a
+// ControllerTypeRegistration at namespace scope), with no edit to the loader. LoadControllerSpec
+// reads `type` (one of ControllerTypeNames(), else the usual message listing them), `name`,
+// `description` and `provenance`, then calls `read` with the file's top-level reader, then
+// r.Finish(): every key `read` did not consume is an "unknown key" error, as for msmc and mac.
+struct ControllerType {
+  // Required: reads the type's own keys into `spec` (its settings, limits, ...), strictly (the
+  // JsonObjectReader getters: InputError naming the file and the key).
+  std::function<void(JsonObjectReader& r, ControllerSpec* spec)> read;
+  // Required: a fresh controller for one run.
+  std::function<std::unique_ptr<Controller>(const ControllerSpec& spec)> make;
+  // Optional: the type's keys for ControllerSpecToJson (type, name, description and provenance
+  // are written for it); default: spec.settings' keys.
+  std::function<void(const ControllerSpec& spec, nlohmann::json* j)> write;
+  // Optional: its numeric fields (NumericFields, the tuner's decision vector); default: none.
+  std::function<std::vector<SpecField>(ControllerSpec* spec)> numeric_fields;
+};
+// Registers `type` under `name` (thread-safe). std::invalid_argument for an empty name, "none", a
+// name already registered, or a missing read or make.
+void RegisterControllerType(const std::string& name, ControllerType type);
+// The registered type names, in registration order ("msmc", "mac", then the others).
+std::vector<std::string> ControllerTypeNames();
+
+// Registers a type when the program starts: `const ControllerTypeRegistration kMine("mine",
+// {...});` at namespace scope. In a static library, a file that holds nothing the program calls is
+// not linked, and its registration never runs: put it in a file the program uses, or call
+// RegisterControllerType from main.
+struct ControllerTypeRegistration {
+  ControllerTypeRegistration(const std::string& name, ControllerType type) {
+    RegisterControllerType(name, std::move(type));
+  }
+};
 
 }  // namespace yawlab

@@ -47,9 +47,9 @@ class CheckingController final : public Controller {
  public:
   explicit CheckingController(MacController* mac) : mac_(mac) {}
   std::string Name() const override { return mac_->Name(); }
-  void Reset(const Scenario& s) override {
-    mac_->Reset(s);
-    const double nominal = 2.0 * s.vehicle.cornering_stiffness_N_per_rad;
+  void Reset(const VehicleParamsd& vehicle) override {
+    mac_->Reset(vehicle);
+    const double nominal = 2.0 * vehicle.cornering_stiffness_N_per_rad;
     lo_ = mac_->config().min_stiffness_factor * nominal;
     hi_ = mac_->config().max_stiffness_factor * nominal;
   }

@@ -145,7 +145,7 @@ TEST(Simulator, ACarGoingBackwardsAboveTheStopSpeedIsSpun) {
 class RecordingController final : public Controller {
  public:
   std::string Name() const override { return "recorder"; }
-  void Reset(const Scenario&) override { times.clear(); }
+  void Reset(const VehicleParamsd&) override { times.clear(); }
   ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override {
     times.push_back(m.t_s);
     last_dt = dt_s;

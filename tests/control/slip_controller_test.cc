@@ -19,8 +19,8 @@ class ConstantMoment final : public Controller {
  public:
   explicit ConstantMoment(double mz) : mz_(mz) {}
   std::string Name() const override { return "constant_moment"; }
-  void Reset(const Scenario& s) override {
-    slip_ = std::make_unique<SlipController>(s.vehicle, config_);
+  void Reset(const VehicleParamsd& nominal) override {
+    slip_ = std::make_unique<SlipController>(nominal, config_);
   }
   ActuatorCommand Step(const Measurement& m, double dt, ControllerDiagnostics* d) override {
     ActuatorCommand c;

@@ -180,7 +180,7 @@ void ExpectRecovered(const FitResult& r, const Truth& truth, double max_error) {
 class BrakeProfile final : public Controller {
  public:
   std::string Name() const override { return "brake_profile"; }
-  void Reset(const Scenario&) override {}
+  void Reset(const VehicleParamsd&) override {}
   ActuatorCommand Step(const Measurement& m, double, ControllerDiagnostics*) override {
     ActuatorCommand c;
     const double f = std::clamp(m.t_s - 1.5, 0.0, 1.0);
