@@ -183,11 +183,11 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
       req.has_max_wheel_lock = true;
       req.max_wheel_lock_s = q.Number("max_wheel_lock_s", 0.001, 100.0, "s");
     }
-    for (const char* section : {"peak_beta_rad", "peak_beta_rad_as_shipped"}) {
+    for (const char* section : {"peak_beta_rad", "peak_beta_rad_nominal_plant"}) {
       if (!q.Has(section)) continue;
       JsonObjectReader pb = q.Object(section);
       auto& list = std::string(section) == "peak_beta_rad" ? req.peak_beta_rad
-                                                           : req.peak_beta_rad_as_shipped;
+                                                           : req.peak_beta_rad_nominal_plant;
       for (const std::string& key : pb.Keys()) {
         check_name(pb, key, key);
         list.push_back({key, pb.Number(key, 1e-6, 3.2, "rad")});

@@ -32,9 +32,9 @@
 //                        max_wheel_lock_s: number, the longest wheel lock of any scenario run and
 //                          any SWD run
 //                        peak_beta_rad: {scenario name: limit}, on every corner
-//                        peak_beta_rad_as_shipped: {scenario name: limit}, on the scenario as
-//                          its file gives it (the corner without factors or friction offset;
-//                          none such: every corner)
+//                        peak_beta_rad_nominal_plant: {scenario name: limit}, on the corner
+//                          without factors or friction offset: corners replace the scenario's
+//                          plant factors, so that is the nominal plant (none such: every corner)
 //                        iso7401_yaw_gain_of: "uncontrolled" (default) or "neutral_steer": what
 //                          the floor below is a fraction of; a neutral-steer car's gain is
 //                          vx/(l*i_s) at the test speed (the nominal vehicle's wheelbase and
@@ -74,7 +74,7 @@ struct DesignRequirements {
   bool has_max_wheel_lock = false;
   double max_wheel_lock_s = 0.0;
   std::vector<std::pair<std::string, double>> peak_beta_rad;  // in key order
-  std::vector<std::pair<std::string, double>> peak_beta_rad_as_shipped;
+  std::vector<std::pair<std::string, double>> peak_beta_rad_nominal_plant;
   bool has_iso7401_gain_floor = false;
   double iso7401_yaw_gain_floor = 0.0;
   bool iso7401_gain_of_neutral_steer = false;  // iso7401_yaw_gain_of: "neutral_steer"

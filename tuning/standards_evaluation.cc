@@ -117,7 +117,7 @@ size_t StandardsEvaluator::RequirementCount() const {
   const DesignRequirements& q = spec_.requirements;
   return (q.fmvss126_compliant ? 1 : 0) + (q.has_iso3888_margin ? spec_.iso3888.size() : 0) +
          q.no_spin.size() + (q.has_max_wheel_lock ? 1 : 0) + q.peak_beta_rad.size() +
-         q.peak_beta_rad_as_shipped.size() + (q.has_iso7401_gain_floor ? 1 : 0);
+         q.peak_beta_rad_nominal_plant.size() + (q.has_iso7401_gain_floor ? 1 : 0);
 }
 
 void StandardsEvaluator::ComputeUncontrolled() {
@@ -386,7 +386,8 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
     r.detail = "max over " + std::to_string(n_corners) + " corner(s)";
     add(r, false);
   }
-  // The corner that leaves the scenario as its file gives it (none: every corner).
+  // The corner without factors or friction offset: corners replace the scenario's plant factors,
+  // so it is the nominal plant (none such: every corner).
   size_t shipped = n_corners;
   for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
     const UncertaintyCorner& k = spec_.uncertainty.corners[c];
@@ -397,9 +398,9 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
       break;
     }
   }
-  for (const auto& [name, limit] : q.peak_beta_rad_as_shipped) {
+  for (const auto& [name, limit] : q.peak_beta_rad_nominal_plant) {
     RequirementResult r;
-    r.name = "peak_beta_rad_as_shipped." + name;
+    r.name = "peak_beta_rad_nominal_plant." + name;
     r.unit = "rad";
     double peak = 0.0;
     size_t index = 0;
@@ -412,7 +413,7 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
     r.limit = limit;
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = shipped < n_corners
-                   ? "the scenario as shipped"
+                   ? "the nominal plant (the corner without factors or offset)"
                    : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
     add(r, false);
   }

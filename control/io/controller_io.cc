@@ -103,23 +103,6 @@ std::vector<SpecField> BuiltinNumericFields(ControllerSpec* s) {
   return f;
 }
 
-std::string ControllerSpecProblem(const ControllerSpec& spec) {
-  if (spec.type != "msmc" && spec.type != "mac") return "";
-  const bool msmc = spec.type == "msmc";
-  const CoordinationConfig& c = msmc ? spec.msmc.coordination : spec.mac.coordination;
-  if (!(c.chi_low < c.chi_high)) {
-    return "key 'phase_plane.chi_high': must be greater than chi_low (" +
-           FormatNumberForMessage(c.chi_low) + "), got " + FormatNumberForMessage(c.chi_high);
-  }
-  const FrictionEstimatorConfig& e = (msmc ? spec.msmc.friction : spec.mac.friction).estimator;
-  if (!(e.min_mu <= e.initial_mu && e.initial_mu <= e.max_mu)) {
-    return "key 'friction_estimator.initial_mu': must lie in [min_mu, max_mu] (" +
-           FormatNumberForMessage(e.min_mu) + ", " + FormatNumberForMessage(e.max_mu) + "), got " +
-           FormatNumberForMessage(e.initial_mu);
-  }
-  return "";
-}
-
 // msmc's and mac's keys (all but type, name, description and provenance).
 void ReadBuiltin(JsonObjectReader& r, ControllerSpec* spec_out) {
   ControllerSpec& spec = *spec_out;
@@ -360,6 +343,23 @@ std::vector<SpecField> NumericFields(ControllerSpec* s) {
   const std::unique_ptr<ControllerType> type = FindType(s->type);
   if (type == nullptr || !type->numeric_fields) return {};
   return type->numeric_fields(s);
+}
+
+std::string ControllerSpecProblem(const ControllerSpec& spec) {
+  if (spec.type != "msmc" && spec.type != "mac") return "";
+  const bool msmc = spec.type == "msmc";
+  const CoordinationConfig& c = msmc ? spec.msmc.coordination : spec.mac.coordination;
+  if (!(c.chi_low < c.chi_high)) {
+    return "key 'phase_plane.chi_high': must be greater than chi_low (" +
+           FormatNumberForMessage(c.chi_low) + "), got " + FormatNumberForMessage(c.chi_high);
+  }
+  const FrictionEstimatorConfig& e = (msmc ? spec.msmc.friction : spec.mac.friction).estimator;
+  if (!(e.min_mu <= e.initial_mu && e.initial_mu <= e.max_mu)) {
+    return "key 'friction_estimator.initial_mu': must lie in [min_mu, max_mu] (" +
+           FormatNumberForMessage(e.min_mu) + ", " + FormatNumberForMessage(e.max_mu) + "), got " +
+           FormatNumberForMessage(e.initial_mu);
+  }
+  return "";
 }
 
 ControllerSpec LoadControllerSpec(const std::string& name_or_path) {

@@ -59,7 +59,7 @@ TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   EXPECT_EQ(s.iso3888.size(), 4u);
   EXPECT_TRUE(s.requirements.fmvss126_compliant);
   EXPECT_EQ(s.requirements.no_spin.size(), 3u);
-  EXPECT_EQ(s.requirements.peak_beta_rad_as_shipped.size(), 3u);
+  EXPECT_EQ(s.requirements.peak_beta_rad_nominal_plant.size(), 3u);
   EXPECT_DOUBLE_EQ(s.requirements.iso7401_yaw_gain_floor, 0.8);
   EXPECT_TRUE(s.requirements.iso7401_gain_of_neutral_steer);
   EXPECT_EQ(s.search.global_algorithm, "GN_ISRES");
@@ -92,8 +92,8 @@ TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
       {"spin_name", R"({"requirements": {"no_spin": ["dlc_gravel"]}})", "requirements.no_spin[0]"},
       {"needs_test", R"({"requirements": {"iso7401_yaw_gain_floor": 0.8}})",
        "requirements.iso7401_yaw_gain_floor"},
-      {"shipped_name", R"({"requirements": {"peak_beta_rad_as_shipped": {"jturn_ice": 0.1}}})",
-       "requirements.peak_beta_rad_as_shipped.jturn_ice"},
+      {"shipped_name", R"({"requirements": {"peak_beta_rad_nominal_plant": {"jturn_ice": 0.1}}})",
+       "requirements.peak_beta_rad_nominal_plant.jturn_ice"},
       {"gain_of", R"({"evaluation": {"standard_tests": {"iso7401": {}}},
                       "requirements": {"iso7401_yaw_gain_floor": 0.8,
                                        "iso7401_yaw_gain_of": "neutral"}})",
