@@ -19,6 +19,19 @@ Scenario Shipped(const std::string& name) {
   return LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/" + name + ".json");
 }
 
+// A right turn at 22 m/s on mu = 0.4 (the plant's truth), free-rolling wheels.
+Measurement RightTurnOnMu04(double yaw_rate_radps, double ay_mps2, double beta_rad) {
+  Measurement m;
+  m.vx_mps = 22.0;
+  m.yaw_rate_radps = yaw_rate_radps;
+  m.ay_mps2 = ay_mps2;
+  m.delta_driver_rad = 0.07;
+  m.truth.mu = {0.4, 0.4, 0.4, 0.4};
+  m.truth.beta_rad = beta_rad;
+  for (double& w : m.omega_radps) w = 22.0 / 0.3;
+  return m;
+}
+
 AllocationProblem YawRowOnly(double rho) {
   const VehicleParamsd p;
   const double m_vx = p.mass_kg * 20.0, izz = p.yaw_inertia_kgm2;
@@ -88,14 +101,8 @@ TEST(Msmc, OversteerInARightTurnBrakesTheLeftRearAndSteersLeft) {
     c.friction.source = FrictionSource::kTrue;
     MsmcController ctl(c);
     ctl.Reset(s);
-    Measurement m;
-    m.vx_mps = 22.0;
-    m.yaw_rate_radps = 0.3;  // the reference saturates near 0.15 rad/s on mu = 0.4
-    m.ay_mps2 = 3.5;
-    m.delta_driver_rad = 0.07;
-    m.truth.mu = {0.4, 0.4, 0.4, 0.4};
-    m.truth.beta_rad = -0.02;
-    for (double& w : m.omega_radps) w = 22.0 / 0.3;
+    // The reference saturates near 0.15 rad/s on mu = 0.4.
+    const Measurement m = RightTurnOnMu04(0.3, 3.5, -0.02);
     ControllerDiagnostics d;
     ActuatorCommand cmd;
     for (int k = 0; k < 200; ++k) cmd = ctl.Step(m, 1e-3, &d);  // let the reference settle
@@ -154,14 +161,8 @@ TEST(Msmc, BeyondTheSideslipBoundNothingYawsTheCarIntoTheSpin) {
     c.sideslip_channel = channel;
     MsmcController ctl(c);
     ctl.Reset(s);
-    Measurement m;
-    m.vx_mps = 22.0;
-    m.yaw_rate_radps = 0.05;  // below the 0.15 rad/s reference
-    m.ay_mps2 = 3.5;
-    m.delta_driver_rad = 0.07;
-    m.truth.mu = {0.4, 0.4, 0.4, 0.4};
-    m.truth.beta_rad = -0.15;  // the bound is atan(0.02*0.4*g) = 0.078 rad
-    for (double& w : m.omega_radps) w = 22.0 / 0.3;
+    // Yaw rate below the 0.15 rad/s reference; the bound is atan(0.02*0.4*g) = 0.078 rad.
+    const Measurement m = RightTurnOnMu04(0.05, 3.5, -0.15);
     ControllerDiagnostics d;
     for (int k = 0; k < 200; ++k) ctl.Step(m, 1e-3, &d);
     SCOPED_TRACE(SideslipChannelName(channel));
@@ -186,13 +187,7 @@ TEST(Msmc, TheDeadbandLeavesSmallErrorsAloneAndTheBrakesEngageWithHysteresis) {
   c.coordination.chi_high = 0.01;
   MsmcController ctl(c);
   ctl.Reset(s);
-  Measurement m;
-  m.vx_mps = 22.0;
-  m.ay_mps2 = 3.0;
-  m.delta_driver_rad = 0.07;
-  m.truth.mu = {0.4, 0.4, 0.4, 0.4};
-  m.truth.beta_rad = -0.02;
-  for (double& w : m.omega_radps) w = 22.0 / 0.3;
+  Measurement m = RightTurnOnMu04(0.0, 3.0, -0.02);
   ControllerDiagnostics d;
   const auto settle = [&](double r) {
     m.yaw_rate_radps = r;

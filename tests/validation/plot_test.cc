@@ -8,19 +8,27 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <set>
 
 namespace yawlab {
 namespace {
 
+// "#rrggbb" in lower-case hex. (Plain code, not <regex>: g++ 12's <regex> warns
+// -Wmaybe-uninitialized at -O2 under the sanitizers, which -Werror makes fatal.)
+bool IsHexColour(const std::string& s) {
+  if (s.size() != 7 || s[0] != '#') return false;
+  for (size_t i = 1; i < s.size(); ++i) {
+    if (!((s[i] >= '0' && s[i] <= '9') || (s[i] >= 'a' && s[i] <= 'f'))) return false;
+  }
+  return true;
+}
+
 TEST(PlotColours, AnyNumberOfSeriesGetsDistinctColours) {
-  const std::regex hex("#[0-9a-f]{6}");
   for (size_t n : {1, 2, 8, 9, 12, 30, 64, 300}) {
     const std::vector<std::string> c = SeriesColours(n);
     ASSERT_EQ(c.size(), n);
     EXPECT_EQ(std::set<std::string>(c.begin(), c.end()).size(), n) << n << " series";
-    for (const std::string& s : c) EXPECT_TRUE(std::regex_match(s, hex)) << s;
+    for (const std::string& s : c) EXPECT_TRUE(IsHexColour(s)) << s;
   }
   // Up to eight: the same Set1 colours in the same order, whatever the count.
   const std::vector<std::string> eight = SeriesColours(8);
@@ -36,11 +44,17 @@ TEST(PlotColours, TheScriptDefinesOneColourPerSeries) {
   for (int i = 0; i < 12; ++i) spec.series.push_back({"a.csv", "t_s", "y", std::to_string(i)});
   const std::string script = PlotScript(spec, "out.png");
   EXPECT_NE(script.find("set linetype cycle 12\n"), std::string::npos);
-  const std::regex line("set linetype ([0-9]+) lc rgb '(#[0-9a-f]{6})'");
+  // Lines "set linetype N lc rgb '#rrggbb'".
   std::set<std::string> colours;
   int count = 0;
-  for (std::sregex_iterator it(script.begin(), script.end(), line), end; it != end; ++it) {
-    colours.insert((*it)[2]);
+  const std::string head = "set linetype ", mid = " lc rgb '";
+  for (size_t at = script.find(head); at != std::string::npos; at = script.find(head, at + 1)) {
+    const size_t colour = script.find(mid, at);
+    const size_t eol = script.find('\n', at);
+    if (colour == std::string::npos || colour > eol) continue;  // "set linetype cycle N"
+    const std::string c = script.substr(colour + mid.size(), 7);
+    if (!IsHexColour(c)) continue;
+    colours.insert(c);
     ++count;
   }
   EXPECT_EQ(count, 12);
