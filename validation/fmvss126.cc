@@ -230,6 +230,11 @@ Fmvss126Signals SignalsFromTrace(const std::vector<TraceRow>& trace) {
   return s;
 }
 
+double MinAmplitudeHoldingRateDeg(const Fmvss126Config& config) {
+  const double w = 2.0 * kPi * config.frequency_hz;
+  return config.rate_threshold_deg_per_s / (w * std::cos(w * config.rate_hold_s));
+}
+
 Fmvss126Events DetectEvents(const std::vector<double>& t_s,
                             const std::vector<double>& steer_filtered_deg,
                             const Fmvss126Config& config) {
@@ -241,10 +246,22 @@ Fmvss126Events DetectEvents(const std::vector<double>& t_s,
   const double fs = SampleRateHz(t_s);
   const int window = 2 * static_cast<int>(std::lround(0.5 * config.rate_average_s * fs)) + 1;
   const std::vector<double> rate = RunningAverage(TimeDerivative(t_s, steer_filtered_deg), window);
-  // S7.11.5.1: the first instant |rate| > 75 deg/s from which it stays above for 200 ms.
+  // S7.11.5.1: the first instant |rate| > 75 deg/s from which it stays above for 200 ms; if it
+  // does not stay, the next instant it exceeds 75 deg/s is tried, and so on.
+  // [decision] A 0.7 Hz sine of amplitude A has the rate A w cos(w t) (w = 2 pi 0.7), which holds
+  // 75 deg/s for 200 ms from the start only if A > 75 / (w cos(0.2 w)) = 26.8 deg
+  // (MinAmplitudeHoldingRateDeg; the 0.1 s averaging lowers the rate a little more). Below that
+  // (the 1.5A run of a car with A below about 18 deg) the iteration lands on the fast part of the
+  // first lobe's return, so the 1 s zeroing range would hold the first steer itself, and
+  // "zeroing" would subtract its mean from every channel. The range exists to lie before the
+  // steer: when the steering has already moved by the BOS threshold between the first
+  // exceedance and the instant the iteration finds (or no instant holds), the range ends at the
+  // first exceedance instead, and the run says so.
   const size_t n = t_s.size();
+  size_t i_first = n;
   for (size_t i = 0; i < n && !std::isfinite(e.zeroing_end_s); ++i) {
     if (!(std::abs(rate[i]) > config.rate_threshold_deg_per_s)) continue;
+    if (i_first == n) i_first = i;
     if (t_s[i] + config.rate_hold_s > t_s.back()) break;
     bool held = true;
     for (size_t j = i; j < n && t_s[j] <= t_s[i] + config.rate_hold_s; ++j) {
@@ -255,9 +272,17 @@ Fmvss126Events DetectEvents(const std::vector<double>& t_s,
     }
     if (held) e.zeroing_end_s = t_s[i];
   }
-  if (!std::isfinite(e.zeroing_end_s)) {
-    e.error = "the steering rate never stays above the threshold for the hold time";
+  if (i_first == n) {
+    e.error = "the steering rate never exceeds the threshold";
     return e;
+  }
+  const size_t i_held =
+      std::isfinite(e.zeroing_end_s) ? FirstIndexAtOrAfter(t_s, e.zeroing_end_s) : n;
+  const auto [lowest, highest] = std::minmax_element(steer_filtered_deg.begin() + i_first,
+                                                     steer_filtered_deg.begin() + i_held);
+  if (i_held == n || *highest - *lowest >= config.bos_threshold_deg) {
+    e.zeroing_end_s = t_s[i_first];
+    e.rate_hold_met = false;
   }
   const double offset =
       MeanOver(t_s, steer_filtered_deg, e.zeroing_end_s - config.zeroing_s, e.zeroing_end_s);
@@ -353,6 +378,14 @@ Fmvss126Figures EvaluateSineWithDwell(const Fmvss126Signals& signals, double amp
     return f;
   }
   const Fmvss126Events& e = f.events;
+  if (!e.rate_hold_met) {
+    AppendNote(&f, "the steering rate does not hold " +
+                       FixedOrDash(config.rate_threshold_deg_per_s, 0) + " deg/s for " +
+                       FixedOrDash(1e3 * config.rate_hold_s, 0) +
+                       " ms at the start of steer (a sine holds it only above " +
+                       FixedOrDash(MinAmplitudeHoldingRateDeg(config), 1) +
+                       " deg): the zeroing range ends at the first exceedance");
+  }
   const double z0 = e.zeroing_end_s - config.zeroing_s, z1 = e.zeroing_end_s;
   yaw = Minus(yaw, MeanOver(t, yaw, z0, z1));
   ay = Minus(ay, MeanOver(t, ay, z0, z1));

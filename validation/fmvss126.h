@@ -20,19 +20,20 @@
 //   rate and ay at 6 Hz (a 6th-order Butterworth run forward and backward; the ends are padded
 //   with their first and last values); steering rate by central differences of the filtered
 //   steering, smoothed by a centred 0.1 s running average; the zeroing range is the 1.0 s before
-//   the first instant the |steering rate| exceeds 75 deg/s and stays above it for 200 ms; the
-//   mean over that range is subtracted from each filtered channel. BOS: the filtered, zeroed
-//   steering first reaches 5 deg in magnitude after the zeroing range (its sign gives the
-//   direction). The steering reversal: it first changes sign after BOS. COS: after it has been
-//   at least 5 deg into the reversed direction, the steering returns to zero (interpolated); if
-//   the filtered steering only approaches zero, the first time it comes within 0.05 deg of it.
-//   The yaw-rate peak is the first local peak of the yaw rate in the reversed direction after the
-//   reversal (S7.11.8), not the global maximum (a run without one uses the largest value after
-//   the reversal and says so). The yaw rate at COS + 1.000 s and COS + 1.750 s is interpolated.
-//   Lateral displacement: ay (filtered, zeroed) integrated twice from BOS (velocity and
-//   displacement zero at BOS, trapezoidal rule), at BOS + 1.07 s, in the direction of the initial
-//   steer (S7.11.9). The ground-frame Y displacement normal to the initial heading is reported
-//   beside it for comparison; the criterion uses the double integral.
+//   the first instant the |steering rate| exceeds 75 deg/s and stays above it for 200 ms (a sine
+//   below 26.8 deg cannot at its start: when the instant found lies after the steer has moved 5
+//   deg, the first exceedance, noted on the run); the mean over that range is subtracted from each
+//   filtered channel. BOS: the filtered, zeroed steering first reaches 5 deg in magnitude after the
+//   zeroing range (its sign gives the direction). The steering reversal: it first changes sign
+//   after BOS. COS: after it has been at least 5 deg into the reversed direction, the steering
+//   returns to zero (interpolated); if the filtered steering only approaches zero, the first time
+//   it comes within 0.05 deg of it. The yaw-rate peak is the first local peak of the yaw rate in
+//   the reversed direction after the reversal (S7.11.8), not the global maximum (a run without one
+//   uses the largest value after the reversal and says so). The yaw rate at COS + 1.000 s and COS
+//   + 1.750 s is interpolated. Lateral displacement: ay (filtered, zeroed) integrated twice from
+//   BOS (velocity and displacement zero at BOS, trapezoidal rule), at BOS + 1.07 s, in the
+//   direction of the initial steer (S7.11.9). The ground-frame Y displacement normal to the initial
+//   heading is reported beside it for comparison; the criterion uses the double integral.
 // - S5.2 criteria: |yaw rate at COS + 1.000 s| <= 35 % of the peak, |at COS + 1.750 s| <= 20 %;
 //   lateral displacement >= 1.83 m (vehicles of GVWR <= 3500 kg) for amplitudes of 5A and above.
 //   The ratios are recorded signed (negative: the yaw rate has crossed zero) but judged on their
@@ -151,11 +152,18 @@ struct Fmvss126Events {
   bool ok = false;
   std::string error;
   double zeroing_end_s = NAN;
+  bool rate_hold_met = true;  // false: the first exceedance ends the zeroing range, the
+                              // standard's 200 ms hold came too late or never (DetectEvents)
   double bos_s = NAN;
   double reversal_s = NAN;
   double cos_s = NAN;
   int direction = 0;  // sign of the first steer: +1 right (clockwise), -1 left (counter-clockwise)
 };
+// The smallest sine amplitude whose steering rate holds the rate threshold for the hold time from
+// the start: threshold / (w cos(w * hold)), w = 2 pi frequency (26.8 deg for the standard's
+// values).
+double MinAmplitudeHoldingRateDeg(const Fmvss126Config& config);
+
 // Finds the zeroing range end from `steer_filtered` (raw offsets allowed), then BOS, reversal and
 // COS on the steering zeroed over that range.
 Fmvss126Events DetectEvents(const std::vector<double>& t_s,

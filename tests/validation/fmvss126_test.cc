@@ -126,6 +126,22 @@ TEST(Fmvss126Events, TheTenHertzFilterMovesCosByLessThanTwentyMilliseconds) {
   EXPECT_NEAR(e.bos_s, 1.0 + std::asin(0.05) / (2.0 * kPi * 0.7), 0.005);
 }
 
+TEST(Fmvss126Events, ASineTooSmallToHoldTheRateIsProcessedFromItsFirstExceedance) {
+  const Fmvss126Config c;
+  EXPECT_NEAR(MinAmplitudeHoldingRateDeg(c), 26.75, 0.01);
+  // 25 deg: the rate passes 75 deg/s at once but falls below it within 200 ms.
+  const Fmvss126Signals small = SyntheticRun(25.0, 0.0);
+  const Fmvss126Events e = DetectEvents(small.t_s, small.steer_sw_deg, c);
+  ASSERT_TRUE(e.ok) << e.error;
+  EXPECT_FALSE(e.rate_hold_met);
+  EXPECT_GT(e.zeroing_end_s, 0.95);
+  EXPECT_LT(e.zeroing_end_s, 1.05);
+  EXPECT_NEAR(e.bos_s, 1.0 + std::asin(5.0 / 25.0) / (2.0 * kPi * 0.7), 1e-3);
+  // 40 deg holds it: the standard's own check applies.
+  const Fmvss126Signals large = SyntheticRun(40.0, 0.0);
+  EXPECT_TRUE(DetectEvents(large.t_s, large.steer_sw_deg, c).rate_hold_met);
+}
+
 TEST(Fmvss126Events, SlowSteeringHasNoZeroingRange) {
   const Fmvss126Config c;
   std::vector<double> t = Times(0.005, 6.0), steer;
