@@ -159,7 +159,15 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
     }
     if (q.Has("iso3888_margin_kmh")) {
       req.has_iso3888_margin = true;
-      req.iso3888_margin_kmh = q.Number("iso3888_margin_kmh", -100.0, 100.0, "km/h");
+      if (q.Get("iso3888_margin_kmh").is_object()) {
+        JsonObjectReader m = q.Object("iso3888_margin_kmh");
+        req.iso3888_margin_kmh = {m.Number("iso3888_1", -100.0, 100.0, "km/h"),
+                                  m.Number("iso3888_2", -100.0, 100.0, "km/h")};
+        m.Finish();
+      } else {
+        const double margin = q.Number("iso3888_margin_kmh", -100.0, 100.0, "km/h");
+        req.iso3888_margin_kmh = {margin, margin};
+      }
       if (spec.iso3888.empty()) {
         q.Fail("iso3888_margin_kmh", "needs evaluation.standard_tests.iso3888");
       }

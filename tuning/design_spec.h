@@ -26,7 +26,8 @@
 //                        fmvss126_compliant: bool, every SWD run passes in both directions (a run
 //                          that spins, peak |beta| >= 15 deg, or does not complete, fails)
 //                        iso3888_margin_kmh: number, per ISO 3888 case the highest entry speed
-//                          passed >= the uncontrolled car's + this
+//                          passed >= the uncontrolled car's + this; or {iso3888_1: number,
+//                          iso3888_2: number}, a margin per part (both required)
 //                        no_spin: "all" or [scenario names], peak |beta| below the scenario's
 //                          spin_beta_deg on every uncertainty corner
 //                        max_wheel_lock_s: number, the longest wheel lock of any scenario run and
@@ -50,6 +51,7 @@
 // The command line's --max-evals, --seed, --algorithm and --time-budget-s override `search`.
 #pragma once
 
+#include <array>
 #include <string>
 #include <utility>
 #include <vector>
@@ -69,7 +71,8 @@ struct Iso3888Case {
 struct DesignRequirements {
   bool fmvss126_compliant = false;
   bool has_iso3888_margin = false;
-  double iso3888_margin_kmh = 0.0;
+  std::array<double, 2> iso3888_margin_kmh{0.0, 0.0};  // ISO 3888-1, ISO 3888-2
+  double Iso3888MarginKmh(int part) const { return iso3888_margin_kmh[part == 2 ? 1 : 0]; }
   std::vector<std::string> no_spin;  // scenario names ("all" expanded)
   bool has_max_wheel_lock = false;
   double max_wheel_lock_s = 0.0;

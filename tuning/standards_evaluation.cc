@@ -236,7 +236,7 @@ StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) 
       const double u = uncontrolled_.iso3888_kmh[i / 2];
       const double base_kmh = std::isfinite(u) ? u : lane_.min_speed_kmh - lane_.resolution_kmh;
       const double limit =
-          std::min(base_kmh + spec_.requirements.iso3888_margin_kmh, lane_.max_speed_kmh);
+          std::min(base_kmh + spec_.requirements.Iso3888MarginKmh(c.part), lane_.max_speed_kmh);
       const double speed = limit + (i % 2 == 0 ? 0.0 : kSearchSpeedStepKmh);
       lane[i] = RunLaneChange(LaneBase(spec_.base, c.mu), spec, Part(c), speed, lane_, false);
     });
@@ -319,10 +319,10 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
       r.unit = "km/h";
       const double u = uncontrolled_.iso3888_kmh[k];
       const double floor_kmh = lane_.min_speed_kmh - lane_.resolution_kmh;
-      r.limit =
-          std::min((std::isfinite(u) ? u : floor_kmh) + q.iso3888_margin_kmh, lane_.max_speed_kmh);
+      const double margin = q.Iso3888MarginKmh(spec_.iso3888[k].part);
+      r.limit = std::min((std::isfinite(u) ? u : floor_kmh) + margin, lane_.max_speed_kmh);
       r.detail = "uncontrolled " + (std::isfinite(u) ? Number(u, 0) : std::string("< 40")) +
-                 " km/h + " + Number(q.iso3888_margin_kmh, 1);
+                 " km/h + " + Number(margin, 1);
       if (f->full) {
         const double v = f->iso3888_kmh[k];
         r.value = std::isfinite(v) ? v : floor_kmh;

@@ -66,6 +66,20 @@ TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   EXPECT_EQ(s.search.local_algorithm, "LN_BOBYQA");
 }
 
+TEST(DesignSpec, TheIso3888MarginIsOneNumberOrOnePerPart) {
+  nlohmann::json j = TinySpec();
+  j.merge_patch(nlohmann::json::parse(R"({
+    "evaluation": {"standard_tests": {"iso3888": [{"part": 1, "mu": 1}, {"part": 2, "mu": 1}]}},
+    "requirements": {"iso3888_margin_kmh": 4}})"));
+  DesignSpec s = LoadDesignSpec(Write("margin_one", j), kData);
+  EXPECT_DOUBLE_EQ(s.requirements.Iso3888MarginKmh(1), 4.0);
+  EXPECT_DOUBLE_EQ(s.requirements.Iso3888MarginKmh(2), 4.0);
+  j["requirements"]["iso3888_margin_kmh"] = {{"iso3888_1", 5.0}, {"iso3888_2", -1.0}};
+  s = LoadDesignSpec(Write("margin_each", j), kData);
+  EXPECT_DOUBLE_EQ(s.requirements.Iso3888MarginKmh(1), 5.0);
+  EXPECT_DOUBLE_EQ(s.requirements.Iso3888MarginKmh(2), -1.0);
+}
+
 TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
   EXPECT_EQ(LoadError("good", TinySpec()), "");
   struct Case {
@@ -94,6 +108,12 @@ TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
        "requirements.iso7401_yaw_gain_floor"},
       {"shipped_name", R"({"requirements": {"peak_beta_rad_nominal_plant": {"jturn_ice": 0.1}}})",
        "requirements.peak_beta_rad_nominal_plant.jturn_ice"},
+      {"margin_part", R"({"evaluation": {"standard_tests": {"iso3888": [{"part": 2, "mu": 1}]}},
+                          "requirements": {"iso3888_margin_kmh": {"iso3888_1": 5, "iso3888_3": 0}}})",
+       "requirements.iso3888_margin_kmh.iso3888_3"},
+      {"margin_missing", R"({"evaluation": {"standard_tests": {"iso3888": [{"part": 2, "mu": 1}]}},
+                             "requirements": {"iso3888_margin_kmh": {"iso3888_1": 5}}})",
+       "requirements.iso3888_margin_kmh.iso3888_2"},
       {"gain_of", R"({"evaluation": {"standard_tests": {"iso7401": {}}},
                       "requirements": {"iso7401_yaw_gain_floor": 0.8,
                                        "iso7401_yaw_gain_of": "neutral"}})",
