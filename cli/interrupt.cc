@@ -1,7 +1,5 @@
 #include "cli/interrupt.h"
 
-#include <csignal>
-
 namespace yawlab::cli {
 namespace {
 
@@ -12,8 +10,15 @@ extern "C" void OnSigint(int) { g_interrupted.store(true); }
 
 }  // namespace
 
-InterruptScope::InterruptScope() { std::signal(SIGINT, OnSigint); }
-InterruptScope::~InterruptScope() { std::signal(SIGINT, SIG_DFL); }
+InterruptScope::InterruptScope() {
+  struct sigaction action = {};
+  action.sa_handler = OnSigint;
+  action.sa_flags = SA_RESTART;  // as std::signal on glibc: a write in progress is not cut short
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, &previous_);
+}
+InterruptScope::~InterruptScope() { sigaction(SIGINT, &previous_, nullptr); }
 const std::atomic<bool>& InterruptScope::flag() { return g_interrupted; }
+void InterruptScope::Clear() { g_interrupted.store(false); }
 
 }  // namespace yawlab::cli
