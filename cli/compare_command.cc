@@ -21,8 +21,11 @@ const char kCompareHelp[] =
     "--vehicle FILE replaces every scenario's nominal vehicle (plant factors still apply).\n";
 }  // namespace
 
+const VerbOptions kCompareOptions = {{"scenario", "scenarios", "controllers", "out", "vehicle"},
+                                     {"no-plots"}};
+
 int Compare(const std::vector<std::string>& argv) {
-  const Args args(argv, {"scenario", "scenarios", "controllers", "out", "vehicle"}, {"no-plots"});
+  const Args args(argv, kCompareOptions.valued, kCompareOptions.flags);
   if (args.help()) {
     std::cout << kCompareHelp;
     return 0;

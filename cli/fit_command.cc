@@ -129,11 +129,12 @@ void WriteReport(const std::string& dir, const FitResult& result) {
 
 }  // namespace
 
+const VerbOptions kFitOptions = {{"trace", "vehicle", "free", "out", "report", "map", "loss",
+                                  "segments", "noise", "mu", "speed-mode"},
+                                 {"verbose"}};
+
 int Fit(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {"trace", "vehicle", "free", "out", "report", "map", "loss", "segments", "noise",
-                   "mu", "speed-mode"},
-                  {"verbose"});
+  const Args args(argv, kFitOptions.valued, kFitOptions.flags);
   if (args.help()) {
     std::cout << kFitHelp;
     return 0;

@@ -1,31 +1,9 @@
 // yawlab: the command. Thin: parses the verb and hands over to cli/*_command.cc.
-#include <cstdlib>
-#include <filesystem>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "cli/args.h"
 #include "cli/commands.h"
-#include "model/io/errors.h"
-
-namespace yawlab::cli {
-
-std::string DataDir() {
-  const char* env = std::getenv("YAWLAB_DATA_DIR");
-  if (env != nullptr && *env != '\0') return env;
-  // An installed command: <prefix>/bin/yawlab and <prefix>/share/yawlab/data.
-  std::error_code error;
-  const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const std::filesystem::path installed =
-        (binary.parent_path() / YAWLAB_DATA_DIR_FROM_BINARY).lexically_normal();
-    if (std::filesystem::is_directory(installed, error)) return installed.string();
-  }
-  return YAWLAB_DATA_DIR;  // a build-tree command: the source tree's data
-}
-
-}  // namespace yawlab::cli
 
 namespace {
 const char kUsage[] =
@@ -52,23 +30,11 @@ int main(int argc, char** argv) {
   }
   const std::string verb = args[0];
   args.erase(args.begin());
-  try {
-    if (verb == "simulate") return yawlab::cli::Simulate(args);
-    if (verb == "compare") return yawlab::cli::Compare(args);
-    if (verb == "fit") return yawlab::cli::Fit(args);
-    if (verb == "tune") return yawlab::cli::Tune(args);
-    if (verb == "verify") return yawlab::cli::Verify(args);
-    if (verb == "suite") return yawlab::cli::Suite(args);
+  if (!yawlab::cli::FindVerb(verb, nullptr, nullptr)) {
     std::cerr << "yawlab: unknown verb '" << verb << "'\n" << kUsage;
     return 2;
-  } catch (const yawlab::cli::UsageError& e) {
-    std::cerr << "yawlab " << verb << ": " << e.what() << "\n";
-    return 2;
-  } catch (const yawlab::InputError& e) {
-    std::cerr << "yawlab " << verb << ": " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "yawlab " << verb << ": error: " << e.what() << "\n";
-    return 2;
   }
+  const yawlab::cli::VerbOutcome outcome = yawlab::cli::RunVerb(verb, args);
+  if (!outcome.message.empty()) std::cerr << outcome.message << "\n";
+  return outcome.exit_code;
 }

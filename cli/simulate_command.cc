@@ -27,8 +27,10 @@ const char kSimulateHelp[] =
     "usage or input.\n";
 }  // namespace
 
+const VerbOptions kSimulateOptions = {{"scenario", "controller", "vehicle", "out"}, {"plot"}};
+
 int Simulate(const std::vector<std::string>& argv) {
-  const Args args(argv, {"scenario", "controller", "vehicle", "out"}, {"plot"});
+  const Args args(argv, kSimulateOptions.valued, kSimulateOptions.flags);
   if (args.help()) {
     std::cout << kSimulateHelp;
     return 0;

@@ -29,8 +29,10 @@ const char kSuiteHelp[] =
     "2 on bad usage or input.\n";
 }  // namespace
 
+const VerbOptions kSuiteOptions = {{"controller", "out", "base", "jobs", "vehicle"}, {"no-plots"}};
+
 int Suite(const std::vector<std::string>& argv) {
-  const Args args(argv, {"controller", "out", "base", "jobs", "vehicle"}, {"no-plots"});
+  const Args args(argv, kSuiteOptions.valued, kSuiteOptions.flags);
   if (args.help()) {
     std::cout << kSuiteHelp;
     return 0;

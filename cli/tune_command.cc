@@ -127,11 +127,13 @@ int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string&
 
 }  // namespace
 
+const VerbOptions kTuneOptions = {
+    {"controller", "scenarios", "uncertainty", "algorithm", "max-evals", "time-budget-s", "seed",
+     "jobs", "out", "weights", "spec", "vehicle"},
+    {"quiet", "require-verified"}};
+
 int Tune(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {"controller", "scenarios", "uncertainty", "algorithm", "max-evals",
-                   "time-budget-s", "seed", "jobs", "out", "weights", "spec", "vehicle"},
-                  {"quiet", "require-verified"});
+  const Args args(argv, kTuneOptions.valued, kTuneOptions.flags);
   if (args.help()) {
     std::cout << kTuneHelp;
     return 0;

@@ -66,11 +66,12 @@ long ParseInteger(const std::string& option, const std::string& text, long min, 
 }
 }  // namespace
 
+const VerbOptions kVerifyOptions = {{"controller", "vehicle", "uncertainty", "scenarios",
+                                     "scenario", "samples", "seed", "margin", "fhat-beta", "json"},
+                                    {"no-trajectories"}};
+
 int Verify(const std::vector<std::string>& argv) {
-  const Args args(argv,
-                  {"controller", "vehicle", "uncertainty", "scenarios", "scenario", "samples",
-                   "seed", "margin", "fhat-beta", "json"},
-                  {"no-trajectories"});
+  const Args args(argv, kVerifyOptions.valued, kVerifyOptions.flags);
   if (args.help()) {
     std::cout << kVerifyHelp;
     return 0;
