@@ -6,7 +6,7 @@ add_executable(yawlab_bench
   tune_bench.cc
 )
 target_include_directories(yawlab_bench PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(yawlab_bench PRIVATE yawlab_design yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io
+target_link_libraries(yawlab_bench PRIVATE yawlab_commands yawlab_design yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io
                                            benchmark::benchmark benchmark::benchmark_main)
 target_compile_definitions(yawlab_bench PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}")
 yawlab_warnings(yawlab_bench)

@@ -4,6 +4,7 @@
 // and quote medians; BM_Derivative is the baseline the others are ratios of.
 #include <benchmark/benchmark.h>
 
+#include "cli/simulation_run.h"
 #include "control/io/controller_io.h"
 #include "control/simulator.h"
 #include "model/dynamics.h"
@@ -86,6 +87,19 @@ void BM_ClosedLoopJTurnSlipperyMsmcDefault(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ClosedLoopJTurnSlipperyMsmcDefault)->Unit(benchmark::kMillisecond);
+
+// The same closed-loop run from its files, as `yawlab simulate` and yawlab.simulate run it
+// (cli/simulation_run.h: scenario, vehicle and controller files read every time), without writing
+// anything. bench/python_simulate_bench.py compares yawlab.simulate with this and the one above.
+void BM_SimulateFilesJTurnSlipperyMsmcDefault(benchmark::State& state) {
+  for (auto _ : state) {
+    const cli::SimulationRun run =
+        cli::RunSimulationFiles(YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json",
+                                YAWLAB_DATA_DIR "/controllers/msmc_default.json", std::nullopt);
+    benchmark::DoNotOptimize(run.result.metrics.peak_abs_beta_rad);
+  }
+}
+BENCHMARK(BM_SimulateFilesJTurnSlipperyMsmcDefault)->Unit(benchmark::kMillisecond);
 
 // The controller alone: 8000 samples of the default MSMC on the measurements of the closed-loop
 // run (recorded once), so its share of the closed-loop time can be stated.

@@ -9,6 +9,7 @@ add_library(yawlab_commands STATIC
   interrupt.cc
   run_verb.cc
   simulate_command.cc
+  simulation_run.cc
   suite_command.cc
   tune_command.cc
   verify_command.cc

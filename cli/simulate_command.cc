@@ -3,11 +3,7 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
-#include "control/io/controller_io.h"
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
-#include "model/io/vehicle_io.h"
-#include "tuning/cost.h"
+#include "cli/simulation_run.h"
 #include "validation/plot.h"
 #include "validation/report.h"
 
@@ -35,20 +31,14 @@ int Simulate(const std::vector<std::string>& argv) {
     std::cout << kSimulateHelp;
     return 0;
   }
-  Scenario scenario =
-      LoadScenario(args.Get("scenario", DataDir() + "/scenarios/jturn_slippery.json"));
-  if (args.Has("vehicle")) {
-    const std::string file = args.Get("vehicle", "");
-    scenario = WithVehicle(scenario, LoadVehicle(file), file);
-  }
-  const ControllerSpec spec = LoadControllerSpec(args.Get("controller", "none"));
+  const std::string vehicle = args.Get("vehicle", "");
+  const SimulationRun run = RunSimulationFiles(
+      args.Get("scenario", DataDir() + "/scenarios/jturn_slippery.json"),
+      args.Get("controller", "none"), args.Has("vehicle") ? std::optional(vehicle) : std::nullopt);
+  const Scenario& scenario = run.scenario;
+  const ControllerSpec& spec = run.controller;
+  const SimulationResult& result = run.result;
   const std::string out_dir = args.Get("out", "results/" + scenario.name);
-
-  SimulationOptions options;
-  options.actuator_limits = spec.limits;
-  const std::unique_ptr<Controller> controller = MakeController(spec);
-  SimulationResult result = Simulate(scenario, controller.get(), options);
-  result.controller_name = spec.name;
   WriteRunOutputs(out_dir, result, scenario);
   std::cout << SummaryText(result, scenario);
   std::cout << "wrote " << out_dir << "/trace.csv, " << out_dir << "/metrics.json\n";
