@@ -13,6 +13,7 @@ option(YAWLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(YAWLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(YAWLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(YAWLAB_FUZZ "Build the libFuzzer targets under fuzz/ (needs clang)" OFF)
+include(cmake/YawlabPython.cmake)  # YAWLAB_BUILD_PYTHON: AUTO, ON, OFF
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
@@ -52,6 +53,9 @@ add_subdirectory(control)
 add_subdirectory(tuning)
 add_subdirectory(validation)
 add_subdirectory(cli)
+if(YAWLAB_PYTHON_ENABLED)
+  add_subdirectory(python)
+endif()
 
 if(YAWLAB_SANITIZE)
   # The libraries are instrumented: whatever links them (an installed package's consumer too)

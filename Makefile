@@ -6,9 +6,12 @@ BUILD_SAN  ?= build-sanitize
 JOBS       ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
 
-# Debian 12 packages yawlab needs to build, test and plot.
+# Debian 12 packages yawlab needs to build, test and plot; the last two lines are the Python module's
+# (docs/python.md): pandas and matplotlib are optional to it, installed for its tests and examples.
 DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libgtest-dev \
-               libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox
+               libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox \
+               python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pandas \
+               python3-matplotlib
 
 BUILD_FUZZ   ?= build-fuzz
 FUZZ_SECONDS ?= 60
@@ -29,7 +32,7 @@ define install_missing
 	fi
 endef
 
-.PHONY: all deps fuzz-deps configure build test test-sanitize demo bench fuzz format clean
+.PHONY: all deps fuzz-deps configure build python test test-sanitize demo bench fuzz format clean
 
 all: build
 
@@ -44,6 +47,10 @@ configure: deps
 
 build: configure
 	cmake --build $(BUILD) -j $(JOBS)
+
+# The Python module alone, into $(BUILD)/python (PYTHONPATH=$(BUILD)/python python3 -c 'import yawlab').
+python: configure
+	cmake --build $(BUILD) -j $(JOBS) --target yawlab_python
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
