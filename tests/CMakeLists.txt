@@ -28,3 +28,14 @@ add_test(NAME install_consumer
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
 set_tests_properties(install_consumer PROPERTIES TIMEOUT 180)
+
+# The Python module (docs/python.md): pytest on tests/python with the interpreter CMake chose and
+# the package in build/python. It compares against this build's command.
+if(YAWLAB_PYTHON_ENABLED)
+  add_test(NAME python
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES
+    TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;YAWLAB_BINARY=$<TARGET_FILE:yawlab>;YAWLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
