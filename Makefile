@@ -69,8 +69,14 @@ demo: build
 	  --controllers none,data/controllers/mac_default.json,data/controllers/msmc_paper.json,data/controllers/msmc_default.json \
 	  --out results/demo
 
+# The interpreter CMake chose for the Python module (the one with numpy).
+PYTHON = $(shell sed -n 's/^Python3_EXECUTABLE:[A-Z]*=//p' $(BUILD)/CMakeCache.txt 2>/dev/null)
+
 bench: build
 	./$(BUILD)/bench/yawlab_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+	@if [ -d $(BUILD)/python/yawlab ]; then \
+	  PYTHONPATH=$(BUILD)/python $(PYTHON) bench/python_simulate_bench.py --bench $(BUILD)/bench/yawlab_bench; \
+	else echo "yawlab: no Python module in $(BUILD): bench/python_simulate_bench.py not run"; fi
 
 # libFuzzer targets for every input file kind (clang), each run for FUZZ_SECONDS.
 fuzz: fuzz-deps
