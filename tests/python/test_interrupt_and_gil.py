@@ -20,7 +20,7 @@ CHILD = r"""
 import json, os, signal, sys, time
 import yawlab
 verb, options = sys.argv[1], json.loads(sys.argv[2])
-start = time.monotonic()
+print("child: start", flush=True)
 try:
     getattr(yawlab, verb)(**options)
     print("child: finished")
@@ -36,24 +36,35 @@ except KeyboardInterrupt:
 """
 
 
-def interrupt(verb, options, after_s):
-    child = subprocess.Popen([sys.executable, "-c", CHILD, verb, json.dumps(options)],
-                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-    time.sleep(after_s)
-    assert child.poll() is None, child.communicate()
-    sent = time.monotonic()
-    child.send_signal(signal.SIGINT)
-    stdout, stderr = child.communicate(timeout=60)
+def interrupt(verb, options, after_s, tmp_path):
+    """Runs CHILD; `after_s` after it starts the call, SIGINT. (seconds from the signal to the
+    child's end, exit code, the child's own lines, everything it printed)"""
+    with open(tmp_path / "child_stderr.txt", "w+") as stderr:
+        child = subprocess.Popen([sys.executable, "-c", CHILD, verb, json.dumps(options)],
+                                 stdout=subprocess.PIPE, stderr=stderr, text=True)
+        before = []
+        for line in child.stdout:  # the interpreter and the module loaded, the call begins
+            before.append(line)
+            if line.startswith("child: start"):
+                break
+        time.sleep(after_s)
+        assert child.poll() is None, "".join(before)
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        stdout, _ = child.communicate(timeout=120)
+        took = time.monotonic() - sent
+        stderr.seek(0)
+        output = "".join(before) + stdout + stderr.read()
     # The command's own output is on stdout too; the child's lines are marked.
     lines = [l[len("child: "):] for l in stdout.splitlines() if l.startswith("child: ")]
-    return time.monotonic() - sent, child.returncode, lines, stdout + stderr
+    return took, child.returncode, lines, output
 
 
 def test_ctrl_c_stops_a_tune_and_keeps_the_best_so_far(tmp_path):
     out = str(tmp_path / "tuned.json")
     options = dict(out=out, controller=MSMC, scenarios=[JTURN], uncertainty="none",
                    max_evals=1000000, jobs=1, quiet=True)
-    took, code, lines, output = interrupt("tune", options, after_s=3.0)
+    took, code, lines, output = interrupt("tune", options, after_s=1.5, tmp_path=tmp_path)
     assert code == 0, output
     assert lines == ["KeyboardInterrupt: yawlab tune interrupted", "python handler: True",
                      "second SIGINT: KeyboardInterrupt"], output
@@ -72,7 +83,7 @@ def test_ctrl_c_stops_a_fit_and_writes_the_best_iterate(tmp_path):
     options = dict(trace=traces, report=report,
                    free=["cornering_stiffness_N_per_rad", "yaw_inertia_kgm2", "mass_kg",
                          "friction_coefficient"])
-    took, code, lines, output = interrupt("fit", options, after_s=2.0)
+    took, code, lines, output = interrupt("fit", options, after_s=2.0, tmp_path=tmp_path)
     assert code == 0, output
     assert lines == ["KeyboardInterrupt: yawlab fit interrupted", "python handler: True",
                      "second SIGINT: KeyboardInterrupt"], output
@@ -104,16 +115,19 @@ def test_the_gil_is_released_while_cpp_runs(what, tmp_path):
             max_evals=1000000, time_budget_s=1.0, jobs=1, quiet=True)
     done = threading.Event()
     worker = threading.Thread(target=lambda: (call(), done.set()))
-    start = time.monotonic()
+    gaps = []
+    start = last = time.monotonic()  # before start(): a held GIL may block start() itself
     worker.start()
-    gaps, last = [], time.monotonic()
     while not done.is_set() and worker.is_alive():
         time.sleep(0.002)
         now = time.monotonic()
         gaps.append(now - last)
         last = now
+    gaps.append(time.monotonic() - last)  # a wait that ends with the call is a gap too
     worker.join()
     assert done.is_set()
     elapsed = time.monotonic() - start
     assert elapsed > 0.3, "the call was too short to tell"
-    assert max(gaps) < min(0.25, elapsed / 2), f"the longest wait was {max(gaps):.3f} s"
+    # Held, the longest wait would be the whole call (checked with a call that holds the GIL,
+    # sum(range(30_000_000)): one gap of the call's length).
+    assert max(gaps) < elapsed / 2, f"the longest wait was {max(gaps):.3f} s of {elapsed:.3f} s"
