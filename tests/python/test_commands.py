@@ -3,6 +3,7 @@
 # and writes nothing.
 import json
 import os
+import re
 
 import pytest
 
@@ -64,8 +65,11 @@ def test_verify_returns_the_json_the_command_writes(tmp_path):
     assert isinstance(r, dict) and dict(r) == expected
     assert r.exit_code == code and r.path is None
     assert r["pass"] == (code == 0)
-    # What the command printed, the same but for the last line ("wrote FILE").
-    assert r.output.splitlines()[:-1] == stdout.splitlines()[:-1]
+    # What the command printed, the same but for the last line ("wrote FILE") and the time the
+    # verdict line gives ("verdict: PASS   [0.00 s]").
+    def printed(text):
+        return [re.sub(r"\[[0-9.]+ s\]", "[time]", line) for line in text.splitlines()[:-1]]
+    assert printed(r.output) == printed(stdout)
     assert r.output.splitlines()[-1].startswith("wrote ")
 
     kept = tmp_path / "py.json"
