@@ -59,10 +59,13 @@ struct CoordinationConfig {
 inline PhasePlaneCoefficients VehiclePhasePlane(const VehicleParamsd& p, double mu, double vx_mps) {
   const double l = p.wheelbase_m();
   const double rear_load = p.mass_kg * p.gravity_mps2 * p.cg_to_front_axle_m / l;
-  const double c_axle = 2.0 * p.cornering_stiffness_N_per_rad;
-  const double beta_max = 2.0 * std::max(mu, 0.05) * rear_load / c_axle;
+  const double c_rear_axle = 2.0 * p.rear_cornering_stiffness_N_per_rad;
+  const double beta_max = 2.0 * std::max(mu, 0.05) * rear_load / c_rear_axle;
   const double vx = std::max(vx_mps, p.min_speed_mps);
-  const double beta_dot_max = beta_max * 2.0 * c_axle / (p.mass_kg * vx);
+  // Both axles' stiffness (2 * c_axle when they are alike).
+  const double c_both_axles =
+      2.0 * p.front_cornering_stiffness_N_per_rad + 2.0 * p.rear_cornering_stiffness_N_per_rad;
+  const double beta_dot_max = beta_max * c_both_axles / (p.mass_kg * vx);
   return {1.0 / beta_dot_max, 1.0 / beta_max};
 }
 

@@ -38,7 +38,8 @@ double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, doub
                                     double vx) const {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double force = p_.mass_kg * m.ay_mps2;  // Fyf + Fyr: no yaw inertia, no yaw acceleration
-  const double c = 2.0 * p_.cornering_stiffness_N_per_rad;  // an axle: two tires
+  // An axle (two tires), the mean of the two axles: the slip angles are summed below.
+  const double c = p_.front_cornering_stiffness_N_per_rad + p_.rear_cornering_stiffness_N_per_rad;
   const double linear = c * (tan_front + tan_rear);
   if (std::abs(tan_front) + std::abs(tan_rear) < 2.0 * std::tan(config_.min_slip_angle_rad)) {
     return nan;
@@ -66,13 +67,13 @@ double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, doub
         0.5 * (front ? axle.front_N : axle.rear_N) + (IsLeft(i) ? 1.0 : -1.0) * share * transfer,
         0.0);
   }
-  const DugoffParams<double> tire{p_.cornering_stiffness_N_per_rad, p_.longitudinal_stiffness_N,
-                                  p_.road_adhesion_reduction_s_per_m};
+  const DugoffParams<double> tire_front = AxleTire(p_, true), tire_rear = AxleTire(p_, false);
   const auto total_force = [&](double mu) {
     double sum = 0.0;
     for (int i = 0; i < kNumWheels; ++i) {
       const double t = IsFront(i) ? tan_front : tan_rear;
-      sum += DugoffForces(tire, lambda[i], t, load[i], mu, vx).lateral_N;
+      sum += DugoffForces(IsFront(i) ? tire_front : tire_rear, lambda[i], t, load[i], mu, vx)
+                 .lateral_N;
     }
     return std::abs(sum);
   };

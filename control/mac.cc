@@ -77,7 +77,9 @@ AxleStiffnessEstimator::AxleStiffnessEstimator(const VehicleParamsd& nominal,
       gamma_f_(config.gamma_front_per_rad2_s),
       gamma_r_(config.gamma_rear_per_rad2_s),
       kappa_(config.normalisation_per_rad2),
-      nominal_(2.0 * nominal.cornering_stiffness_N_per_rad),
+      // One nominal for both axles: their mean (2 * C per axle for the paper's car).
+      nominal_(nominal.front_cornering_stiffness_N_per_rad +
+               nominal.rear_cornering_stiffness_N_per_rad),
       lo_(config.min_stiffness_factor * nominal_),
       hi_(config.max_stiffness_factor * nominal_) {
   Reset();

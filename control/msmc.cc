@@ -141,7 +141,7 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
       brakes_engaged_ = false;
     }
   }
-  const double c_axle = 2.0 * p_.cornering_stiffness_N_per_rad;
+  const double c_axle = 2.0 * p_.front_cornering_stiffness_N_per_rad;  // AFS steers the front
   const double u1_max = dyc_only ? 0.0 : c_axle * config_.limits.afs_max_rad;
   const double u2_max =
       afs_only || !brakes_engaged_

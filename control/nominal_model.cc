@@ -43,24 +43,24 @@ BicycleForces NominalBicycleForces(const VehicleParamsd& p, double beta_rad, dou
                                    double mu) {
   const double vx = std::max(std::abs(vx_mps), p.min_speed_mps);
   const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m;
-  const double c_axle = 2.0 * p.cornering_stiffness_N_per_rad;
+  const double c_front_axle = 2.0 * p.front_cornering_stiffness_N_per_rad;
+  const double c_rear_axle = 2.0 * p.rear_cornering_stiffness_N_per_rad;
   const AxleLoads loads = NominalAxleLoads(p, ax_mps2);
   BicycleForces out;
   out.alpha_front_rad = delta_front_rad - beta_rad - a * r_radps / vx;
   out.alpha_rear_rad = -beta_rad + b * r_radps / vx;
-  out.fy_front_N = ParabolicAxleForce(out.alpha_front_rad, c_axle, loads.front_N, mu);
-  out.fy_rear_N = ParabolicAxleForce(out.alpha_rear_rad, c_axle, loads.rear_N, mu);
+  out.fy_front_N = ParabolicAxleForce(out.alpha_front_rad, c_front_axle, loads.front_N, mu);
+  out.fy_rear_N = ParabolicAxleForce(out.alpha_rear_rad, c_rear_axle, loads.rear_N, mu);
   out.f1_radps = -r_radps + (out.fy_front_N + out.fy_rear_N) / (p.mass_kg * vx);
   out.f2_radps2 = (a * out.fy_front_N - b * out.fy_rear_N) / p.yaw_inertia_kgm2;
   return out;
 }
 
-double DugoffBrakingSlipFor(const VehicleParamsd& p, double force_magnitude_N, double load_N,
-                            double tan_alpha, double mu, double vx_mps, double cap,
+double DugoffBrakingSlipFor(const VehicleParamsd& p, bool front, double force_magnitude_N,
+                            double load_N, double tan_alpha, double mu, double vx_mps, double cap,
                             double previous) {
   if (force_magnitude_N <= 0.0 || load_N <= 0.0 || mu <= 0.0) return 0.0;
-  const DugoffParams<double> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
-                                  p.road_adhesion_reduction_s_per_m};
+  const DugoffParams<double> tire = AxleTire(p, front);
   // Braking force magnitude minus the target at slip -s (s in [0, cap]).
   const auto residual = [&](double s) {
     return -DugoffForces(tire, -s, tan_alpha, load_N, mu, vx_mps).longitudinal_N -
@@ -70,7 +70,7 @@ double DugoffBrakingSlipFor(const VehicleParamsd& p, double force_magnitude_N, d
   if (at_cap <= 0.0) return -cap;  // the cap cannot deliver it: hold the cap [decision]
   // Closed-form pure-slip inverse (no slip angle, no speed reduction): F = C*s/(1-s) while
   // F <= mu*Fz/2, else s = 1/(1 + 4*C*(1 - F/(mu*Fz))/(mu*Fz)).
-  const double c = p.longitudinal_stiffness_N, peak = mu * load_N;
+  const double c = tire.longitudinal_stiffness_N, peak = mu * load_N;
   const double f = std::min(force_magnitude_N, 0.999 * peak);
   double s = f <= 0.5 * peak ? f / (c + f) : 1.0 / (1.0 + 4.0 * c * (1.0 - f / peak) / peak);
   s = std::clamp(s, 0.0, cap);

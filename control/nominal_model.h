@@ -48,9 +48,9 @@ BicycleForces NominalBicycleForces(const VehicleParamsd& p, double beta_rad, dou
 // from the nominal Dugoff model at that wheel's load, tan(slip angle), friction and speed
 // (the inverse is monotone on lambda in [-1, 0]). Closed-form pure-slip start, then Newton steps on
 // the full combined-slip Dugoff force; `previous` (the last sample's answer, or 0) is used as the
-// start when it is closer. Returns a value in [-cap, 0].
-double DugoffBrakingSlipFor(const VehicleParamsd& p, double force_magnitude_N, double load_N,
-                            double tan_alpha, double mu, double vx_mps, double cap,
+// start when it is closer. Returns a value in [-cap, 0]. `front`: the wheel's axle (its tire).
+double DugoffBrakingSlipFor(const VehicleParamsd& p, bool front, double force_magnitude_N,
+                            double load_N, double tan_alpha, double mu, double vx_mps, double cap,
                             double previous);
 
 }  // namespace yawlab

@@ -54,8 +54,7 @@ ObserverOutput SideslipObserver::Update(const Measurement& m, double mz_brake_Nm
     const double rim = p_.wheel_radius_m * m.omega_radps[i];
     slip[k] = rim < v ? rim / v - 1.0 : 1.0 - v / rim;
   }
-  const DugoffParams<double> tire{p_.cornering_stiffness_N_per_rad, p_.longitudinal_stiffness_N,
-                                  p_.road_adhesion_reduction_s_per_m};
+  const DugoffParams<double> tire = AxleTire(p_, false);  // the rear axle
   const auto axle_force = [&](double tan_alpha) {
     return DugoffForces(tire, slip[0], tan_alpha, load[0], mu, vx).lateral_N +
            DugoffForces(tire, slip[1], tan_alpha, load[1], mu, vx).lateral_N;

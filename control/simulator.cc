@@ -1,5 +1,6 @@
 #include "control/simulator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -7,6 +8,7 @@
 #include "model/dynamics.h"
 #include "model/integrator.h"
 #include "model/reference_model.h"
+#include "model/steering_delay.h"
 #include "model/units.h"
 
 namespace yawlab {
@@ -81,7 +83,13 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   Stated x = InitialState(plant, scenario.initial_speed_mps);
   Stated k1{};
   Inputd u;
-  for (int i = 0; i < kNumWheels; ++i) u.drive_torque_Nm[i] = scenario.drive_torque_Nm;
+  // A drive torque turns the driven wheels only (VehicleParams::driven_axle).
+  const auto set_drive = [&](double torque_Nm) {
+    for (int i = 0; i < kNumWheels; ++i) {
+      u.drive_torque_Nm[i] = IsDrivenWheel(plant.driven_axle, i) ? torque_Nm : 0.0;
+    }
+  };
+  set_drive(scenario.drive_torque_Nm);
   VehicleOutputs<double> out;
   ControllerDiagnostics diagnostics;
   ActuatorCommand command;
@@ -96,8 +104,21 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   const auto steer_at = [&](double t_s) {
     return driver != nullptr ? driver_command.steer_sw_deg : scenario.steering.SteerSwDeg(t_s);
   };
+  // The steering actuator's transport delay (VehicleParams::steering_delay_s): the road-wheel
+  // command at t is the driver's steer and the AFS angle of t - delay; a steering profile is read
+  // at t - delay, a closed-loop driver's steer and the AFS angle from their histories. (Its lag is
+  // a state of the model.) Without a delay the command is the current one.
+  const double delay = plant.steering_delay_s;
+  SteeringDelayLine afs_history(delay), driver_history(delay);
+  const auto command_at = [&](double t_s, double afs_now) {
+    if (!(delay > 0.0)) return steer_at(t_s) * kPi / 180.0 / ratio + afs_now;
+    const double steer = driver != nullptr
+                             ? driver_history.Delayed(t_s)
+                             : scenario.steering.SteerSwDeg(std::max(t_s - delay, 0.0));
+    return steer * kPi / 180.0 / ratio + afs_history.Delayed(t_s);
+  };
   const auto rhs = [&](double t_stage, const Stated& s, Stated* d) {
-    u.delta_rw_rad = steer_at(t_stage) * kPi / 180.0 / ratio + afs_applied;
+    u.delta_rw_rad = command_at(t_stage, afs_applied);
     Derivative(s, u, plant, d);
   };
 
@@ -111,7 +132,8 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     const double t = k * dt;
     if (driver != nullptr) {
       driver_command = driver->Command(t, x);
-      for (int i = 0; i < kNumWheels; ++i) u.drive_torque_Nm[i] = driver_command.drive_torque_Nm;
+      set_drive(driver_command.drive_torque_Nm);
+      if (delay > 0.0) driver_history.Push(t, driver_command.steer_sw_deg);
     }
     const double steer_sw_deg = steer_at(t);
     const double delta_driver = steer_sw_deg * kPi / 180.0 / ratio;
@@ -125,7 +147,8 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
 
     // Derivative at the step start, before the controller moves the actuators: it yields what the
     // sensors read now (accelerations, wheel forces for the truth record).
-    u.delta_rw_rad = delta_driver + actuators.applied().afs_rad;
+    if (delay > 0.0) afs_history.Push(t, actuators.applied().afs_rad);
+    u.delta_rw_rad = delay > 0.0 ? command_at(t, 0.0) : delta_driver + actuators.applied().afs_rad;
     u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
     Derivative(x, u, plant, &k1, &out);
 
@@ -172,7 +195,9 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       controller->Applied(actuators.Apply(command, control_dt));
       metrics.AddControllerSample(command, diagnostics, control_dt, slip);
       // If the actuators moved, the derivative for this step uses what they now apply.
-      const double new_delta = delta_driver + actuators.applied().afs_rad;
+      if (delay > 0.0) afs_history.Push(t, actuators.applied().afs_rad);
+      const double new_delta =
+          delay > 0.0 ? command_at(t, 0.0) : delta_driver + actuators.applied().afs_rad;
       if (new_delta != u.delta_rw_rad || actuators.applied().brake_torque_Nm != u.brake_torque_Nm) {
         u.delta_rw_rad = new_delta;
         u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
@@ -197,7 +222,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       TraceRow row;
       row.t_s = t;
       row.steer_sw_deg = steer_sw_deg;
-      row.delta_rw_rad = u.delta_rw_rad;
+      row.delta_rw_rad = delta_driver + actuators.applied().afs_rad;  // the command, undelayed
       row.vx_mps = vx;
       row.vy_mps = vy;
       row.yaw_rate_radps = x[kR];

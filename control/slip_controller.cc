@@ -35,8 +35,6 @@ std::array<double, kNumWheels> SlipController::Step(double mz_Nm, const Measurem
   const double a = p_.cg_to_front_axle_m, b = p_.cg_to_rear_axle_m, half_t = 0.5 * p_.track_width_m;
   const AxleLoads axle = NominalAxleLoads(p_, m.ax_mps2);
   const double lateral_transfer = p_.mass_kg * m.ay_mps2 * p_.cg_height_m / p_.track_width_m;
-  const DugoffParams<double> tire{p_.cornering_stiffness_N_per_rad, p_.longitudinal_stiffness_N,
-                                  p_.road_adhesion_reduction_s_per_m};
   const double blend = blend_(dt_s, config_.slip_filter_time_constant_s);
 
   for (int i = 0; i < kNumWheels; ++i) {
@@ -57,7 +55,7 @@ std::array<double, kNumWheels> SlipController::Step(double mz_Nm, const Measurem
     const double v = std::max(vx + (left ? half_t : -half_t) * r, p_.min_speed_mps);
     const double force = share[i] * std::abs(mz_Nm) / half_t;  // eq. 52: |Fx_d| = 2|Mz|/T
 
-    lambda_d_raw_[i] = DugoffBrakingSlipFor(p_, force, load, tan_alpha, context.mu, vx,
+    lambda_d_raw_[i] = DugoffBrakingSlipFor(p_, IsFront(i), force, load, tan_alpha, context.mu, vx,
                                             config_.MaxSlip(i), lambda_d_raw_[i]);
     // Measured slip (eq. 15).
     const double rim = p_.wheel_radius_m * m.omega_radps[i];
@@ -72,7 +70,8 @@ std::array<double, kNumWheels> SlipController::Step(double mz_Nm, const Measurem
     const double lambda_d = lambda_d_filtered_[i];
 
     const double ft_hat =
-        DugoffForces(tire, lambda, tan_alpha, load, context.mu, vx).longitudinal_N;
+        DugoffForces(AxleTire(p_, IsFront(i)), lambda, tan_alpha, load, context.mu, vx)
+            .longitudinal_N;
     const double s3 = lambda - lambda_d;
     const double demanded = lambda_d_dot - config_.k3_per_s * std::tanh(s3 / config_.phi3) +
                             (1.0 + lambda) * m.ax_mps2 / v;

@@ -21,6 +21,10 @@
 //   slip ratio (eq. 15): Rw*omega/v - 1 when braking, 1 - v/(Rw*omega) when driving
 //   Dugoff forces (eqs. 12-14, model/tire.h); tire frame to body frame (eqs. 8-9):
 //   F_x = F_t*cos(delta) - F_s*sin(delta), F_y = F_t*sin(delta) + F_s*cos(delta)
+//   each axle has its own stiffnesses (front_/rear_cornering_stiffness_N_per_rad, ..._N)
+// Steering actuator: delta (the input) is the command after the transport delay; with
+//   steering_lag_time_constant_s = tau > 0 the road wheels turn by the state delta_l,
+//   delta_l_dot = (delta - delta_l) / tau; with tau = 0 by delta itself.
 //   lateral lag (eq. 19): F_s_dot = (F_ss - F_s) / tau, tau = RL_y / max(|v_xw|, v_min)
 //   loads (eq. 18), from the filtered ax_f, ay_f; lateral transfer dF = m*ay*h/T -
 //   ms*g*hs*sin(phi)/T
@@ -126,15 +130,19 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
       rear_static + longitudinal_transfer + (T(1.0) - front_share) * lateral_transfer,
       rear_static + longitudinal_transfer - (T(1.0) - front_share) * lateral_transfer};
 
+  // Steering actuator lag: the road wheels follow the command through a first-order lag when its
+  // time constant is positive, else exactly.
+  const bool steer_lag = p.steering_lag_time_constant_s > T(0.0);
+  const T& delta_road = steer_lag ? x[kSteerLag] : u.delta_rw_rad;
   // Steer angles with roll steer (eqs. 10-11): one sin/cos per axle.
-  const T delta_front = u.delta_rw_rad + p.front_roll_steer_rad_per_rad * phi;
+  const T delta_front = delta_road + p.front_roll_steer_rad_per_rad * phi;
   const T delta_rear = p.rear_roll_steer_rad_per_rad * phi;
   T sin_front, cos_front, sin_rear, cos_rear;
   SinCosSmall(delta_front, &sin_front, &cos_front);
   SinCosSmall(delta_rear, &sin_rear, &cos_rear);
 
-  const DugoffParams<T> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
-                             p.road_adhesion_reduction_s_per_m};
+  const DugoffParams<T> tire_front = AxleTire(p, true);
+  const DugoffParams<T> tire_rear = AxleTire(p, false);
   const T inv_relaxation_length = T(1.0) / p.relaxation_length_m;
   const T inv_wheel_inertia = T(1.0) / p.wheel_inertia_kgm2;
   T sum_fx = T(0.0), sum_fy = T(0.0);
@@ -159,7 +167,8 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
                                        : T(1.0) - speed / MaxOf(rim_speed, v_min);
 
     if (load[i] < T(0.0)) load[i] = T(0.0);
-    const TireForces<T> f = DugoffForces(tire, lambda, tan_alpha, load[i], u.mu[i], vx);
+    const TireForces<T> f =
+        DugoffForces(front ? tire_front : tire_rear, lambda, tan_alpha, load[i], u.mu[i], vx);
     const T& fs = x[kFs + i];                        // lagged lateral force (eq. 19)
     const T fx_i = f.longitudinal_N * cd - fs * sd;  // eq. 8
     const T fy_i = f.longitudinal_N * sd + fs * cd;  // eq. 9
@@ -214,6 +223,8 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   const T inv_filter_tau = T(1.0) / p.accel_filter_time_constant_s;
   (*xdot)[kAxF] = (ax - x[kAxF]) * inv_filter_tau;
   (*xdot)[kAyF] = (ay - x[kAyF]) * inv_filter_tau;
+  (*xdot)[kSteerLag] =
+      steer_lag ? (u.delta_rw_rad - x[kSteerLag]) / p.steering_lag_time_constant_s : T(0.0);
 
   if (outputs != nullptr) {
     outputs->ax_mps2 = ax;
@@ -229,7 +240,7 @@ State<T> InitialState(const VehicleParams<T>& p, const T& speed_mps) {
   x.fill(T(0.0));
   x[kVx] = speed_mps;
   for (int i = 0; i < kNumWheels; ++i) x[kOmega + i] = speed_mps / p.wheel_radius_m;
-  return x;
+  return x;  // the lagged steer starts at 0: straight ahead
 }
 
 }  // namespace yawlab

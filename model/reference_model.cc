@@ -23,9 +23,10 @@ ReferenceModel::ReferenceModel(const VehicleParamsd& nominal, double time_consta
   const VehicleParamsd& p = nominal_;
   const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m, l = a + b;
   const double m = p.mass_kg;
-  const double c = p.cornering_stiffness_N_per_rad;  // per tire, front = rear
-  k_us_ = m * (b * c - a * c) / (2.0 * l * c * c);
-  beta_k_ = a / l * m / (2.0 * c);
+  const double cf = p.front_cornering_stiffness_N_per_rad;  // per tire
+  const double cr = p.rear_cornering_stiffness_N_per_rad;
+  k_us_ = m * (b * cr - a * cf) / (2.0 * l * cf * cr);
+  beta_k_ = a / l * m / (2.0 * cr);
   if (include_roll_steer) {
     const double ms_hc = p.sprung_mass_kg * p.roll_arm_m;
     const double k_phi = ms_hc / (p.roll_stiffness_Nm_per_rad - ms_hc * p.gravity_mps2);
@@ -59,7 +60,8 @@ ReferenceOutput ReferenceModel::Step(double delta_rw_rad, double vx_mps, double 
   if (bicycle_) {
     const VehicleParamsd& p = nominal_;
     const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m;
-    const double c = 2.0 * p.cornering_stiffness_N_per_rad;  // an axle
+    const double cf = 2.0 * p.front_cornering_stiffness_N_per_rad;  // an axle
+    const double cr = 2.0 * p.rear_cornering_stiffness_N_per_rad;
     const double vx = std::max(std::abs(vx_mps), p.min_speed_mps);
     const double phi = -k_phi_ * model_ay_;
     const double alpha_f = delta_rw_rad + p.front_roll_steer_rad_per_rad * phi - beta_state_ -
@@ -69,8 +71,8 @@ ReferenceOutput ReferenceModel::Step(double delta_rw_rad, double vx_mps, double 
     // The axle forces lag their slip angles as the tires do (eq. 19, tau = RL/vx).
     const double lag = 1.0 - std::exp(-dt_s * vx / p.relaxation_length_m);
     const double fy_f = front_force_N_, fy_r = rear_force_N_;
-    front_force_N_ += lag * (c * alpha_f - front_force_N_);
-    rear_force_N_ += lag * (c * alpha_r - rear_force_N_);
+    front_force_N_ += lag * (cf * alpha_f - front_force_N_);
+    rear_force_N_ += lag * (cr * alpha_r - rear_force_N_);
     double r_dot = (a * fy_f - b * fy_r) / p.yaw_inertia_kgm2;
     double beta_dot = (fy_f + fy_r) / (p.mass_kg * vx) - yaw_rate_state_;
     const double r_max = 0.85 * mu * p.gravity_mps2 / vx;

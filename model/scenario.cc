@@ -10,9 +10,17 @@ VehicleParamsd ApplyFactors(const VehicleParamsd& params,
   for (const auto& item : factors) {
     const std::string& name = item.first;  // (a structured binding cannot be captured in C++17)
     const double factor = item.second;
+    // An old single tire key (kFieldShorthands) scales both axles' fields.
+    std::string front = name, rear;
+    for (const FieldShorthand& s : kFieldShorthands) {
+      if (name == s.name) {
+        front = s.front;
+        rear = s.rear;
+      }
+    }
     bool found = false;
     out.Visit([&](const char* field_name, double& value, const FieldInfo&) {
-      if (name == field_name) {
+      if (front == field_name || rear == field_name) {
         value *= factor;
         found = true;
       }

@@ -3,8 +3,8 @@
 //
 // The plant differs from the controller's nominal vehicle by multiplicative factors on named
 // vehicle fields (VALIDATION.md: the paper's +10 % mass, +15 % yaw inertia, -15 % tire stiffness
-// are mass_kg and sprung_mass_kg x 1.10, yaw_inertia_kgm2 x 1.15, cornering_stiffness_N_per_rad and
-// longitudinal_stiffness_N x 0.85).
+// are mass_kg and sprung_mass_kg x 1.10, yaw_inertia_kgm2 x 1.15, and each axle's
+// front_/rear_cornering_stiffness_N_per_rad and front_/rear_longitudinal_stiffness_N x 0.85).
 #pragma once
 
 #include <map>

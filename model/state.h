@@ -24,19 +24,21 @@ inline constexpr bool IsFront(int wheel) { return wheel == kFl || wheel == kFr; 
 // positive steer turn right; positive roll is right side down (a right turn rolls the body left,
 // phi < 0).
 enum StateIndex : int {
-  kX = 0,      // ground position, m
-  kY = 1,      // ground position, m (to the right of the initial heading)
-  kPsi = 2,    // heading, rad
-  kVx = 3,     // body longitudinal speed, m/s
-  kVy = 4,     // body lateral speed, m/s
-  kR = 5,      // yaw rate, rad/s
-  kPhi = 6,    // roll angle, rad
-  kP = 7,      // roll rate, rad/s
-  kOmega = 8,  // kOmega + wheel: wheel spin, rad/s
-  kFs = 12,    // kFs + wheel: lagged lateral tire force in the wheel frame, N (eq. 19)
-  kAxF = 16,   // filtered longitudinal acceleration for load transfer, m/s^2
-  kAyF = 17,   // filtered lateral acceleration for load transfer, m/s^2
-  kStateSize = 18
+  kX = 0,          // ground position, m
+  kY = 1,          // ground position, m (to the right of the initial heading)
+  kPsi = 2,        // heading, rad
+  kVx = 3,         // body longitudinal speed, m/s
+  kVy = 4,         // body lateral speed, m/s
+  kR = 5,          // yaw rate, rad/s
+  kPhi = 6,        // roll angle, rad
+  kP = 7,          // roll rate, rad/s
+  kOmega = 8,      // kOmega + wheel: wheel spin, rad/s
+  kFs = 12,        // kFs + wheel: lagged lateral tire force in the wheel frame, N (eq. 19)
+  kAxF = 16,       // filtered longitudinal acceleration for load transfer, m/s^2
+  kAyF = 17,       // filtered lateral acceleration for load transfer, m/s^2
+  kSteerLag = 18,  // front road-wheel angle behind the steering actuator's lag, rad (used only
+                   // when steering_lag_time_constant_s > 0; else it stays constant)
+  kStateSize = 19
 };
 
 inline constexpr const char* kStateNames[kStateSize] = {"x_m",
@@ -56,7 +58,8 @@ inline constexpr const char* kStateNames[kStateSize] = {"x_m",
                                                         "fs_rl_N",
                                                         "fs_rr_N",
                                                         "ax_filtered_mps2",
-                                                        "ay_filtered_mps2"};
+                                                        "ay_filtered_mps2",
+                                                        "delta_lagged_rad"};
 
 template <class T>
 using State = std::array<T, kStateSize>;
@@ -66,7 +69,10 @@ using Stated = State<double>;
 // (zero-order hold), which is how the controller and the road are sampled.
 template <class T>
 struct Input {
-  T delta_rw_rad = T(0.0);  // front road-wheel angle: driver's steer / ratio + AFS correction
+  // Front road-wheel angle command: driver's steer / ratio + AFS correction, after the steering
+  // actuator's transport delay (the caller's: it needs the command's history) and before its lag
+  // (the model's, state kSteerLag).
+  T delta_rw_rad = T(0.0);
   std::array<T, kNumWheels> drive_torque_Nm{};  // drive torque on each wheel (0 when coasting)
   std::array<T, kNumWheels> brake_torque_Nm{};  // brake torque magnitude on each wheel, >= 0
   std::array<T, kNumWheels> mu{};               // tire-road friction under each wheel

@@ -18,6 +18,8 @@
 
 #include <cmath>
 
+#include "model/vehicle_params.h"
+
 namespace yawlab {
 
 // Smallest combined slip force (N) under the square root: far below any force that matters.
@@ -37,6 +39,16 @@ struct DugoffParams {
   T longitudinal_stiffness_N;
   T road_adhesion_reduction_s_per_m;
 };
+
+// The tire of one axle of the vehicle (front: the steered axle).
+template <class T>
+DugoffParams<T> AxleTire(const VehicleParams<T>& p, bool front) {
+  return front
+             ? DugoffParams<T>{p.front_cornering_stiffness_N_per_rad,
+                               p.front_longitudinal_stiffness_N, p.road_adhesion_reduction_s_per_m}
+             : DugoffParams<T>{p.rear_cornering_stiffness_N_per_rad,
+                               p.rear_longitudinal_stiffness_N, p.road_adhesion_reduction_s_per_m};
+}
 
 // Forces of one tire at slip ratio lambda (clamped to [-1, 1]), tan of the slip angle, normal load
 // F_z >= 0 and friction mu, with vehicle speed vx_mps in the friction reduction factor.

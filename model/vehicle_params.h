@@ -26,6 +26,31 @@ struct FieldInfo {
   const char* doc;
 };
 
+// Which wheels a drive torque turns (the simulator's drive_torque_Nm, per driven wheel, and the
+// fit's prescribed-speed drive force). kAll is what yawlab has always done.
+enum class DrivenAxle : int { kFront = 0, kRear = 1, kAll = 2 };
+inline const char* DrivenAxleName(DrivenAxle axle) {
+  return axle == DrivenAxle::kFront ? "front" : axle == DrivenAxle::kRear ? "rear" : "all";
+}
+// Whether `wheel` (model/state.h order: fl, fr, rl, rr) is driven.
+inline bool IsDrivenWheel(DrivenAxle axle, int wheel) {
+  return axle == DrivenAxle::kAll || (axle == DrivenAxle::kFront) == (wheel < 2);
+}
+
+// Old keys a vehicle file (or a scenario's plant_factors) may still give: each stands for both
+// axles' fields, set to the same value (the paper's car has equal axles). Giving one together with
+// either of its axle keys is an error.
+struct FieldShorthand {
+  const char* name;
+  const char* front;
+  const char* rear;
+};
+inline constexpr FieldShorthand kFieldShorthands[] = {
+    {"cornering_stiffness_N_per_rad", "front_cornering_stiffness_N_per_rad",
+     "rear_cornering_stiffness_N_per_rad"},
+    {"longitudinal_stiffness_N", "front_longitudinal_stiffness_N",
+     "rear_longitudinal_stiffness_N"}};
+
 template <class T>
 struct VehicleParams {
   // Mass and geometry (Table 1).
@@ -40,11 +65,13 @@ struct VehicleParams {
   T roll_inertia_kgm2 = T(750.0);   // I_xx_s (I_xz_s = 0, Assumption 1)
   T wheel_radius_m = T(0.3);        // R_w
   T wheel_inertia_kgm2 = T(2.1);    // I_w
-  // Tire (Dugoff, eqs. 12-14) and tire lag (eq. 19).
-  T cornering_stiffness_N_per_rad = T(40000.0);  // C_alpha, per tire
-  T longitudinal_stiffness_N = T(50000.0);       // C_lambda, per tire (N per unit slip)
-  T road_adhesion_reduction_s_per_m = T(0.015);  // epsilon_r
-  T relaxation_length_m = T(0.3);                // RL_y
+  // Tire (Dugoff, eqs. 12-14) and tire lag (eq. 19), per axle (Table 1: the same on both).
+  T front_cornering_stiffness_N_per_rad = T(40000.0);  // C_alpha, per front tire
+  T rear_cornering_stiffness_N_per_rad = T(40000.0);   // C_alpha, per rear tire
+  T front_longitudinal_stiffness_N = T(50000.0);       // C_lambda, per front tire (N per unit slip)
+  T rear_longitudinal_stiffness_N = T(50000.0);        // C_lambda, per rear tire
+  T road_adhesion_reduction_s_per_m = T(0.015);        // epsilon_r
+  T relaxation_length_m = T(0.3);                      // RL_y
   // Roll (eqs. 4, 10, 11, 18).
   T front_roll_stiffness_ratio = T(0.444);   // K_RSF
   T front_roll_steer_rad_per_rad = T(-0.2);  // K_rsf
@@ -58,9 +85,17 @@ struct VehicleParams {
   T gravity_mps2 = T(9.81);            // g
   // Driver interface (section 4): road-wheel angle = steering-wheel angle / ratio.
   T steering_ratio = T(20.0);
+  // Steering actuator between the command (driver / ratio + AFS) and the front road wheels: a
+  // transport delay, then a first-order lag (model/dynamics.h, control/simulator.cc). Both 0 for
+  // the paper's car: the road wheels follow the command exactly.
+  T steering_delay_s = T(0.0);
+  T steering_lag_time_constant_s = T(0.0);
   // [decision] numerical constants of MODEL.md.
   T min_speed_mps = T(0.5);                  // v_min in every division by a speed
   T accel_filter_time_constant_s = T(0.02);  // first-order filter of ax, ay for load transfer
+
+  // Not a number (so not in Visit, never fitted): which axle a drive torque turns.
+  DrivenAxle driven_axle = DrivenAxle::kAll;
 
   T wheelbase_m() const { return cg_to_front_axle_m + cg_to_rear_axle_m; }
 
@@ -83,12 +118,13 @@ struct VehicleParams {
     int i = 0;
     Visit([&](const char*, const T& value, const FieldInfo&) { values[i++] = ToDouble(value); });
     VehicleParams<U> out;
+    out.driven_axle = driven_axle;
     i = 0;
     out.Visit([&](const char*, U& field, const FieldInfo&) { field = U(values[i++]); });
     return out;
   }
 
-  static constexpr int kFieldCount = 27;
+  static constexpr int kFieldCount = 31;
 
  private:
   template <class Self, class Visitor>
@@ -106,10 +142,14 @@ struct VehicleParams {
     v("wheel_radius_m", p.wheel_radius_m, FieldInfo{0.1, 1.5, "m", "wheel radius R_w"});
     v("wheel_inertia_kgm2", p.wheel_inertia_kgm2,
       FieldInfo{0.1, 100, "kg*m^2", "wheel spin inertia I_w"});
-    v("cornering_stiffness_N_per_rad", p.cornering_stiffness_N_per_rad,
-      FieldInfo{1000, 1000000, "N/rad", "cornering stiffness C_alpha per tire"});
-    v("longitudinal_stiffness_N", p.longitudinal_stiffness_N,
-      FieldInfo{1000, 2000000, "N", "longitudinal stiffness C_lambda per tire"});
+    v("front_cornering_stiffness_N_per_rad", p.front_cornering_stiffness_N_per_rad,
+      FieldInfo{1000, 1000000, "N/rad", "cornering stiffness C_alpha per front tire"});
+    v("rear_cornering_stiffness_N_per_rad", p.rear_cornering_stiffness_N_per_rad,
+      FieldInfo{1000, 1000000, "N/rad", "cornering stiffness C_alpha per rear tire"});
+    v("front_longitudinal_stiffness_N", p.front_longitudinal_stiffness_N,
+      FieldInfo{1000, 2000000, "N", "longitudinal stiffness C_lambda per front tire"});
+    v("rear_longitudinal_stiffness_N", p.rear_longitudinal_stiffness_N,
+      FieldInfo{1000, 2000000, "N", "longitudinal stiffness C_lambda per rear tire"});
     v("road_adhesion_reduction_s_per_m", p.road_adhesion_reduction_s_per_m,
       FieldInfo{0, 0.05, "s/m", "Dugoff friction reduction epsilon_r"});
     v("relaxation_length_m", p.relaxation_length_m,
@@ -131,6 +171,10 @@ struct VehicleParams {
     v("gravity_mps2", p.gravity_mps2, FieldInfo{9, 10.5, "m/s^2", "gravitational acceleration"});
     v("steering_ratio", p.steering_ratio,
       FieldInfo{1, 50, "1", "steering-wheel to road-wheel angle ratio"});
+    v("steering_delay_s", p.steering_delay_s,
+      FieldInfo{0, 0.5, "s", "steering actuator transport delay"});
+    v("steering_lag_time_constant_s", p.steering_lag_time_constant_s,
+      FieldInfo{0, 1, "s", "steering actuator first-order lag time constant"});
     v("min_speed_mps", p.min_speed_mps,
       FieldInfo{0.01, 5, "m/s", "v_min: floor of every speed in a denominator"});
     v("accel_filter_time_constant_s", p.accel_filter_time_constant_s,

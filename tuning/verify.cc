@@ -148,9 +148,8 @@ NominalWheel ControllerWheel(int i, const SlipEstimate& s) {
   const double alpha =
       front ? s.delta_front_rad - s.beta_rad - n.cg_to_front_axle_m * s.yaw_rate_radps / vx_c
             : -s.beta_rad + n.cg_to_rear_axle_m * s.yaw_rate_radps / vx_c;
-  const DugoffParams<double> tire{n.cornering_stiffness_N_per_rad, n.longitudinal_stiffness_N,
-                                  n.road_adhesion_reduction_s_per_m};
-  w.force_N = DugoffForces(tire, w.lambda, std::tan(alpha), load, s.mu, vx_c).longitudinal_N;
+  w.force_N =
+      DugoffForces(AxleTire(n, front), w.lambda, std::tan(alpha), load, s.mu, vx_c).longitudinal_N;
   return w;
 }
 
@@ -556,7 +555,7 @@ void Probe::Evaluate(const ActuatorCommand& applied) {
   in.beta_dot_radps = beta_dot;
   in.yaw_accel_radps2 = xd[kR];
   in.vx_true_mps = x[kVx];
-  const double c_axle_hat = 2.0 * n.cornering_stiffness_N_per_rad;
+  const double c_axle_hat = 2.0 * n.front_cornering_stiffness_N_per_rad;  // AFS: the front axle
   in.u1_N = c_axle_hat * applied.afs_rad;
   SlipEstimate view;  // the lower layer's view of the car (its wheel speed goes in per wheel)
   view.nominal = &n;

@@ -76,6 +76,23 @@ void ReadPlantFactors(JsonObjectReader& reader, Scenario& scenario) {
   for (const std::string& key : factors.Keys()) {
     bool known = false;
     for (const std::string& field : fields) known = known || field == key;
+    const FieldShorthand* shorthand = nullptr;
+    for (const FieldShorthand& s : kFieldShorthands) {
+      if (key == s.name) shorthand = &s;
+    }
+    if (shorthand != nullptr) {  // the old single key: the same factor on both axles
+      for (const char* axle : {shorthand->front, shorthand->rear}) {
+        if (factors.Has(axle)) {
+          factors.Fail(key, std::string("gives both axles, and '") + axle +
+                                "' gives one: use either the single key or " + shorthand->front +
+                                " and " + shorthand->rear);
+        }
+      }
+      const double factor = factors.Number(key, 0.1, 10.0);
+      scenario.plant_factors[shorthand->front] = factor;
+      scenario.plant_factors[shorthand->rear] = factor;
+      continue;
+    }
     if (!known) {
       const std::string nearest = NearestName(key, fields);
       throw InputError(reader.file() + ": unknown key '" + factors.KeyPath(key) +

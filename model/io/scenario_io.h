@@ -6,9 +6,10 @@
 //   description        string, optional
 //   vehicle            path of a vehicle file relative to the scenario file's folder (or an
 //                      embedded vehicle object, vehicle_io.h), required
-//   plant_factors      optional object {vehicle field name: factor in [0.1, 10]}; the plant
-//   (factors
-//                      applied) must pass the same range and physics checks as a vehicle file
+//   plant_factors      optional object {vehicle field name: factor in [0.1, 10]} (an old single
+//                      tire key, cornering_stiffness_N_per_rad or longitudinal_stiffness_N,
+//                      sets the factor of both axles' fields); the plant (factors applied) must
+//                      pass the same range and physics checks as a vehicle file
 //   initial_speed_mps  (0.5, 80]
 //   friction           {"type": "uniform", "friction_coefficient"}
 //                      {"type": "time_step", "friction_coefficient", "friction_after",

@@ -11,7 +11,17 @@ namespace {
 // The numerical constants at the end of the field list, which a vehicle file may leave out.
 bool HasDefault(const char* field) {
   return std::strcmp(field, "steering_ratio") == 0 || std::strcmp(field, "min_speed_mps") == 0 ||
-         std::strcmp(field, "accel_filter_time_constant_s") == 0;
+         std::strcmp(field, "accel_filter_time_constant_s") == 0 ||
+         std::strcmp(field, "steering_delay_s") == 0 ||
+         std::strcmp(field, "steering_lag_time_constant_s") == 0;
+}
+
+// The shorthand (kFieldShorthands) whose front or rear field is `field`, or nullptr.
+const FieldShorthand* ShorthandOf(const char* field) {
+  for (const FieldShorthand& s : kFieldShorthands) {
+    if (std::strcmp(field, s.front) == 0 || std::strcmp(field, s.rear) == 0) return &s;
+  }
+  return nullptr;
 }
 
 std::string WithUnit(double value, const char* unit) {
@@ -30,8 +40,22 @@ NamedVehicle ReadNamedVehicle(const nlohmann::json& value, const std::string& fi
   vehicle.description = reader.StringOr("description", "");
   JsonObjectReader params = reader.Object("params");
   const VehicleParamsd defaults;
+  // An old single key stands for both axles; with either axle key as well it is ambiguous.
+  for (const FieldShorthand& s : kFieldShorthands) {
+    if (!params.Has(s.name)) continue;
+    for (const char* axle : {s.front, s.rear}) {
+      if (params.Has(axle)) {
+        params.Fail(s.name, std::string("gives both axles, and '") + axle +
+                                "' gives one: use either the single key (both axles alike) or " +
+                                s.front + " and " + s.rear);
+      }
+    }
+  }
   vehicle.params.Visit([&](const char* name, double& field, const FieldInfo& info) {
-    if (HasDefault(name)) {
+    const FieldShorthand* shorthand = ShorthandOf(name);
+    if (shorthand != nullptr && params.Has(shorthand->name)) {
+      field = params.Number(shorthand->name, info.min, info.max, info.unit);
+    } else if (HasDefault(name)) {
       double default_value = 0.0;
       defaults.Visit([&](const char* other, const double& x, const FieldInfo&) {
         if (std::strcmp(other, name) == 0) default_value = x;
@@ -41,6 +65,12 @@ NamedVehicle ReadNamedVehicle(const nlohmann::json& value, const std::string& fi
       field = params.Number(name, info.min, info.max, info.unit);
     }
   });
+  if (params.Has("driven_axle")) {
+    const std::string axle = params.String("driven_axle", {"front", "rear", "all"});
+    vehicle.params.driven_axle = axle == "front"  ? DrivenAxle::kFront
+                                 : axle == "rear" ? DrivenAxle::kRear
+                                                  : DrivenAxle::kAll;
+  }
   params.Finish();
   reader.Finish();
   CheckVehicle(vehicle.params, file, params.key_prefix());
@@ -101,6 +131,7 @@ std::string VehicleToJson(const VehicleParamsd& params, const std::string& name,
   nlohmann::ordered_json fields = nlohmann::ordered_json::object();
   params.Visit(
       [&](const char* field, const double& value, const FieldInfo&) { fields[field] = value; });
+  fields["driven_axle"] = DrivenAxleName(params.driven_axle);
   out["params"] = std::move(fields);
   return out.dump(2) + "\n";
 }

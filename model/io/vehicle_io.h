@@ -4,8 +4,13 @@
 //    "params": {"mass_kg": 1280.0, "sprung_mass_kg": 1160.0, ...}}
 //
 // `params` has one key per field of VehicleParams::Visit, by its name. Every field is required
-// except the three numerical constants at the end of the list (steering_ratio, min_speed_mps,
-// accel_filter_time_constant_s), which default to the values in vehicle_params.h. Each value must
+// except steering_ratio, steering_delay_s, steering_lag_time_constant_s (0: no actuator dynamics)
+// and the two numerical constants at the end of the list (min_speed_mps,
+// accel_filter_time_constant_s), which default to the values in vehicle_params.h. Per-axle tire
+// keys (front_/rear_cornering_stiffness_N_per_rad, front_/rear_longitudinal_stiffness_N) may be
+// given by the old single key (cornering_stiffness_N_per_rad, longitudinal_stiffness_N) for both
+// axles alike (kFieldShorthands), never both forms. `driven_axle` ("front", "rear" or "all",
+// default "all") says which wheels a drive torque turns. Each value must
 // lie in its FieldInfo range, and the set must be physically consistent (CheckVehiclePhysics).
 // `description` is optional. Errors are InputErrors naming the file and the key path.
 #pragma once

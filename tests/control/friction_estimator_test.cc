@@ -22,8 +22,7 @@ Measurement SteadySample(const VehicleParamsd& p, double vx, double beta, double
                          double mu, FrictionEvidence* e) {
   const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m;
   const double tan_f = std::tan(delta - beta - a * r / vx), tan_r = std::tan(-beta + b * r / vx);
-  const DugoffParams<double> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
-                                  p.road_adhesion_reduction_s_per_m};
+  const DugoffParams<double> tire = AxleTire(p, true);  // both axles alike on Table 1's car
   // The estimator's loads depend on ay: iterate ay to its fixed point.
   double ay = 0.0;
   for (int it = 0; it < 50; ++it) {

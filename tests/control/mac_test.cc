@@ -38,7 +38,7 @@ Scenario LinearExcitation() {
 }
 
 double PlantAxleStiffness(const Scenario& s) {
-  return 2.0 * s.Plant().cornering_stiffness_N_per_rad;
+  return 2.0 * s.Plant().front_cornering_stiffness_N_per_rad;
 }
 
 // Runs `mac` on `s`, checking at every sample that the estimates stay within the projection
@@ -49,7 +49,7 @@ class CheckingController final : public Controller {
   std::string Name() const override { return mac_->Name(); }
   void Reset(const VehicleParamsd& vehicle) override {
     mac_->Reset(vehicle);
-    const double nominal = 2.0 * vehicle.cornering_stiffness_N_per_rad;
+    const double nominal = 2.0 * vehicle.front_cornering_stiffness_N_per_rad;
     lo_ = mac_->config().min_stiffness_factor * nominal;
     hi_ = mac_->config().max_stiffness_factor * nominal;
   }
@@ -203,7 +203,7 @@ struct SteadyState {
   double beta_rad, r_radps;
 };
 SteadyState LinearSteadyState(const VehicleParamsd& p, double vx, double delta) {
-  const double c = 2.0 * p.cornering_stiffness_N_per_rad;
+  const double c = 2.0 * p.front_cornering_stiffness_N_per_rad;
   const LinearBicycleModel s = MakeLinearBicycleModel(p, c, c, vx);
   // A*x = -E*delta.
   const double det = s.a11 * s.a22 - s.a12 * s.a21;

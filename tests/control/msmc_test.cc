@@ -43,7 +43,7 @@ AllocationProblem YawRowOnly(double rho) {
   q.g22 = 1 / izz;
   q.v1 = 0.0;
   q.v2 = -0.5;  // rad/s^2: less yaw wanted
-  q.wu1 = (rho + 1e-4) / (2 * p.cornering_stiffness_N_per_rad);
+  q.wu1 = (rho + 1e-4) / (2 * p.front_cornering_stiffness_N_per_rad);
   q.wu2 = (1 - rho + 1e-4) / (0.5 * p.track_width_m * 3000);
   q.u1_max = 7000;
   q.u2_max = 4400;
@@ -220,7 +220,7 @@ TEST(PhasePlane, TheVehicleBoundaryPassesThroughTheRearAxlesPeakSlipAngle) {
   for (double mu : {0.2, 0.4, 1.0}) {
     const PhasePlaneCoefficients c = VehiclePhasePlane(p, mu, 22.2);
     const double beta_max = 1.0 / c.beta_coefficient;
-    const double c_axle = 2.0 * p.cornering_stiffness_N_per_rad;
+    const double c_axle = 2.0 * p.front_cornering_stiffness_N_per_rad;
     EXPECT_NEAR(ParabolicAxleSlope(0.9999 * beta_max, c_axle, rear_load, mu), 0.0, 2e-4 * c_axle);
     EXPECT_GT(ParabolicAxleSlope(0.9 * beta_max, c_axle, rear_load, mu), 0.05 * c_axle);
     EXPECT_NEAR(ParabolicAxleForce(beta_max, c_axle, rear_load, mu), mu * rear_load, 1e-6);

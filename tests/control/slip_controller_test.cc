@@ -86,18 +86,19 @@ TEST(SlipController, NegativeMomentBrakesTheLeftRearAndSmallMomentsNothing) {
 
 TEST(NominalModel, DugoffInverseGivesTheAskedForceAndRespectsTheCap) {
   const VehicleParamsd p;
-  const DugoffParams<double> tire{p.cornering_stiffness_N_per_rad, p.longitudinal_stiffness_N,
-                                  p.road_adhesion_reduction_s_per_m};
+  const DugoffParams<double> tire = AxleTire(p, true);  // both axles alike on Table 1's car
   for (double tan_alpha : {0.0, 0.03, 0.08}) {
     for (double force : {100.0, 800.0, 1500.0}) {
-      const double lambda = DugoffBrakingSlipFor(p, force, 3500.0, tan_alpha, 0.9, 20.0, 0.3, 0.0);
+      const double lambda =
+          DugoffBrakingSlipFor(p, true, force, 3500.0, tan_alpha, 0.9, 20.0, 0.3, 0.0);
       ASSERT_LT(lambda, 0.0);
       const double got = -DugoffForces(tire, lambda, tan_alpha, 3500.0, 0.9, 20.0).longitudinal_N;
       EXPECT_NEAR(got, force, 1.0) << "tan_alpha " << tan_alpha;
     }
   }
   // More than the capped slip can give: the cap.
-  EXPECT_DOUBLE_EQ(DugoffBrakingSlipFor(p, 3000.0, 3500.0, 0.05, 0.4, 20.0, 0.08, 0.0), -0.08);
+  EXPECT_DOUBLE_EQ(DugoffBrakingSlipFor(p, true, 3000.0, 3500.0, 0.05, 0.4, 20.0, 0.08, 0.0),
+                   -0.08);
 }
 
 TEST(NominalModel, ParabolaPeaksAtMuFzAndItsInverseRoundTrips) {

@@ -16,7 +16,7 @@ TEST(ReferenceModel, UnsaturatedTargetsFollowEquations20To22) {
   const ReferenceModel ref(p, 0.05);
   const double vx = 20.0, delta = 0.01;
   const double a = p.cg_to_front_axle_m, b = p.cg_to_rear_axle_m, l = a + b, m = p.mass_kg;
-  const double c = p.cornering_stiffness_N_per_rad;
+  const double c = p.front_cornering_stiffness_N_per_rad;
   const double k_us = m * (b * c - a * c) / (2 * l * c * c);
   const ReferenceOutput o = ref.Targets(delta, vx, 1.0);
   EXPECT_DOUBLE_EQ(o.yaw_rate_ss_radps, vx / (l + k_us * vx * vx) * delta);

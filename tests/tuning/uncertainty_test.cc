@@ -21,12 +21,12 @@ TEST(Uncertainty, ShippedSetIsTheEightCornersOfTuningMd) {
   const auto ranges = set.FactorRanges();
   EXPECT_DOUBLE_EQ(ranges.at("mass_kg").second, 1.1);
   EXPECT_DOUBLE_EQ(ranges.at("yaw_inertia_kgm2").second, 1.15);
-  EXPECT_DOUBLE_EQ(ranges.at("cornering_stiffness_N_per_rad").first, 0.85);
+  EXPECT_DOUBLE_EQ(ranges.at("front_cornering_stiffness_N_per_rad").first, 0.85);
   EXPECT_DOUBLE_EQ(set.FrictionOffsetRange().first, -0.1);
   const Scenario s = LoadScenario(Data("scenarios/jturn_slippery.json"));
   const Scenario on = ApplyCorner(s, set.corners[7]);  // tire -15 % at mu - 0.1
   EXPECT_NEAR(on.friction.mu, 0.3, 1e-12);
-  EXPECT_NEAR(on.Plant().cornering_stiffness_N_per_rad, 0.85 * 40000, 1e-9);
+  EXPECT_NEAR(on.Plant().front_cornering_stiffness_N_per_rad, 0.85 * 40000, 1e-9);
   EXPECT_DOUBLE_EQ(on.Plant().mass_kg, 1280.0);  // the corner replaces the scenario's factors
 }
 

@@ -47,7 +47,7 @@ UncertaintySet Corners(const std::string& json) {
 const char kNominalOnly[] =
     R"({"name": "nominal_only", "corners": [{"name": "nominal", "plant_factors": {}}]})";
 const char kStiffnessOnly[] = R"({"name": "stiffness", "corners": [{"name": "tire_stiffness-15%",
-    "plant_factors": {"cornering_stiffness_N_per_rad": 0.85, "longitudinal_stiffness_N": 0.85}}]})";
+    "plant_factors": {"front_cornering_stiffness_N_per_rad": 0.85, "rear_cornering_stiffness_N_per_rad": 0.85, "front_longitudinal_stiffness_N": 0.85, "rear_longitudinal_stiffness_N": 0.85}}]})";
 
 // Runs `yawlab verify ARGUMENTS`; returns its exit code, stdout then stderr in *out.
 int RunVerify(const std::string& arguments, std::string* out) {
@@ -213,7 +213,7 @@ TEST(Verify, MaximaOverCornersAreTheMaximaOfTheCorners) {
   const VerifyReport both = VerifyGains(Start(), PaperScenarios(), Corners(R"({"name": "both",
       "corners": [{"name": "nominal", "plant_factors": {}},
                   {"name": "tire_stiffness-15%", "plant_factors": {
-                      "cornering_stiffness_N_per_rad": 0.85, "longitudinal_stiffness_N": 0.85}}]})"),
+                      "front_cornering_stiffness_N_per_rad": 0.85, "rear_cornering_stiffness_N_per_rad": 0.85, "front_longitudinal_stiffness_N": 0.85, "rear_longitudinal_stiffness_N": 0.85}}]})"),
                                         o);
   EXPECT_LT(nominal.surfaces[0].l_f, stiff.surfaces[0].l_f);
   for (int j = 0; j < 3; ++j) {
@@ -226,8 +226,10 @@ TEST(Verify, MaximaOverCornersAreTheMaximaOfTheCorners) {
 TEST(Verify, DeltaIsExactlyZeroWhenTheCornerKeepsMassAndInertia) {
   const UncertaintySet set = Corners(R"({"name": "no_mass", "corners": [
       {"name": "nominal", "plant_factors": {}},
-      {"name": "tire_stiffness-15%", "plant_factors": {"cornering_stiffness_N_per_rad": 0.85,
-                                                        "longitudinal_stiffness_N": 0.85}},
+      {"name": "tire_stiffness-15%", "plant_factors": {"front_cornering_stiffness_N_per_rad": 0.85,
+                                                        "rear_cornering_stiffness_N_per_rad": 0.85,
+                                                        "front_longitudinal_stiffness_N": 0.85,
+                                                        "rear_longitudinal_stiffness_N": 0.85}},
       {"name": "nominal_mu-0.1", "plant_factors": {}, "friction_offset": -0.1}]})");
   VerifyOptions o;
   o.samples = 200;

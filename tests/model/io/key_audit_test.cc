@@ -202,6 +202,8 @@ std::vector<Edit> VehicleEdits(const std::string& prefix) {
   VehicleParamsd().Visit([&](const char* name, const double&, const FieldInfo& info) {
     AddNumber(&edits, prefix + "params." + name, info.min, info.max);
   });
+  AddString(&edits, prefix + "params.driven_axle");
+  edits.push_back({prefix + "params.driven_axle", "rwd"});
   return edits;
 }
 

@@ -37,15 +37,17 @@ void ExpectPaperPlantFactors(const Scenario& s) {
   const std::map<std::string, double> expected = {{"mass_kg", 1.10},
                                                   {"sprung_mass_kg", 1.10},
                                                   {"yaw_inertia_kgm2", 1.15},
-                                                  {"cornering_stiffness_N_per_rad", 0.85},
-                                                  {"longitudinal_stiffness_N", 0.85}};
+                                                  {"front_cornering_stiffness_N_per_rad", 0.85},
+                                                  {"rear_cornering_stiffness_N_per_rad", 0.85},
+                                                  {"front_longitudinal_stiffness_N", 0.85},
+                                                  {"rear_longitudinal_stiffness_N", 0.85}};
   EXPECT_EQ(s.plant_factors, expected);
   const VehicleParamsd plant = s.Plant();
   EXPECT_DOUBLE_EQ(plant.mass_kg, 1408.0);
   EXPECT_DOUBLE_EQ(plant.sprung_mass_kg, 1276.0);
   EXPECT_DOUBLE_EQ(plant.yaw_inertia_kgm2, 2875.0);
-  EXPECT_DOUBLE_EQ(plant.cornering_stiffness_N_per_rad, 34000.0);
-  EXPECT_DOUBLE_EQ(plant.longitudinal_stiffness_N, 42500.0);
+  EXPECT_DOUBLE_EQ(plant.front_cornering_stiffness_N_per_rad, 34000.0);
+  EXPECT_DOUBLE_EQ(plant.front_longitudinal_stiffness_N, 42500.0);
   EXPECT_EQ(plant.roll_inertia_kgm2, 750.0);
 }
 

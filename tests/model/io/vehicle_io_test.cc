@@ -62,8 +62,8 @@ TEST(VehicleIoTest, PaperSedanIsTable1) {
   EXPECT_EQ(p.cg_to_rear_axle_m, 1.217);
   EXPECT_EQ(p.yaw_inertia_kgm2, 2500.0);
   EXPECT_EQ(p.roll_inertia_kgm2, 750.0);
-  EXPECT_EQ(p.cornering_stiffness_N_per_rad, 40000.0);
-  EXPECT_EQ(p.longitudinal_stiffness_N, 50000.0);
+  EXPECT_EQ(p.front_cornering_stiffness_N_per_rad, 40000.0);
+  EXPECT_EQ(p.front_longitudinal_stiffness_N, 50000.0);
   EXPECT_EQ(p.front_roll_stiffness_ratio, 0.444);
   EXPECT_EQ(p.front_roll_steer_rad_per_rad, -0.2);
   EXPECT_EQ(p.roll_damping_Nms_per_rad, 2600.0);
@@ -114,7 +114,8 @@ TEST(VehicleIoTest, EveryOtherFieldIsRequired) {
   VehicleParamsd{}.Visit([&](const char* name, const double&, const FieldInfo& info) {
     const std::string field = name;
     if (field == "steering_ratio" || field == "min_speed_mps" ||
-        field == "accel_filter_time_constant_s") {
+        field == "accel_filter_time_constant_s" || field == "steering_delay_s" ||
+        field == "steering_lag_time_constant_s") {
       return;
     }
     json j = PaperSedanJson();
@@ -222,6 +223,64 @@ TEST(VehicleIoTest, CheckVehicleOnAPlant) {
                "s.json: key 'plant_factors.gravity_mps2': the plant's gravity_mps2 = 14.7 "
                "m/s^2 is outside [9, 10.5]"));
   EXPECT_NO_THROW(CheckVehicle(VehicleParamsd{}, "s.json", "params"));
+}
+
+// The per-axle tire keys (issue #10): the old single keys still load, as both axles alike.
+TEST(VehicleIoTest, OldSingleTireKeysSetBothAxles) {
+  json j = PaperSedanJson();
+  json& params = j["params"];
+  for (const char* axle : {"front_", "rear_"}) {
+    params.erase(std::string(axle) + "cornering_stiffness_N_per_rad");
+    params.erase(std::string(axle) + "longitudinal_stiffness_N");
+  }
+  params["cornering_stiffness_N_per_rad"] = 31000.0;
+  params["longitudinal_stiffness_N"] = 52000.0;
+  const VehicleParamsd p = ReadVehicle(j, "old.json");
+  EXPECT_EQ(p.front_cornering_stiffness_N_per_rad, 31000.0);
+  EXPECT_EQ(p.rear_cornering_stiffness_N_per_rad, 31000.0);
+  EXPECT_EQ(p.front_longitudinal_stiffness_N, 52000.0);
+  EXPECT_EQ(p.rear_longitudinal_stiffness_N, 52000.0);
+  // A file is written with the per-axle keys only.
+  const std::string text = VehicleToJson(p, "old", "");
+  EXPECT_FALSE(Contains(text, "\"cornering_stiffness_N_per_rad\""));
+  EXPECT_TRUE(Contains(text, "\"rear_cornering_stiffness_N_per_rad\": 31000.0"));
+}
+
+TEST(VehicleIoTest, SingleAndAxleTireKeysTogetherAreAnErrorNamingBoth) {
+  json j = PaperSedanJson();
+  j["params"]["cornering_stiffness_N_per_rad"] = 40000.0;
+  const std::string e = ErrorReading(j);
+  EXPECT_TRUE(Contains(e, "car.json: key 'params.cornering_stiffness_N_per_rad'")) << e;
+  EXPECT_TRUE(Contains(e, "front_cornering_stiffness_N_per_rad")) << e;
+}
+
+TEST(VehicleIoTest, MissingAxleKeyIsNamed) {
+  json j = PaperSedanJson();
+  j["params"].erase("rear_cornering_stiffness_N_per_rad");
+  const std::string e = ErrorReading(j);
+  EXPECT_TRUE(Contains(e, "params.rear_cornering_stiffness_N_per_rad")) << e;
+}
+
+TEST(VehicleIoTest, SteeringActuatorAndDrivenAxleDefaultAndRoundTrip) {
+  const VehicleParamsd paper = LoadVehicle(kPaperSedan);
+  EXPECT_EQ(paper.steering_delay_s, 0.0);
+  EXPECT_EQ(paper.steering_lag_time_constant_s, 0.0);
+  EXPECT_EQ(paper.driven_axle, DrivenAxle::kAll);
+  json j = PaperSedanJson();
+  j["params"]["steering_delay_s"] = 0.05;
+  j["params"]["steering_lag_time_constant_s"] = 0.08;
+  j["params"]["driven_axle"] = "rear";
+  const VehicleParamsd p = ReadVehicle(j, "car.json");
+  EXPECT_EQ(p.steering_delay_s, 0.05);
+  EXPECT_EQ(p.steering_lag_time_constant_s, 0.08);
+  EXPECT_EQ(p.driven_axle, DrivenAxle::kRear);
+  const VehicleParamsd back = ReadVehicle(json::parse(VehicleToJson(p, "x", "")), "x.json");
+  ExpectSameFields(p, back);
+  EXPECT_EQ(back.driven_axle, DrivenAxle::kRear);
+  j["params"]["driven_axle"] = "rwd";
+  const std::string e = ErrorReading(j);
+  EXPECT_TRUE(Contains(e, "params.driven_axle")) << e;
+  EXPECT_TRUE(Contains(e, "rear")) << e;
 }
 
 }  // namespace
