@@ -13,6 +13,7 @@
 #include "model/io/atomic_file.h"
 #include "model/io/vehicle_io.h"
 #include "tuning/fit.h"
+#include "tuning/fit_data_checks.h"
 #include "validation/plot.h"
 
 namespace yawlab::cli {
@@ -22,7 +23,9 @@ const char kFitHelp[] =
     "usage: yawlab fit [--trace FILE.csv[,FILE.csv...]] [--vehicle FILE] [--free NAME,NAME...]\n"
     "                  [--out FILE] [--report DIR] [--map LOG=OURS,...] [--loss huber|none]\n"
     "                  [--segments N] [--noise CHANNEL=SIGMA,...] [--mu MU]\n"
-    "                  [--speed-mode auto|prescribed|torques] [--verbose]\n"
+    "                  [--speed-mode auto|prescribed|torques] [--min-r2 R2] [--max-step-s H]\n"
+    "                  [--no-data-checks]\n"
+    "                  [--verbose]\n"
     "Fits the named vehicle parameters (and friction_coefficient, the road's) to measured\n"
     "traces by running the 8-DOF model on them (Ceres, automatic derivatives, multiple\n"
     "shooting), or with no --free reports how well the model reproduces them.\n"
@@ -36,7 +39,11 @@ const char kFitHelp[] =
     "friction_coefficient\n"
     "  --out FILE        write the fitted vehicle file (atomically)\n"
     "  --report DIR      write report.md, fit.json, the curves CSV and a PNG per channel\n"
-    "  --map LOG=OURS    rename a log's columns to ours (e.g. YawRate=yaw_rate_radps,time=t_s)\n"
+    "  --map LOG=OURS    rename a log's columns to ours (e.g. YawRate=yaw_rate_radps,time=t_s);\n"
+    "                    LOG[UNIT] converts from the log's unit (Speed[km/h]=vx_mps,\n"
+    "                    YawRate[deg/s]=yaw_rate_radps, LatAcc[g]=ay_mps2, "
+    "Steer[deg]=delta_rw_rad)\n"
+    "                    and -LOG flips the sign (-YawRate=yaw_rate_radps)\n"
     "  --loss            huber (robust to outliers, threshold 1.345 sigma) or none (default)\n"
     "  --segments N      multiple-shooting segments per trace (default: one per started 8 s;\n"
     "                    1 = single shooting)\n"
@@ -46,12 +53,19 @@ const char kFitHelp[] =
     "  --speed-mode      auto (default: brake torques as inputs if the trace has all four\n"
     "                    brake_*_Nm columns, else the measured speed prescribed), prescribed,\n"
     "                    torques\n"
-    "  --verbose         Ceres' iteration log\n"
+    "  --max-step-s H    RK4 sub-step bound (default 0.001 s); a coarser step is faster, and in\n"
+    "                    prescribed-speed mode the wheel spin is slowed to stay stable at it\n"
+    "  --min-r2 R2       quality gate: every fitted channel's R^2 at least this (default 0.8)\n"
+    "  --no-data-checks  skip the unit and sign checks of the traces' kinematics\n"
+    "  --verbose         Ceres' iteration log (progress goes to stderr for any solve > 1 s)\n"
     "Ctrl-C ends the solve at the next iteration and writes the best iterate (marked "
     "interrupted).\n"
-    "Exit code: 0 done (warnings such as a rank-deficient covariance go to stderr), 1 the solver\n"
-    "failed, the fitted model diverged or fails the vehicle checks (then --out is not written),\n"
-    "or the fit was interrupted; 2 bad usage or input.\n";
+    "Before fitting, each trace's kinematics are checked (ay against vx*r + dvy/dt, the yaw rate\n"
+    "against the steering): a unit or sign mistake exits 2 naming it and its factor.\n"
+    "Exit code: 0 done (warnings such as a poorly determined parameter go to stderr); 1 the\n"
+    "quality gate failed (a channel's R^2 < --min-r2, a parameter at a bound, an unidentifiable\n"
+    "direction), the solver failed, the fitted model diverged or fails the vehicle checks (then\n"
+    "--out is not written; the report is), or the fit was interrupted; 2 bad usage or input.\n";
 
 double ParseNumber(const std::string& option, const std::string& text) {
   char* end = nullptr;
@@ -132,8 +146,8 @@ void WriteReport(const std::string& dir, const FitResult& result) {
 int Fit(const std::vector<std::string>& argv) {
   const Args args(argv,
                   {"trace", "vehicle", "free", "out", "report", "map", "loss", "segments", "noise",
-                   "mu", "speed-mode"},
-                  {"verbose"});
+                   "mu", "speed-mode", "min-r2", "max-step-s"},
+                  {"verbose", "no-data-checks"});
   if (args.help()) {
     std::cout << kFitHelp;
     return 0;
@@ -168,6 +182,20 @@ int Fit(const std::vector<std::string>& argv) {
     throw UsageError("--speed-mode: expected auto, prescribed or torques, got '" + mode + "'");
   }
   options.verbose = args.Flag("verbose");
+  if (args.Has("max-step-s")) {
+    options.max_step_s = ParseNumber("max-step-s", args.Get("max-step-s", ""));
+    if (!(options.max_step_s >= 1e-4 && options.max_step_s <= 0.05)) {
+      throw UsageError("--max-step-s: expected a step in [0.0001, 0.05] s, got '" +
+                       args.Get("max-step-s", "") + "'");
+    }
+  }
+  if (args.Has("min-r2")) {
+    options.min_r2 = ParseNumber("min-r2", args.Get("min-r2", ""));
+    if (!(options.min_r2 <= 1.0)) {
+      throw UsageError("--min-r2: expected a number <= 1 (R^2 of a perfect fit), got '" +
+                       args.Get("min-r2", "") + "'");
+    }
+  }
   const std::map<std::string, std::string> column_map = ParsePairs("map", args.Get("map", ""));
 
   const std::vector<std::string> files =
@@ -177,6 +205,10 @@ int Fit(const std::vector<std::string>& argv) {
   for (const std::string& f : files) traces.push_back(LoadFitTrace(f, column_map));
   const std::string vehicle_file = args.Get("vehicle", DataDir() + "/vehicles/paper_sedan.json");
   const NamedVehicle start = LoadNamedVehicle(vehicle_file);
+  // Units and signs first: a log in km/h or ISO 8855 signs fits confidently and wrongly.
+  if (!args.Flag("no-data-checks")) {
+    for (const FitTrace& t : traces) RequireConsistentTrace(t, start.params);
+  }
 
   // The destinations are checked (and their folders made) before the fit, not after it.
   if (args.Has("out") && !options.free.empty()) PrepareOutputFile(args.Get("out", ""));
@@ -199,6 +231,9 @@ int Fit(const std::vector<std::string>& argv) {
   std::string refused;
   if (result.solved && !result.ok) {
     refused = "the fit failed (" + result.termination + ")";
+  } else if (result.solved && !result.gate_passed) {
+    refused = "the fit fails the quality gate (" + std::to_string(result.gate_failures.size()) +
+              " reason(s), above)";
   } else if (result.solved) {
     try {
       CheckVehicle(result.vehicle, args.Get("out", "fitted vehicle"), "params",

@@ -12,6 +12,11 @@ yawlab_warnings(yawlab_uncertainty)
 add_library(yawlab_tuning
   cost.cc
   fit.cc
+  fit_data_checks.cc
+  fit_quality.cc
+  fit_report.cc
+  fit_synthetic.cc
+  fit_trace.cc
   tune.cc
   verify.cc
 )

@@ -21,16 +21,22 @@
 #include "model/integrator.h"
 #include "model/io/json_reader.h"
 #include "model/units.h"
+#include "tuning/fit_inputs.h"
+#include "tuning/fit_internal.h"
+#include "tuning/fit_quality.h"
 
 namespace yawlab {
+
+using namespace fit_internal;  // NOLINT: the fit's shared helpers
+
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // FitOptions::segments = 0: one segment per started 8 s. Segments cost Jacobian work (each adds
 // an initial state, and the continuation a second solve): the 8 s acceptance fit takes 6 Jacobians
 // single-shot and 9 with two segments, which the second core only wins back when it is idle.
 constexpr double kAutoSegment_s = 8.0;
 constexpr int kMinSegmentRows = 10;
+constexpr double kFreeLagStart_s = 0.02;        // a free steering lag that starts at 0 starts here
 constexpr double kContinuityTolerance1 = 1e-3;  // first solve (see Solve)
 constexpr double kContinuityTolerance = 1e-4;   // final solve and covariance
 constexpr double kPriorSigma = 1.0;             // first-segment prior, in state scales
@@ -40,23 +46,6 @@ constexpr double kNullSpaceWeight = 0.01;       // a parameter "in the null spac
 // Covariance (DENSE_SVD): rank-deficient when sigma_min / sigma_max < sqrt(this).
 constexpr double kMinReciprocalConditionNumber = 1e-14;
 
-// ---------------------------------------------------------------------------------------------
-// Channels and columns.
-
-struct ChannelSpec {
-  const char* column;
-  const char* unit;
-};
-constexpr ChannelSpec kChannels[kNumFitChannels] = {
-    {"yaw_rate_radps", "rad/s"}, {"ay_mps2", "m/s^2"},        {"beta_rad", "rad"},
-    {"roll_rad", "rad"},         {"omega_fl_radps", "rad/s"}, {"omega_fr_radps", "rad/s"},
-    {"omega_rl_radps", "rad/s"}, {"omega_rr_radps", "rad/s"}, {"vx_mps", "m/s"},
-    {"ax_mps2", "m/s^2"}};
-constexpr const char* kBrakeColumns[kNumWheels] = {"brake_fl_Nm", "brake_fr_Nm", "brake_rl_Nm",
-                                                   "brake_rr_Nm"};
-
-FitChannel ChannelAt(int i) { return static_cast<FitChannel>(i); }
-
 // A state the fit treats as an unknown at a segment start, and its typical magnitude (the unit of
 // its parameter coordinate, of its prior and, times kContinuityTolerance, of its continuity).
 struct StateSlot {
@@ -65,7 +54,8 @@ struct StateSlot {
 };
 
 // In prescribed-speed mode vx is an input, not an unknown.
-std::vector<StateSlot> FreeStates(bool torques) {
+// With the steering actuator's lag in play, its state (the lagged road-wheel angle) is one too.
+std::vector<StateSlot> FreeStates(bool torques, bool steer_lag) {
   std::vector<StateSlot> slots;
   if (torques) slots.push_back({kVx, 10.0});
   slots.push_back({kVy, 0.1});
@@ -76,14 +66,8 @@ std::vector<StateSlot> FreeStates(bool torques) {
   for (int i = 0; i < kNumWheels; ++i) slots.push_back({kFs + i, 1000.0});
   slots.push_back({kAxF, 1.0});
   slots.push_back({kAyF, 1.0});
+  if (steer_lag) slots.push_back({kSteerLag, 0.01});
   return slots;
-}
-
-std::string Format(double value, int digits = 6) {
-  if (!std::isfinite(value)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
-  return buf;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -92,7 +76,8 @@ std::string Format(double value, int digits = 6) {
 struct FreeParameter {
   std::string name;
   std::string unit;
-  int field = -1;  // index in VehicleParams::Visit order; -1 = friction
+  int field = -1;   // index in VehicleParams::Visit order; -1 = friction
+  int field2 = -1;  // a shorthand's second field (the rear axle), tied to `field`; else -1
   double start = 0;
   double scale = 1;             // theta = value / scale
   double lower = 0, upper = 0;  // physical bounds
@@ -150,6 +135,12 @@ struct PreparedTrace {
   std::vector<double> dvx;         // per row interval: prescribed vx slope
   std::vector<int> segment_start;  // N + 1 rows; the last is the final row
   std::vector<StateSlot> slots;
+  bool steer_delay = false;  // the steering actuator's delay is free or non-zero
+  bool steer_lag = false;    // ... and its lag
+  // Prescribed speed: the wheels' spin inertia is multiplied by this (>= 1) so that the stiff spin
+  // dynamics stay stable at the RK4 sub-step (PrepareTrace); the torques the speed implies use the
+  // same inertia, so the slip each wheel settles at is unchanged.
+  double wheel_inertia_scale = 1.0;
   int rows() const { return static_cast<int>(trace->t_s.size()); }
   int segments() const { return static_cast<int>(segment_start.size()) - 1; }
   int ns() const { return static_cast<int>(slots.size()); }
@@ -205,17 +196,26 @@ std::vector<double> ZFromState(const PreparedTrace& tr, const Stated& x) {
 // at rows first..last-1, and at `last` too if `evaluate_last`. False if the state turns
 // non-finite. The same code on double (simulations) and on ceres::Jet (derivatives).
 template <class T, class OnRow>
-bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p, const T& mu_value, int first,
-                   int last, bool evaluate_last, State<T>* x, OnRow&& on_row) {
+bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p_in, const T& mu_value,
+                   int first, int last, bool evaluate_last, State<T>* x, OnRow&& on_row) {
   const FitTrace& f = *tr.trace;
-  const T steer_scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p.steering_ratio;
+  const T steer_scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p_in.steering_ratio;
+  VehicleParams<T> p_scaled;
+  if (tr.wheel_inertia_scale != 1.0) {
+    p_scaled = p_in;
+    p_scaled.wheel_inertia_kgm2 *= T(tr.wheel_inertia_scale);
+  }
+  const VehicleParams<T>& p = tr.wheel_inertia_scale != 1.0 ? p_scaled : p_in;
   Input<T> u;
   State<T> k1;
   VehicleOutputs<T> out;
   double s0 = 0, s1 = 0, t0 = 0, inv_dt = 0, dvx = 0;
   std::array<double, kNumWheels> b0{}, b1{};
-  const auto set_inputs = [&](double frac) {
-    u.delta_rw_rad = steer_scale * T(s0 + frac * (s1 - s0));
+  const auto set_inputs = [&](double t_s) {
+    const double frac = (t_s - t0) * inv_dt;
+    u.delta_rw_rad = tr.steer_delay
+                         ? steer_scale * DelayedSteer(f.t_s, f.steer, t_s, p.steering_delay_s)
+                         : steer_scale * T(s0 + frac * (s1 - s0));
     if (tr.torques) {
       for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(b0[i] + frac * (b1[i] - b0[i]));
     }
@@ -226,8 +226,15 @@ bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p, const T& 
     (*d)[kY] = T(0.0);
     (*d)[kPsi] = T(0.0);
   };
+  // Prescribed speed: the drive and brake torques the measured speed implies (fit_inputs.h).
+  const auto set_torques = [&](const State<T>& s) {
+    if (!tr.torques) {
+      PrescribedSpeedTorques(s, tr.steer_lag ? s[kSteerLag] : u.delta_rw_rad, dvx, p, &u);
+    }
+  };
   const auto rhs = [&](const T& t, const State<T>& s, State<T>* d) {
-    set_inputs((ToDouble(t) - t0) * inv_dt);
+    set_inputs(ToDouble(t));
+    set_torques(s);
     Derivative(s, u, p, d);
     finish(d);
   };
@@ -246,8 +253,10 @@ bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p, const T& 
         b1[i] = step ? f.brake_Nm[i][k + 1] : b0[i];
       }
     }
-    dvx = step && !tr.torques ? tr.dvx[k] : 0.0;
-    set_inputs(0.0);
+    // (At the last row: the last interval's slope, for the implied torques.)
+    dvx = tr.torques ? 0.0 : (step ? tr.dvx[k] : (k > 0 ? tr.dvx[k - 1] : 0.0));
+    set_inputs(t0);
+    set_torques(*x);
     Derivative(*x, u, p, &k1, &out);
     finish(&k1);
     on_row(k, *x, out);
@@ -318,12 +327,18 @@ Stated GuessState(const PreparedTrace& tr, const VehicleParamsd& p, double mu, i
   Stated x = InitialState(p, std::max(vx, 1.0));
   x[kVx] = vx;
   if (std::isfinite(measured(FitChannel::kYawRate))) x[kR] = measured(FitChannel::kYawRate);
-  if (std::isfinite(measured(FitChannel::kBeta)))
+  if (std::isfinite(measured(FitChannel::kBeta))) {
     x[kVy] = vx * std::tan(measured(FitChannel::kBeta));
+  } else if (!f.vy_mps.empty() && std::isfinite(f.vy_mps[row])) {
+    x[kVy] = f.vy_mps[row];
+  }
   if (std::isfinite(measured(FitChannel::kRoll))) x[kPhi] = measured(FitChannel::kRoll);
   Inputd u;
   const double scale = f.steer_is_road_wheel ? 1.0 : kPi / 180.0 / p.steering_ratio;
-  u.delta_rw_rad = f.steer[row] * scale;
+  u.delta_rw_rad = (tr.steer_delay ? DelayedSteer(f.t_s, f.steer, f.t_s[row], p.steering_delay_s)
+                                   : f.steer[row]) *
+                   scale;
+  x[kSteerLag] = u.delta_rw_rad;  // the actuator settled
   for (double& m : u.mu) m = tr.mu_from_column ? f.mu[row] : mu;
   if (tr.torques) {
     for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = f.brake_Nm[i][row];
@@ -461,32 +476,6 @@ class SegmentCost final : public ceres::CostFunction {
 // ---------------------------------------------------------------------------------------------
 // Input checks.
 
-std::vector<std::string> ChannelColumns() {
-  std::vector<std::string> out;
-  for (const ChannelSpec& c : kChannels) out.push_back(c.column);
-  return out;
-}
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string out;
-  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
-  return out;
-}
-
-// " (did you mean 'X'?)" for the nearest candidate, or "". A name with a typo and without its
-// unit suffix (`cornering_stifness`) is matched against the candidates cut to its length.
-std::string Suggest(const std::string& name, const std::vector<std::string>& candidates) {
-  std::string nearest = NearestName(name, candidates);
-  if (nearest.empty() && name.size() >= 4) {
-    std::vector<std::string> heads;
-    for (const std::string& c : candidates) heads.push_back(c.substr(0, name.size()));
-    const std::string head = NearestName(name, heads);
-    if (!head.empty())
-      nearest = candidates[std::find(heads.begin(), heads.end(), head) - heads.begin()];
-  }
-  return nearest.empty() ? "" : " (did you mean '" + nearest + "'?)";
-}
-
 FreeParameter MakeFreeParameter(const std::string& name, const VehicleParamsd& start,
                                 double start_mu) {
   FreeParameter fp;
@@ -497,9 +486,22 @@ FreeParameter MakeFreeParameter(const std::string& name, const VehicleParamsd& s
     fp.lower = kFrictionMin;
     fp.upper = kFrictionMax;
   } else {
+    // A shorthand (kFieldShorthands) frees both axles' fields as one parameter.
+    std::string field_name = name, second;
+    for (const FieldShorthand& s : kFieldShorthands) {
+      if (name == s.name) {
+        field_name = s.front;
+        second = s.rear;
+      }
+    }
     int i = 0;
+    double second_value = 0;
     start.Visit([&](const char* field, const double& value, const FieldInfo& info) {
-      if (name == field) {
+      if (second == field) {
+        fp.field2 = i;
+        second_value = value;
+      }
+      if (field_name == field) {
         fp.field = i;
         fp.unit = info.unit;
         fp.start = value;
@@ -508,13 +510,19 @@ FreeParameter MakeFreeParameter(const std::string& name, const VehicleParamsd& s
       }
       ++i;
     });
+    if (fp.field2 >= 0 && second_value != fp.start) {
+      throw InputError("--free " + name + ": ties " + field_name + " and " + second +
+                       ", but the start vehicle has " + Format(fp.start) + " and " +
+                       Format(second_value) + "; free " + field_name + " and " + second +
+                       " separately");
+    }
   }
   fp.scale = std::abs(fp.start) > 0 ? std::abs(fp.start) : 0.01 * (fp.upper - fp.lower);
   return fp;
 }
 
 PreparedTrace PrepareTrace(const FitTrace& f, int index, const FitOptions& options,
-                           bool friction_free) {
+                           bool friction_free, const VehicleParamsd& start) {
   PreparedTrace tr;
   tr.trace = &f;
   tr.index = index;
@@ -610,7 +618,27 @@ PreparedTrace PrepareTrace(const FitTrace& f, int index, const FitOptions& optio
     tr.segment_start.push_back(
         static_cast<int>(std::lround(static_cast<double>(s) * (rows - 1) / n)));
   }
-  tr.slots = FreeStates(tr.torques);
+  const auto active = [&](const char* name, double start_value) {
+    return start_value > 0 ||
+           std::find(options.free.begin(), options.free.end(), name) != options.free.end();
+  };
+  tr.steer_delay = active("steering_delay_s", start.steering_delay_s);
+  tr.steer_lag = active("steering_lag_time_constant_s", start.steering_lag_time_constant_s);
+  tr.slots = FreeStates(tr.torques, tr.steer_lag);
+  if (!tr.torques) {
+    // The wheel spin's eigenvalue C_lambda*R_w^2/(I_w*v) at the slowest row: at most 1/h
+    // (RK4 is stable to 2.8/h), by slowing the spin if need be. At the default 1 ms sub-step the
+    // paper car needs no slowing above 2.2 m/s.
+    double v_min = std::numeric_limits<double>::infinity();
+    for (double v : f.vx_mps) v_min = std::min(v_min, v);
+    const double c_lambda =
+        std::max(start.front_longitudinal_stiffness_N, start.rear_longitudinal_stiffness_N);
+    double h = 0;
+    for (int k = 0; k + 1 < rows; ++k) h = std::max(h, (f.t_s[k + 1] - f.t_s[k]) / tr.substeps[k]);
+    const double eigen =
+        c_lambda * start.wheel_radius_m * start.wheel_radius_m / (start.wheel_inertia_kgm2 * v_min);
+    tr.wheel_inertia_scale = std::max(1.0, h * eigen);
+  }
   return tr;
 }
 
@@ -641,27 +669,16 @@ FitQuality Quality(const std::vector<double>& measured, const std::vector<double
   return q;
 }
 
-std::string FileStem(const std::string& path) {
-  const size_t slash = path.find_last_of('/');
-  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
-  const size_t dot = name.rfind('.');
-  return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
-}
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
 // Public helpers.
 
-const char* FitChannelColumn(FitChannel channel) {
-  return kChannels[static_cast<int>(channel)].column;
-}
-const char* FitChannelUnit(FitChannel channel) { return kChannels[static_cast<int>(channel)].unit; }
-
 std::vector<std::string> FreeableNames() {
   std::vector<std::string> names;
   const VehicleParamsd p;
   p.Visit([&](const char* name, const double&, const FieldInfo&) { names.push_back(name); });
+  for (const FieldShorthand& s : kFieldShorthands) names.push_back(s.name);
   names.push_back(kFrictionName);
   return names;
 }
@@ -678,145 +695,14 @@ void CheckFreeNames(const std::vector<std::string>& names) {
       throw InputError("--free: parameter '" + name + "' is given twice");
     }
   }
-}
-
-std::vector<std::string> FitColumnNames() {
-  std::vector<std::string> names = {"t_s", "delta_rw_rad", "steer_sw_deg", "mu"};
-  for (const char* b : kBrakeColumns) names.push_back(b);
-  for (const ChannelSpec& c : kChannels) names.push_back(c.column);
-  return names;
-}
-
-FitTrace FitTraceFromTable(const CsvTable& table) {
-  FitTrace f;
-  f.file = table.file;
-  if (table.rows.size() < 3) {
-    throw InputError(table.file + ": the fit needs at least 3 rows, the trace has " +
-                     std::to_string(table.rows.size()));
-  }
-  const auto has = [&](const char* name) { return table.ColumnIndex(name) >= 0; };
-  const auto raw = [&](const char* name) {
-    std::vector<double> v;
-    const int j = table.ColumnIndex(name);
-    for (const std::vector<double>& row : table.rows) v.push_back(row[j]);
-    return v;
-  };
-  f.t_s = table.Column("t_s");
-  for (size_t k = 0; k + 1 < f.t_s.size(); ++k) {
-    if (!(f.t_s[k + 1] > f.t_s[k])) {
-      throw InputError(table.file + ":" + std::to_string(CsvTable::LineOfRow(k + 1)) +
-                       ": column 't_s': time does not increase");
-    }
-  }
-  if (has("delta_rw_rad")) {
-    f.steer = table.Column("delta_rw_rad");
-    f.steer_is_road_wheel = true;
-  } else if (has("steer_sw_deg")) {
-    f.steer = table.Column("steer_sw_deg");
-  } else {
-    throw InputError(table.file +
-                     ": no steering column: the fit needs 'delta_rw_rad' (road-wheel angle) or "
-                     "'steer_sw_deg' (steering-wheel angle); use --map LOG_NAME=steer_sw_deg for "
-                     "a log that names it differently");
-  }
-  if (has("vx_mps")) f.vx_mps = raw("vx_mps");
-  if (!has("vx_mps") && !has(kBrakeColumns[0])) {
-    throw InputError(table.file +
-                     ": no speed input: the fit needs 'vx_mps' (prescribed speed) or " +
-                     "the four brake_*_Nm columns (torques as inputs)");
-  }
-  int brakes = 0;
-  for (const char* b : kBrakeColumns) brakes += has(b) ? 1 : 0;
-  if (brakes != 0 && brakes != kNumWheels) {
-    std::string missing;
-    for (const char* b : kBrakeColumns) {
-      if (!has(b)) missing += (missing.empty() ? "" : ", ") + std::string(b);
-    }
-    throw InputError(table.file + ": brake torques need all four columns; missing " + missing);
-  }
-  if (brakes == kNumWheels) {
-    for (int i = 0; i < kNumWheels; ++i) {
-      f.brake_Nm[i] = table.Column(kBrakeColumns[i]);
-      for (size_t k = 0; k < f.brake_Nm[i].size(); ++k) {
-        if (f.brake_Nm[i][k] < 0) {
-          throw InputError(table.file + ":" + std::to_string(CsvTable::LineOfRow(k)) +
-                           ": column '" + kBrakeColumns[i] +
-                           "': a brake torque is a magnitude (>= 0), got " +
-                           Format(f.brake_Nm[i][k]));
-        }
+  for (const FieldShorthand& s : kFieldShorthands) {
+    for (const char* axle : {s.front, s.rear}) {
+      if (seen.count(s.name) > 0 && seen.count(axle) > 0) {
+        throw InputError(std::string("--free: '") + s.name + "' ties both axles and '" + axle +
+                         "' frees one of them: give either the one name or the axle names");
       }
     }
   }
-  if (has("mu")) {
-    f.mu = table.Column("mu");
-    for (size_t k = 0; k < f.mu.size(); ++k) {
-      if (f.mu[k] < kFrictionMin || f.mu[k] > kFrictionMax) {
-        throw InputError(table.file + ":" + std::to_string(CsvTable::LineOfRow(k)) +
-                         ": column 'mu': expected a friction coefficient in [0.05, 1.5], got " +
-                         Format(f.mu[k]));
-      }
-    }
-  }
-  bool any = false;
-  for (int c = 0; c < kNumFitChannels; ++c) {
-    if (!has(kChannels[c].column)) continue;
-    f.measured[c] = raw(kChannels[c].column);
-    bool valid = false;
-    for (double v : f.measured[c]) valid = valid || std::isfinite(v);
-    if (!valid) f.measured[c].clear();
-    any = any || (valid && ChannelAt(c) != FitChannel::kVx && ChannelAt(c) != FitChannel::kAx);
-  }
-  if (!any && !(f.HasBrakes() && (f.Has(FitChannel::kVx) || f.Has(FitChannel::kAx)))) {
-    throw InputError(table.file + ": no measured output: the fit compares " +
-                     JoinNames(ChannelColumns()) + " (columns: " + JoinNames(table.columns) + ")");
-  }
-  return f;
-}
-
-FitTrace LoadFitTrace(const std::string& path,
-                      const std::map<std::string, std::string>& column_map) {
-  const std::vector<std::string> ours = FitColumnNames();
-  std::string time_column = "t_s";
-  for (const auto& [from, to] : column_map) {
-    if (std::find(ours.begin(), ours.end(), to) == ours.end()) {
-      throw InputError("--map " + from + "=" + to + ": '" + to + "' is not a column the fit reads" +
-                       Suggest(to, ours) + "; it reads " + JoinNames(ours));
-    }
-    if (to == "t_s") time_column = from;
-  }
-  CsvTable table = ReadCsv(path, time_column);
-  for (const auto& [from, to] : column_map) {
-    const int j = table.ColumnIndex(from);
-    if (j < 0) {
-      throw InputError(path + ": --map " + from + "=" + to + ": the file has no column '" + from +
-                       "'" + Suggest(from, table.columns) +
-                       " (columns: " + JoinNames(table.columns) + ")");
-    }
-    const int clash = table.ColumnIndex(to);
-    if (clash >= 0 && clash != j) {
-      throw InputError(path + ": --map " + from + "=" + to + ": the file already has a column '" +
-                       to + "'");
-    }
-    table.columns[j] = to;
-  }
-  return FitTraceFromTable(table);
-}
-
-double EstimateNoiseSigma(const std::vector<double>& samples) {
-  std::vector<double> d3;
-  for (size_t k = 3; k < samples.size(); ++k) {
-    const double a = samples[k - 3], b = samples[k - 2], c = samples[k - 1], d = samples[k];
-    if (!std::isfinite(a) || !std::isfinite(b) || !std::isfinite(c) || !std::isfinite(d)) continue;
-    d3.push_back(std::abs(d - 3.0 * c + 3.0 * b - a));
-  }
-  if (d3.size() < 5) return 0.0;
-  const size_t mid = d3.size() / 2;
-  std::nth_element(d3.begin(), d3.begin() + mid, d3.end());
-  double median = d3[mid];
-  if (d3.size() % 2 == 0) {
-    median = 0.5 * (median + *std::max_element(d3.begin(), d3.begin() + mid));
-  }
-  return 1.482602218505602 * median / std::sqrt(20.0);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -892,25 +778,36 @@ void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParam
   model.huber_a = options.huber_threshold_sigma;
   model.field_to_free.assign(VehicleParamsd::kFieldCount, -1);
   for (const std::string& name : options.free) {
-    const FreeParameter fp = MakeFreeParameter(name, start, start_mu);
+    FreeParameter fp = MakeFreeParameter(name, start, start_mu);
+    if (name == "steering_lag_time_constant_s") {
+      // At 0 the lag is switched off and has no derivative: a free lag starts at
+      // kFreeLagStart_s; below two RK4 sub-steps it would make the integration unstable.
+      fp.lower = std::max(fp.lower, 2.0 * options.max_step_s);
+      if (fp.start < fp.lower) {
+        fp.start = std::max(kFreeLagStart_s, fp.lower);
+        fp.scale = fp.start;
+        model.base.steering_lag_time_constant_s = fp.start;
+      }
+    }
     if (fp.field >= 0) model.field_to_free[fp.field] = static_cast<int>(model.free.size());
+    if (fp.field2 >= 0) model.field_to_free[fp.field2] = static_cast<int>(model.free.size());
     if (fp.field < 0) model.friction_free = static_cast<int>(model.free.size());
     model.free.push_back(fp);
   }
 
   for (size_t t = 0; t < trace_data.size(); ++t) {
     traces.push_back(std::make_unique<PreparedTrace>(
-        PrepareTrace(trace_data[t], static_cast<int>(t), options, friction_free)));
+        PrepareTrace(trace_data[t], static_cast<int>(t), options, friction_free, model.base)));
   }
 
   // The first simulation with the start parameters: the "before" curves and the initial states
   // of the later segments.
   for (const auto& tr : traces) {
-    const Stated x0 = GuessState(*tr, start, start_mu, 0);
+    const Stated x0 = GuessState(*tr, model.base, start_mu, 0);
     x0_guess.push_back(x0);
     std::array<std::vector<double>, kNumFitChannels> values;
     std::vector<Stated> states;
-    before_ok.push_back(SimulateTrace(*tr, start, start_mu, x0, &values, &states));
+    before_ok.push_back(SimulateTrace(*tr, model.base, start_mu, x0, &values, &states));
     before.push_back(values);
     std::vector<std::vector<double>> zs;
     for (int s = 0; s < tr->segments(); ++s) {
@@ -918,7 +815,7 @@ void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParam
       bool finite = true;
       for (double v : states[row]) finite = finite && std::isfinite(v);
       const Stated xs =
-          s == 0 ? x0 : (finite ? states[row] : GuessState(*tr, start, start_mu, row));
+          s == 0 ? x0 : (finite ? states[row] : GuessState(*tr, model.base, start_mu, row));
       zs.push_back(ZFromState(*tr, xs));
     }
     z_guess.push_back(zs.front());
@@ -1175,6 +1072,25 @@ FitResult FitProblem::Solve() {
     stop_callback.stop = &m.options.stop_requested;
     stop_callback.done_before = &result.iterations;
     so.callbacks.push_back(&stop_callback);
+    // Progress on stderr once the solve has run for a second (a short fit stays quiet; stdout
+    // and the files never carry timings).
+    struct ProgressCallback : ceres::IterationCallback {
+      const int* done_before;
+      std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+      bool enabled = true;
+      ceres::CallbackReturnType operator()(const ceres::IterationSummary& it) override {
+        const double elapsed =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (enabled && elapsed > 1.0) {
+          std::fprintf(stderr, "yawlab fit: iteration %d, cost %.6g, elapsed %.1f s\n",
+                       *done_before + it.iteration, it.cost, elapsed);
+        }
+        return ceres::SOLVER_CONTINUE;
+      }
+    } progress_callback;
+    progress_callback.done_before = &result.iterations;
+    progress_callback.enabled = m.options.progress;
+    so.callbacks.push_back(&progress_callback);
     // Continuation on the continuity penalty: a loose one first (the segments may open gaps of a
     // thousandth of each state's scale, so Levenberg-Marquardt takes long steps), then the tight
     // one from there (gaps of 1e-5: the result is the single-shooting one).
@@ -1293,348 +1209,10 @@ FitResult FitVehicle(const std::vector<FitTrace>& traces, const VehicleParamsd& 
   const auto t0 = std::chrono::steady_clock::now();
   FitProblem problem(traces, start, options);
   FitResult result = problem.Solve();
+  EvaluateQualityGate(options, &result);
   result.total_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Reports.
-
-nlohmann::json FitResultJson(const FitResult& r) {
-  using nlohmann::json;
-  const auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
-  json out;
-  out["traces"] = json::array();
-  for (size_t t = 0; t < r.trace_files.size(); ++t) {
-    out["traces"].push_back({{"file", r.trace_files[t]},
-                             {"mode", r.trace_modes[t]},
-                             {"segments", r.trace_segments[t]},
-                             {"rows", r.curves[t].t_s.size()}});
-  }
-  out["solved"] = r.solved;
-  out["converged"] = r.converged;
-  out["interrupted"] = r.interrupted;
-  out["solver"] = {{"iterations", r.iterations},      {"initial_cost", num(r.initial_cost)},
-                   {"final_cost", num(r.final_cost)}, {"residuals", r.num_residuals},
-                   {"unknowns", r.num_unknowns},      {"termination", r.termination},
-                   {"message", r.solver_message}};
-  out["friction_coefficient"] = {{"value", num(r.friction_coefficient)}, {"free", r.friction_free}};
-  out["rank_deficient"] = r.rank_deficient;
-  out["reduced_chi_square"] = num(r.reduced_chi_square);
-  out["covariance_scale"] = num(r.covariance_scale);
-  out["parameters"] = json::array();
-  for (const FitParameterReport& p : r.parameters) {
-    out["parameters"].push_back({{"name", p.name},
-                                 {"unit", p.unit},
-                                 {"start", num(p.start)},
-                                 {"estimate", num(p.estimate)},
-                                 {"std_dev", num(p.std_dev)},
-                                 {"lower", num(p.lower)},
-                                 {"upper", num(p.upper)},
-                                 {"at_bound", p.at_bound}});
-  }
-  json corr = json::array();
-  for (const auto& row : r.correlation) {
-    json jr = json::array();
-    for (double v : row) jr.push_back(num(v));
-    corr.push_back(jr);
-  }
-  out["correlation"] = corr;
-  out["channels"] = json::array();
-  for (const FitChannelReport& c : r.channels) {
-    const auto q = [&](const FitQuality& x) {
-      return json{{"rms", num(x.rms)}, {"nrmse", num(x.nrmse)}, {"r2", num(x.r2)}};
-    };
-    out["channels"].push_back({{"trace", r.trace_files[c.trace]},
-                               {"channel", FitChannelColumn(c.channel)},
-                               {"unit", FitChannelUnit(c.channel)},
-                               {"sigma", num(c.sigma)},
-                               {"sigma_source", c.sigma_given ? "given" : "estimated"},
-                               {"samples", c.samples},
-                               {"before", q(c.before)},
-                               {"after", q(c.after)}});
-  }
-  out["warnings"] = r.warnings;
-  out["vehicle"] = json::object();
-  r.vehicle.Visit(
-      [&](const char* name, const double& v, const FieldInfo&) { out["vehicle"][name] = v; });
-  return out;
-}
-
-namespace {
-
-std::string ParameterTable(const FitResult& r, bool markdown) {
-  std::ostringstream s;
-  char line[320];
-  if (markdown) {
-    s << "| parameter | unit | start | estimate | std dev | change | bounds |\n"
-         "|---|---|---|---|---|---|---|\n";
-  } else {
-    std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s %9s  %s\n", "parameter", "start",
-                  "estimate", "std dev", "change", "unit");
-    s << line;
-  }
-  for (const FitParameterReport& p : r.parameters) {
-    const std::string change =
-        p.start != 0 ? Format(100.0 * (p.estimate / p.start - 1.0), 3) + " %" : "n/a";
-    const std::string std_dev = std::isfinite(p.std_dev) ? Format(p.std_dev, 3) : "undetermined";
-    if (markdown) {
-      s << "| " << p.name << " | " << p.unit << " | " << Format(p.start) << " | "
-        << Format(p.estimate) << " | " << std_dev << " | " << change << " | [" << Format(p.lower)
-        << ", " << Format(p.upper) << "]" << (p.at_bound ? " (at bound)" : "") << " |\n";
-    } else {
-      std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s %9s  %s%s\n", p.name.c_str(),
-                    Format(p.start).c_str(), Format(p.estimate).c_str(), std_dev.c_str(),
-                    change.c_str(), p.unit.c_str(), p.at_bound ? " (at bound)" : "");
-      s << line;
-    }
-  }
-  return s.str();
-}
-
-std::string CorrelationTable(const FitResult& r, bool markdown) {
-  if (r.parameters.size() < 2) return "";
-  std::ostringstream s;
-  if (markdown) {
-    s << "| |";
-    for (size_t j = 0; j < r.parameters.size(); ++j) s << " " << j + 1 << " |";
-    s << "\n|---|";
-    for (size_t j = 0; j < r.parameters.size(); ++j) s << "---|";
-    s << "\n";
-  }
-  for (size_t i = 0; i < r.parameters.size(); ++i) {
-    s << (markdown ? "| " + std::to_string(i + 1) + " " + r.parameters[i].name + " |"
-                   : "  " + std::to_string(i + 1) + " ");
-    for (size_t j = 0; j < r.parameters.size(); ++j) {
-      char cell[32];
-      const double c = r.correlation.empty() ? kNaN : r.correlation[i][j];
-      if (std::isfinite(c)) {
-        std::snprintf(cell, sizeof cell, " %+6.3f", c);
-      } else {
-        std::snprintf(cell, sizeof cell, " %6s", "n/a");
-      }
-      s << cell << (markdown ? " |" : "");
-    }
-    s << (markdown ? "\n" : "  " + r.parameters[i].name + "\n");
-  }
-  return s.str();
-}
-
-// Per channel: sigma and RMS, NRMSE, R^2 before -> after (or, for a validation, once).
-std::string ChannelTable(const FitResult& r, bool markdown) {
-  std::ostringstream s;
-  char line[400];
-  const bool both = r.solved;
-  if (markdown) {
-    s << (both
-              ? "| trace | channel | sigma | RMS before | RMS after | NRMSE before | NRMSE after | "
-                "R^2 before | R^2 after |\n|---|---|---|---|---|---|---|---|---|\n"
-              : "| trace | channel | sigma | RMS | NRMSE | R^2 |\n|---|---|---|---|---|---|\n");
-  } else if (both) {
-    std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %-23s %-21s %s\n", "trace", "channel",
-                  "sigma", "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
-    s << line;
-  } else {
-    std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s %8s %7s\n", "trace", "channel",
-                  "sigma", "RMS", "NRMSE", "R^2");
-    s << line;
-  }
-  for (const FitChannelReport& c : r.channels) {
-    const std::string trace = FileStem(r.trace_files[c.trace]);
-    const std::string sigma = Format(c.sigma, 3) + (c.sigma_given ? "" : " est");
-    const std::string unit = FitChannelUnit(c.channel);
-    const char* column = FitChannelColumn(c.channel);
-    if (markdown) {
-      s << "| " << trace << " | " << column << " | " << sigma << " " << unit << " | ";
-      if (both) {
-        s << Format(c.before.rms, 4) << " | " << Format(c.after.rms, 4) << " | "
-          << Format(c.before.nrmse, 3) << " | " << Format(c.after.nrmse, 3) << " | "
-          << Format(c.before.r2, 4) << " | " << Format(c.after.r2, 4) << " |\n";
-      } else {
-        s << Format(c.after.rms, 4) << " | " << Format(c.after.nrmse, 3) << " | "
-          << Format(c.after.r2, 4) << " |\n";
-      }
-    } else if (both) {
-      std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s -> %-9s %8s -> %-8s %7s -> %s\n",
-                    trace.c_str(), column, sigma.c_str(), Format(c.before.rms, 4).c_str(),
-                    Format(c.after.rms, 4).c_str(), Format(c.before.nrmse, 3).c_str(),
-                    Format(c.after.nrmse, 3).c_str(), Format(c.before.r2, 4).c_str(),
-                    Format(c.after.r2, 4).c_str());
-      s << line;
-    } else {
-      std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s %8s %7s\n", trace.c_str(), column,
-                    sigma.c_str(), Format(c.after.rms, 4).c_str(), Format(c.after.nrmse, 3).c_str(),
-                    Format(c.after.r2, 4).c_str());
-      s << line;
-    }
-  }
-  return s.str();
-}
-
-}  // namespace
-
-std::string FitSummaryText(const FitResult& r) {
-  std::ostringstream s;
-  for (size_t t = 0; t < r.trace_files.size(); ++t) {
-    s << "trace " << r.trace_files[t] << ": " << r.curves[t].t_s.size() << " rows, "
-      << r.trace_modes[t];
-    if (r.solved) {
-      s << ", " << r.trace_segments[t] << " segment" << (r.trace_segments[t] == 1 ? "" : "s");
-    }
-    s << "\n";
-  }
-  if (r.solved) {
-    s << "solver: " << r.iterations << " Levenberg-Marquardt iterations, cost "
-      << Format(r.initial_cost, 4) << " -> " << Format(r.final_cost, 4) << ", " << r.termination
-      << "\n";
-    s << "parameters (std dev from ceres::Covariance";
-    if (r.covariance_scale != 1.0) s << " x reduced chi-square " << Format(r.covariance_scale, 3);
-    s << "):\n" << ParameterTable(r, false);
-    if (r.parameters.size() > 1) s << "correlation:\n" << CorrelationTable(r, false);
-    if (!r.friction_free) {
-      s << "friction_coefficient " << Format(r.friction_coefficient)
-        << " (fixed; a trace's mu column takes precedence)\n";
-    }
-  } else {
-    s << "no free parameters: model validation only\n";
-  }
-  s << (r.solved ? "fit quality (free simulation of each whole trace):\n"
-                 : "model vs measurement (free simulation of each whole trace):\n")
-    << ChannelTable(r, false);
-  return s.str();
-}
-
-std::string FitReportMarkdown(const FitResult& r, const std::vector<std::string>& plots) {
-  std::ostringstream s;
-  s << "# yawlab fit report\n\n";
-  s << (r.solved ? "Fitted " + std::to_string(r.parameters.size()) + " parameter(s)"
-                 : std::string("Model validation (no free parameters)"))
-    << " on " << r.trace_files.size() << " trace(s).\n\n";
-  s << "| trace | rows | speed input | segments |\n|---|---|---|---|\n";
-  for (size_t t = 0; t < r.trace_files.size(); ++t) {
-    s << "| " << r.trace_files[t] << " | " << r.curves[t].t_s.size() << " | " << r.trace_modes[t]
-      << " | " << r.trace_segments[t] << " |\n";
-  }
-  s << "\n";
-  if (!r.warnings.empty()) {
-    s << "## Warnings\n\n";
-    for (const std::string& w : r.warnings) s << "- " << w << "\n";
-    s << "\n";
-  }
-  if (r.solved) {
-    s << "## Parameters\n\nSolver: " << r.iterations << " Levenberg-Marquardt iterations, cost "
-      << Format(r.initial_cost, 4) << " -> " << Format(r.final_cost, 4) << "; " << r.termination
-      << ": " << r.solver_message << ".\n\n";
-    s << "Standard deviations from `ceres::Covariance` with the residuals divided by each "
-         "channel's noise sigma";
-    if (r.covariance_scale != 1.0) {
-      s << ", times the reduced chi-square " << Format(r.covariance_scale, 4)
-        << " (some sigmas were estimated from the data)";
-    }
-    s << ".\n\n" << ParameterTable(r, true) << "\n";
-    if (r.parameters.size() > 1) s << "Correlation:\n\n" << CorrelationTable(r, true) << "\n";
-  }
-  s << (r.solved ? "## Fit quality\n\n" : "## Model vs measurement\n\n")
-    << "Free simulation of each whole trace from its (fitted) initial state; "
-       "NRMSE = RMS / (max - min of the measured channel).\n\n"
-    << ChannelTable(r, true) << "\n";
-  if (!plots.empty()) {
-    s << "## Measured vs fitted\n\n";
-    for (const std::string& p : plots) s << "![" << p << "](" << p << ")\n\n";
-  }
-  return s.str();
-}
-
-std::string FitCurvesCsv(const FitCurves& curves) {
-  std::string out = "t_s";
-  for (int c = 0; c < kNumFitChannels; ++c) {
-    if (curves.measured[c].empty()) continue;
-    for (const char* prefix : {"measured_", "before_", "fitted_"}) {
-      out += std::string(",") + prefix + kChannels[c].column;
-    }
-  }
-  out += "\n";
-  for (size_t k = 0; k < curves.t_s.size(); ++k) {
-    out += FormatCsvNumber(curves.t_s[k]);
-    for (int c = 0; c < kNumFitChannels; ++c) {
-      if (curves.measured[c].empty()) continue;
-      for (const std::vector<double>* v :
-           {&curves.measured[c], &curves.before[c], &curves.after[c]}) {
-        out += "," + FormatCsvNumber(k < v->size() ? (*v)[k] : kNaN);
-      }
-    }
-    out += "\n";
-  }
-  return out;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Synthetic traces.
-
-SteeringProfile ChirpSteering(double amplitude_deg, double f0_hz, double f1_hz, double start_s,
-                              double end_s, double dt_s) {
-  SteeringProfile s;
-  s.kind = SteeringProfile::Kind::kTable;
-  const long n = std::lround(end_s / dt_s);
-  const double length_s = end_s - start_s;
-  for (long k = 0; k <= n; ++k) {
-    const double t = k * dt_s;
-    const double tau = t - start_s;
-    double v = 0.0;
-    if (tau > 0) {
-      v = amplitude_deg *
-          std::sin(2.0 * kPi * (f0_hz * tau + (f1_hz - f0_hz) * tau * tau / (2.0 * length_s)));
-    }
-    s.table_time_s.push_back(t);
-    s.table_steer_deg.push_back(v);
-  }
-  return s;
-}
-
-CsvTable MakeSyntheticTrace(const SyntheticTraceSpec& spec) {
-  SimulationResult run = Simulate(spec.scenario, spec.controller);
-  if (run.status != RunStatus::kCompleted) {
-    throw std::runtime_error("synthetic trace: the run did not complete: " + run.message);
-  }
-  CsvTable table;
-  table.file = spec.scenario.name;
-  table.columns.push_back("t_s");
-  for (const std::string& c : spec.columns) table.columns.push_back(c);
-  std::mt19937_64 rng(spec.seed);
-  const auto uniform = [&]() {  // in (0, 1]
-    return 1.0 - static_cast<double>(rng() >> 11) * (1.0 / 9007199254740992.0);
-  };
-  const auto gaussian = [&]() {
-    const double u1 = uniform(), u2 = uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * kPi * u2);
-  };
-  for (const TraceRow& row : run.trace) {
-    std::map<std::string, double> values;
-    row.VisitColumns([&](const char* name, double v) { values[name] = v; });
-    std::vector<double> out = {row.t_s};
-    for (const std::string& c : spec.columns) {
-      const auto it = values.find(c);
-      if (it == values.end()) throw std::runtime_error("synthetic trace: no column '" + c + "'");
-      double v = it->second;
-      const auto noise = spec.noise.find(c);
-      if (noise != spec.noise.end() && noise->second > 0) v += noise->second * gaussian();
-      out.push_back(v);
-    }
-    table.rows.push_back(out);
-  }
-  return table;
-}
-
-std::string CsvTableText(const CsvTable& table) {
-  std::string out;
-  for (size_t j = 0; j < table.columns.size(); ++j) out += (j ? "," : "") + table.columns[j];
-  out += "\n";
-  for (const std::vector<double>& row : table.rows) {
-    for (size_t j = 0; j < row.size(); ++j) out += (j ? "," : "") + FormatCsvNumber(row[j]);
-    out += "\n";
-  }
-  return out;
 }
 
 }  // namespace yawlab

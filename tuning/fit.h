@@ -2,19 +2,30 @@
 // validation against data (VALIDATION.md): `yawlab fit`.
 //
 // Method
-// - Unknowns: the free parameters theta (any numeric VehicleParams field by its key name, and the
-//   road's uniform `friction_coefficient`), each optimised as a multiple of its start value (so
-//   every coordinate is O(1) for the solver and for the covariance's rank test; a field that
-//   starts at 0 uses 1 % of its range as the unit) inside Ceres parameter bounds: the field's
-//   FieldInfo range, [0.05, 1.5] for friction. Plus, per trace and segment, the segment's initial
-//   state z (below).
+// - Unknowns: the free parameters theta (any numeric VehicleParams field by its key name, e.g.
+//   each axle's front_/rear_cornering_stiffness_N_per_rad, steering_delay_s,
+//   steering_lag_time_constant_s; an old single tire key, cornering_stiffness_N_per_rad, frees
+//   both axles as one parameter; and the road's uniform `friction_coefficient`), each optimised as
+//   a multiple of its start value (so every coordinate is O(1) for the solver and for the
+//   covariance's rank test; a field that starts at 0 uses 1 % of its range as the unit) inside
+//   Ceres parameter bounds: the field's FieldInfo range, [0.05, 1.5] for friction. Plus, per trace
+//   and segment, the segment's initial state z (below).
 // - Model: the ONE templated right-hand side Derivative<T> (model/dynamics.h) stepped by the ONE
 //   templated Rk4StepFromK1/Rk4Step (model/integrator.h), on double for simulations and on
 //   ceres::Jet for derivatives (DynamicAutoDiffCostFunction, one pass with a Jet of 16, 20, 24 or
 //   32 derivatives): no finite differences, no second model. The step is the trace's row spacing
 //   split into equal sub-steps of at most max_step_s (1 ms by default: the wheel spin is stiff),
 //   e.g. 10 sub-steps for a 10 ms log. After each step a wheel spin below zero is set to zero, as
-//   control/simulator.cc does.
+//   control/simulator.cc does. In prescribed-speed mode a coarser step (FitOptions::max_step_s)
+//   slows the wheel spin (its inertia x max(1, h * C_lambda * R_w^2 / (I_w * v_min))) so that its
+//   eigenvalue stays within 1/h: the slip each wheel settles at is the same, it settles in a few
+//   steps instead of a fraction of one (the log cannot see either).
+// - Steering actuator (the model's, VehicleParams::steering_delay_s and _lag_time_constant_s):
+//   the logged steering is the command; its delay reads it at t - delay (DelayedSteer,
+//   tuning/fit_inputs.h: linear between rows, so a free delay has a derivative), its lag is the
+//   model's state kSteerLag (an unknown of each segment start, like the others). A free lag that
+//   starts at 0 starts at 0.02 s (at 0 the lag is off and has no derivative) and is bounded below
+//   by two sub-steps.
 // - Exogenous inputs, from the trace (never fitted):
 //   steering: `delta_rw_rad` if the trace has it, else `steer_sw_deg` / steering_ratio (deg ->
 //     rad); linearly interpolated between rows at the RK4 stage times.
@@ -24,7 +35,11 @@
 //     `vx_mps` is prescribed: the right-hand side's vx_dot is replaced by the slope of the measured
 //     speed over the row interval, so vx follows the measured speed, linearly interpolated between
 //     rows, exactly, and is not an unknown ("prescribed-speed mode", for logs without wheel
-//     torques; the wheels then spin freely, with no drive or brake torque).
+//     torques). The longitudinal force that speed implies drives the wheels
+//     (PrescribedSpeedTorques, tuning/fit_inputs.h): through the driven axle
+//     (VehicleParams::driven_axle) when the tires must push, through the brakes of all four
+//     wheels (by static load) when they must hold back; so a throttle or braking log has its wheel
+//     slip and the lateral force it costs.
 //   friction: the `mu` column if present (held over each row interval), else the fixed
 //     FitOptions::friction_coefficient; if `friction_coefficient` is free, one uniform mu on all
 //     wheels of every trace, started at the mean of the mu columns or at the option.
@@ -91,8 +106,9 @@
 //   the model validation.
 //
 // Assumptions: the trace's values are in the units of its column names (INTERFACES.md); the road
-// is uniform (one mu for all wheels at a time); no drive torque (torque mode: coasting or braking;
-// prescribed-speed mode: free-spinning wheels); the measurement noise is white and independent
+// is uniform (one mu for all wheels at a time); torque mode: no drive torque (coasting or
+// braking); prescribed-speed mode: the drive or brake torque is what the speed implies; the
+// measurement noise is white and independent
 // between channels and rows; the first row's guess is within about one typical magnitude of the
 // true state (a straight run is ideal); the inputs are linear in time between rows.
 #pragma once
@@ -142,7 +158,9 @@ inline constexpr const char* kFrictionName = "friction_coefficient";
 inline constexpr double kFrictionMin = 0.05;
 inline constexpr double kFrictionMax = 1.5;
 
-// Every name --free accepts: the VehicleParams fields in Visit order, then friction_coefficient.
+// Every name --free accepts: the VehicleParams fields in Visit order, then the old single tire
+// keys (kFieldShorthands: each frees both axles' fields as ONE parameter, tied; the start vehicle
+// must have them equal), then friction_coefficient.
 std::vector<std::string> FreeableNames();
 // Throws InputError for a name that cannot be freed (with the nearest valid name) or a duplicate.
 void CheckFreeNames(const std::vector<std::string>& names);
@@ -155,6 +173,7 @@ struct FitTrace {
   std::vector<double> steer;         // road-wheel angle (rad) or steering-wheel angle (deg)
   bool steer_is_road_wheel = false;  // `delta_rw_rad` (true) or `steer_sw_deg` (false)
   std::vector<double> vx_mps;
+  std::vector<double> vy_mps;                            // optional (data checks only)
   std::array<std::vector<double>, kNumWheels> brake_Nm;  // all four or none
   std::vector<double> mu;
   std::array<std::vector<double>, kNumFitChannels> measured;
@@ -173,10 +192,18 @@ FitTrace FitTraceFromTable(const CsvTable& table);
 
 // Reads a CSV trace (model/io/csv.h rules) and renames its columns by `column_map` (the log's
 // name -> ours, e.g. {"YawRate": "yaw_rate_radps"}; a mapping to `t_s` names the time column)
-// before FitTraceFromTable. A map entry whose source column the file lacks, or whose target is not
-// a column the fit reads, is an InputError (with the nearest name).
+// before FitTraceFromTable. A log name may carry the log's unit in brackets and a leading '-' for
+// the other sign: {"Speed[km/h]": "vx_mps"}, {"-YawRate[deg/s]": "yaw_rate_radps"}; the column is
+// then converted to ours (MapUnitFactor). A map entry whose source column the file lacks, whose
+// target is not a column the fit reads, or whose unit does not fit the target, is an InputError
+// (with the nearest name, or the units the target takes).
 FitTrace LoadFitTrace(const std::string& path,
                       const std::map<std::string, std::string>& column_map = {});
+
+// The factor that turns a value in `unit` into the unit of our column `target` (its name's unit
+// suffix): e.g. ("vx_mps", "km/h") -> 1/3.6, ("yaw_rate_radps", "deg/s") -> pi/180,
+// ("ay_mps2", "g") -> 9.80665. Throws InputError listing the units `target` takes.
+double MapUnitFactor(const std::string& target, const std::string& unit);
 
 // Every column name the fit reads (t_s, inputs and channels), for --map checks and messages.
 std::vector<std::string> FitColumnNames();
@@ -202,8 +229,12 @@ struct FitOptions {
   double friction_coefficient = 1.0;     // mu where a trace has no mu column; start if free
   SpeedMode speed_mode = SpeedMode::kAuto;
   int max_iterations = 50;
-  int num_threads = 0;   // 0 = all cores
-  bool verbose = false;  // Ceres' per-iteration log on stdout
+  // The quality gate (tuning/fit_quality.h).
+  double min_r2 = 0.8;                      // every fitted channel's R^2 at least this
+  double max_direction_relative_std = 0.5;  // no parameter direction less determined than this
+  int num_threads = 0;                      // 0 = all cores
+  bool verbose = false;                     // Ceres' per-iteration log on stdout
+  bool progress = true;  // iteration, cost and elapsed time on stderr once a solve passes 1 s
   // Asked after every solver iteration (its number, counted over both continuation stages); true
   // ends the solve there with the best iterate so far (Levenberg-Marquardt only accepts steps that
   // lower the cost). The command wires it to Ctrl-C. Empty: never stop early.
@@ -258,6 +289,12 @@ struct FitResult {
   double covariance_scale = 1.0;  // reduced chi-square applied to the covariance (or 1)
   double reduced_chi_square = 0.0;
   std::vector<std::string> warnings;
+  // The quality gate (tuning/fit_quality.h): false = do not use the fitted vehicle.
+  bool gate_passed = true;
+  std::vector<std::string> gate_failures;    // one line per reason
+  std::vector<std::string> determined;       // parameters the data determine
+  std::vector<std::string> undetermined;     // "name (why not)"
+  std::vector<std::string> weak_directions;  // parameter combinations the data cannot tell
   std::vector<FitChannelReport> channels;
   std::vector<FitCurves> curves;  // one per trace
   std::vector<std::string> trace_files;

@@ -138,9 +138,13 @@ Truth LoadTruth(const std::string& name) {
 
 double TrueValue(const Truth& truth, const std::string& name) {
   if (name == kFrictionName) return truth.mu;
+  std::string field_name = name;  // a shorthand frees both axles, equal in every truth here
+  for (const FieldShorthand& s : kFieldShorthands) {
+    if (name == s.name) field_name = s.front;
+  }
   double value = NAN;
   truth.vehicle.Visit([&](const char* field, const double& v, const FieldInfo&) {
-    if (name == field) value = v;
+    if (field_name == field) value = v;
   });
   return value;
 }
@@ -156,6 +160,7 @@ FitTrace Window(const FitTrace& f, int first, int last) {
   w.t_s = cut(f.t_s);
   w.steer = cut(f.steer);
   w.vx_mps = cut(f.vx_mps);
+  w.vy_mps = cut(f.vy_mps);
   w.mu = cut(f.mu);
   for (auto& b : w.brake_Nm) b = cut(b);
   for (int c = 0; c < kNumFitChannels; ++c) w.measured[c] = cut(f.measured[c]);
@@ -534,7 +539,7 @@ TEST(Fit, HuberLossResistsOutliers) {
   const FitResult plain = FitVehicle({trace}, PaperSedan(), options);
   const Truth truth = LoadTruth("chirp_20mps_limit");
   ExpectRecovered(huber, truth, 0.005);
-  const double c_true = truth.vehicle.cornering_stiffness_N_per_rad;
+  const double c_true = truth.vehicle.front_cornering_stiffness_N_per_rad;
   EXPECT_GT(std::abs(plain.parameters[0].estimate - c_true), 0.02 * c_true);
 }
 
@@ -679,21 +684,22 @@ TEST(FitCli, FittedVehicleFileRoundTripsThroughLoadVehicle) {
   EXPECT_NE(r.out.find("cornering_stiffness_N_per_rad"), std::string::npos) << r.out;
   const NamedVehicle fitted = LoadNamedVehicle(out);
   EXPECT_EQ(fitted.name, "paper_sedan_fit");
-  EXPECT_NEAR(fitted.params.cornering_stiffness_N_per_rad, 36000.0, 0.05 * 36000.0);
+  EXPECT_NEAR(fitted.params.front_cornering_stiffness_N_per_rad, 36000.0, 0.05 * 36000.0);
   EXPECT_NEAR(fitted.params.yaw_inertia_kgm2, 2750.0, 0.05 * 2750.0);
   EXPECT_EQ(fitted.params.mass_kg, PaperSedan().mass_kg);
   const nlohmann::json report = ParseJsonFile(dir + "/report/fit.json");
   ASSERT_EQ(report["parameters"].size(), 2u);
   // The file holds exactly the reported estimates (shortest round-trip numbers).
   EXPECT_EQ(report["parameters"][0]["estimate"].get<double>(),
-            fitted.params.cornering_stiffness_N_per_rad);
+            fitted.params.front_cornering_stiffness_N_per_rad);
   EXPECT_EQ(report["parameters"][1]["estimate"].get<double>(), fitted.params.yaw_inertia_kgm2);
   EXPECT_TRUE(std::filesystem::exists(dir + "/report/report.md"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/report/fit_curves_chirp_20mps_linear.csv"));
   // And in-process: VehicleToJson -> ReadVehicle gives back the same bits.
   const std::string text = VehicleToJson(fitted.params, "x", "");
   const VehicleParamsd back = ReadVehicle(ParseJsonText(text, "x.json"), "x.json");
-  EXPECT_EQ(back.cornering_stiffness_N_per_rad, fitted.params.cornering_stiffness_N_per_rad);
+  EXPECT_EQ(back.front_cornering_stiffness_N_per_rad,
+            fitted.params.front_cornering_stiffness_N_per_rad);
 }
 
 // Every malformed trace of the corpus (tests/data/malformed) through the command: exit 2, the
