@@ -13,6 +13,7 @@ add_library(yawlab_tuning
   cost.cc
   fit.cc
   fit_data_checks.cc
+  fit_prepare.cc
   fit_quality.cc
   fit_report.cc
   fit_synthetic.cc

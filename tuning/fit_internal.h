@@ -1,6 +1,8 @@
-// Internal helpers shared by the fit's source files (tuning/fit.cc: the problem; fit_trace.cc:
-// reading traces; fit_report.cc: the reports; fit_synthetic.cc; fit_quality.cc;
-// fit_data_checks.cc). Not installed API: nothing outside tuning/fit*.cc includes it.
+// Internal helpers shared by the fit's source files (tuning/fit.cc: integrating, the Ceres problem
+// and its solve; fit_prepare.cc: free parameters and prepared traces, with fit_problem.h;
+// fit_trace.cc: reading traces and --map; fit_report.cc: the reports; fit_synthetic.cc;
+// fit_quality.cc: the gate; fit_data_checks.cc). Not installed API: nothing outside
+// tuning/fit*.cc includes it.
 #pragma once
 
 #include <limits>

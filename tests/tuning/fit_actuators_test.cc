@@ -11,6 +11,7 @@
 #include "model/dynamics.h"
 #include "model/io/vehicle_io.h"
 #include "model/units.h"
+#include "tests/tuning/fit_truth_scenario.h"
 #include "tuning/fit.h"
 
 namespace yawlab {
@@ -22,20 +23,11 @@ VehicleParamsd PaperSedan() { return LoadVehicle(kDataDir + "/vehicles/paper_sed
 
 // The issue's throttle log: 30 s, drive_torque_Nm 60 on every wheel, a chirp steer of 95 deg
 // from 0.2 to 1.5 Hz from 15 m/s on mu = 0.8 (the car speeds up to about 25 m/s; peak beta about
-// 7 deg). The car: Table 1 with cornering stiffness x0.9, yaw inertia x1.1.
+// 7 deg). The car: FitTruthScenario (Table 1, cornering stiffness x0.9, yaw inertia x1.1).
 Scenario ThrottleScenario() {
-  Scenario s;
-  s.name = "throttle_chirp";
-  s.vehicle = PaperSedan();
-  s.plant_factors = {{"cornering_stiffness_N_per_rad", 0.9}, {"yaw_inertia_kgm2", 1.1}};
-  s.initial_speed_mps = 15.0;
-  s.friction.mu = 0.8;
-  s.duration_s = 30.0;
-  s.dt_s = 0.001;
-  s.controller_dt_s = 0.001;
-  s.log_dt_s = 0.01;
+  Scenario s = test::FitTruthScenario("throttle_chirp", 15.0, 0.8, 30.0,
+                                      ChirpSteering(95.0, 0.2, 1.5, 0.5, 30.0, 0.01));
   s.drive_torque_Nm = 60.0;
-  s.steering = ChirpSteering(95.0, 0.2, 1.5, 0.5, 30.0, 0.01);
   return s;
 }
 
@@ -131,17 +123,10 @@ TEST(SteeringActuator, TheDelayShiftsTheResponseAndTheLagFollowsTheCommand) {
 // The near-limit chirp on a car with a steering delay of 40 ms and a lag of 60 ms: the fit frees
 // both (from 0) with the cornering stiffness and the yaw inertia and recovers all four.
 TEST(SteeringActuator, TheFitRecoversTheDelayAndTheLag) {
-  Scenario s;
-  s.name = "chirp_actuator";
-  s.vehicle = PaperSedan();
-  s.plant_factors = {{"cornering_stiffness_N_per_rad", 0.9}, {"yaw_inertia_kgm2", 1.1}};
+  Scenario s = test::FitTruthScenario("chirp_actuator", 20.0, 0.8, 8.0,
+                                      ChirpSteering(65.0, 0.2, 2.0, 0.5, 8.0, 0.01));
   s.vehicle.steering_delay_s = 0.04;
   s.vehicle.steering_lag_time_constant_s = 0.06;
-  s.initial_speed_mps = 20.0;
-  s.friction.mu = 0.8;
-  s.duration_s = 8.0;
-  s.log_dt_s = 0.01;
-  s.steering = ChirpSteering(65.0, 0.2, 2.0, 0.5, 8.0, 0.01);
   const FitTrace trace = TraceOf(s, 40);
   FitOptions options;
   options.friction_coefficient = 0.8;

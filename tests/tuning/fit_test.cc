@@ -29,6 +29,7 @@
 #include "model/io/vehicle_io.h"
 #include "tests/run_yawlab.h"
 #include "tests/test_support.h"
+#include "tests/tuning/fit_truth_scenario.h"
 
 namespace yawlab {
 namespace {
@@ -50,20 +51,10 @@ struct ShippedTrace {
   double amplitude_sw_deg, f0_hz, f1_hz, start_s, end_s;
 };
 
-// The "true" car: Table 1 with cornering stiffness x0.9 and yaw inertia x1.1, on mu = 0.8.
+// The "true" car (fit_truth_scenario.h) on mu = 0.8.
 Scenario ChirpScenario(double amplitude_sw_deg, double f0_hz, double f1_hz) {
-  Scenario s;
-  s.name = "chirp";
-  s.vehicle = PaperSedan();
-  s.plant_factors = {{"cornering_stiffness_N_per_rad", 0.9}, {"yaw_inertia_kgm2", 1.1}};
-  s.initial_speed_mps = 20.0;
-  s.friction.mu = 0.8;
-  s.duration_s = 8.0;
-  s.dt_s = 0.001;
-  s.controller_dt_s = 0.001;
-  s.log_dt_s = 0.01;
-  s.steering = ChirpSteering(amplitude_sw_deg, f0_hz, f1_hz, 0.5, 8.0, 0.01);
-  return s;
+  return test::FitTruthScenario("chirp", 20.0, 0.8, 8.0,
+                                ChirpSteering(amplitude_sw_deg, f0_hz, f1_hz, 0.5, 8.0, 0.01));
 }
 
 std::vector<ShippedTrace> ShippedTraceSpecs() {
