@@ -7,6 +7,8 @@
 // BM_FitChirpSegments is the number of multiple-shooting segments (run on Ceres' threads).
 #include <benchmark/benchmark.h>
 
+#include <string>
+
 #include "model/io/vehicle_io.h"
 #include "tuning/fit.h"
 
@@ -47,6 +49,23 @@ void BM_FitChirpSegments(benchmark::State& state) {
   RunFit(state, static_cast<int>(state.range(0)));
 }
 BENCHMARK(BM_FitChirpSegments)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The AV-21 worked example (docs/fit.md): one 60 s window at 25 Hz, the axles' stiffnesses and the
+// steering delay free, 10 ms steps (issue target: <= 5 s wall on two cores).
+void BM_FitAv21(benchmark::State& state) {
+  static const VehicleParamsd car = LoadVehicle(YAWLAB_DATA_DIR "/vehicles/av21.json");
+  const FitTrace trace =
+      LoadFitTrace(std::string(YAWLAB_DATA_DIR "/traces/av21/") +
+                   (state.range(0) == 0 ? "putnam_30_90s" : "putnam_300_360s") + ".csv");
+  FitOptions options;
+  options.free = {"front_cornering_stiffness_N_per_rad", "rear_cornering_stiffness_N_per_rad",
+                  "steering_delay_s"};
+  options.segments = 1;
+  options.max_step_s = 0.01;
+  options.progress = false;
+  for (auto _ : state) benchmark::DoNotOptimize(FitVehicle({trace}, car, options).final_cost);
+}
+BENCHMARK(BM_FitAv21)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace yawlab
