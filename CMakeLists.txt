@@ -13,9 +13,17 @@ option(YAWLAB_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(YAWLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(YAWLAB_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(YAWLAB_FUZZ "Build the libFuzzer targets under fuzz/ (needs clang)" OFF)
+option(YAWLAB_MPI "Spread montecarlo, tune and suite runs over MPI ranks when MPI is found" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+set(YAWLAB_HAVE_MPI OFF)
+if(YAWLAB_MPI)
+  find_package(MPI COMPONENTS CXX)  # tuning/parallel_map.cc; without it, threads only
+  if(MPI_CXX_FOUND)
+    set(YAWLAB_HAVE_MPI ON)
+  endif()
+endif()
 
 if(YAWLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
@@ -60,7 +68,7 @@ if(YAWLAB_SANITIZE)
 endif()
 
 # Install: `cmake --install build --prefix P` (docs/install.md).
-set(YAWLAB_LIBRARIES yawlab_model yawlab_model_io yawlab_control yawlab_control_io
+set(YAWLAB_LIBRARIES yawlab_model yawlab_model_io yawlab_control yawlab_control_io yawlab_parallel
                      yawlab_uncertainty yawlab_tuning yawlab_validation yawlab_design)
 set(YAWLAB_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/yawlab")
 install(TARGETS ${YAWLAB_LIBRARIES} yawlab EXPORT yawlabTargets

@@ -5,6 +5,7 @@ add_executable(yawlab
   fit_command.cc
   interrupt.cc
   main.cc
+  montecarlo_command.cc
   simulate_command.cc
   suite_command.cc
   tune_command.cc

@@ -1,5 +1,8 @@
 #include "cli/args.h"
 
+#include <cerrno>
+#include <cstdlib>
+
 namespace yawlab::cli {
 
 Args::Args(const std::vector<std::string>& argv, const std::set<std::string>& valued,
@@ -40,6 +43,20 @@ bool Args::Has(const std::string& name) const { return values_.count(name) > 0; 
 std::string Args::Get(const std::string& name, const std::string& fallback) const {
   const auto it = values_.find(name);
   return it == values_.end() ? fallback : it->second;
+}
+
+long long Args::Integer(const std::string& name, long long fallback, long long lo,
+                        long long hi) const {
+  if (!Has(name)) return fallback;
+  const std::string v = Get(name, "");
+  char* end = nullptr;
+  errno = 0;
+  const long long x = std::strtoll(v.c_str(), &end, 10);
+  if (v.empty() || *end != '\0' || errno != 0 || x < lo || x > hi) {
+    throw UsageError("--" + name + " expects a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "], got '" + v + "'");
+  }
+  return x;
 }
 
 std::vector<std::string> SplitList(const std::string& s) {

@@ -23,6 +23,8 @@ class Args {
   bool Has(const std::string& name) const;
   std::string Get(const std::string& name, const std::string& fallback) const;
   bool Flag(const std::string& name) const { return flags_.count(name) > 0; }
+  // --name as a whole number in [lo, hi], `fallback` when absent; UsageError otherwise.
+  long long Integer(const std::string& name, long long fallback, long long lo, long long hi) const;
   bool help() const { return help_; }
 
  private:

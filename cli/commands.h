@@ -17,5 +17,6 @@ int Fit(const std::vector<std::string>& args);
 int Tune(const std::vector<std::string>& args);
 int Verify(const std::vector<std::string>& args);
 int Suite(const std::vector<std::string>& args);
+int MonteCarlo(const std::vector<std::string>& args);
 
 }  // namespace yawlab::cli

@@ -1,4 +1,5 @@
 // yawlab: the command. Thin: parses the verb and hands over to cli/*_command.cc.
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +9,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "model/io/errors.h"
+#include "tuning/parallel_map.h"
 
 namespace yawlab::cli {
 
@@ -37,10 +39,13 @@ const char kUsage[] =
     "  fit        fit vehicle/tire parameters to measured traces (Ceres)\n"
     "  tune       search controller gains against the scenario set (NLopt)\n"
     "  verify     check the gains against the sliding-condition bounds\n"
-    "  suite      the paper's scenarios and the standard tests, one report\n";
+    "  suite      the paper's scenarios and the standard tests, one report\n"
+    "  montecarlo failure probabilities over sampled plants, roads and sensors\n";
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int Run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     std::cout << kUsage;
@@ -59,7 +64,12 @@ int main(int argc, char** argv) {
     if (verb == "tune") return yawlab::cli::Tune(args);
     if (verb == "verify") return yawlab::cli::Verify(args);
     if (verb == "suite") return yawlab::cli::Suite(args);
+    if (verb == "montecarlo") return yawlab::cli::MonteCarlo(args);
     std::cerr << "yawlab: unknown verb '" << verb << "'\n" << kUsage;
+    return 2;
+  } catch (const yawlab::RankFailure& e) {
+    // Rank-specific: printed by every rank that sees it (the others' stderr is quiet).
+    std::fprintf(stderr, "yawlab %s: %s\n", verb.c_str(), e.what());
     return 2;
   } catch (const yawlab::cli::UsageError& e) {
     std::cerr << "yawlab " << verb << ": " << e.what() << "\n";
@@ -71,4 +81,20 @@ int main(int argc, char** argv) {
     std::cerr << "yawlab " << verb << ": error: " << e.what() << "\n";
     return 2;
   }
+}
+
+}  // namespace
+
+// Under mpirun every rank runs the command (tuning/parallel_map.h); only rank 0 prints. A rank
+// that fails on its own would leave the others waiting in the next collective: a failing command
+// ends every rank (MPI_Abort) when there are several.
+int main(int argc, char** argv) {
+  const yawlab::MpiSession mpi(&argc, &argv);
+  if (!yawlab::Ranks::root()) {
+    std::cout.setstate(std::ios::badbit);
+    std::cerr.setstate(std::ios::badbit);
+  }
+  const int code = Run(argc, argv);
+  if (code == 2) yawlab::AbortOtherRanks(code);
+  return code;
 }

@@ -139,17 +139,8 @@ int Tune(const std::vector<std::string>& argv) {
   if (!args.Has("out")) throw UsageError("--out FILE is required (the tuned controller file)");
   const std::string data = DataDir();
 
-  const auto integer = [&](const std::string& name, long fallback, long lo, long hi) {
-    if (!args.Has(name)) return fallback;
-    const std::string v = args.Get(name, "");
-    char* end = nullptr;
-    const long x = std::strtol(v.c_str(), &end, 10);
-    if (v.empty() || *end != '\0' || x < lo || x > hi) {
-      throw UsageError("--" + name + " expects a whole number in [" + std::to_string(lo) + ", " +
-                       std::to_string(hi) + "], got '" + v + "'");
-    }
-    return x;
-  };
+  const auto integer = [&](const std::string& name, long long fallback, long long lo,
+                           long long hi) { return args.Integer(name, fallback, lo, hi); };
   TuneOptions options;
   const std::string algorithm = args.Get("algorithm", "GN_ISRES+LN_BOBYQA");
   const size_t plus = algorithm.find('+');

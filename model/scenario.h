@@ -28,6 +28,19 @@ struct SensorModel {
   double speed_noise_mps = 0.0;
   double wheel_speed_noise_radps = 0.0;
   unsigned seed = 1;
+  // Every noise and bias with its name in scenario files and its valid range (the loader's and
+  // the uncertainty distributions' checks): v(name, value, min, max, unit).
+  template <class V>
+  void VisitFields(V&& v) {
+    v("yaw_rate_noise_radps", yaw_rate_noise_radps, 0.0, 1.0, "rad/s");
+    v("yaw_rate_bias_radps", yaw_rate_bias_radps, -1.0, 1.0, "rad/s");
+    v("ay_noise_mps2", ay_noise_mps2, 0.0, 10.0, "m/s^2");
+    v("ay_bias_mps2", ay_bias_mps2, -10.0, 10.0, "m/s^2");
+    v("ax_noise_mps2", ax_noise_mps2, 0.0, 10.0, "m/s^2");
+    v("ax_bias_mps2", ax_bias_mps2, -10.0, 10.0, "m/s^2");
+    v("speed_noise_mps", speed_noise_mps, 0.0, 10.0, "m/s");
+    v("wheel_speed_noise_radps", wheel_speed_noise_radps, 0.0, 100.0, "rad/s");
+  }
   bool Active() const {
     return yaw_rate_noise_radps > 0 || yaw_rate_bias_radps != 0 || ay_noise_mps2 > 0 ||
            ay_bias_mps2 != 0 || ax_noise_mps2 > 0 || ax_bias_mps2 != 0 || speed_noise_mps > 0 ||

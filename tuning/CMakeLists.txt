@@ -4,10 +4,21 @@ find_package(Ceres REQUIRED)
 find_package(NLopt REQUIRED)
 # Uncertainty sets are a library of their own (no Ceres, no NLopt): the fuzz build instruments
 # their loader without compiling the fitter.
-add_library(yawlab_uncertainty uncertainty.cc)
+add_library(yawlab_uncertainty uncertainty.cc distributions.cc)
 yawlab_library_includes(yawlab_uncertainty)
 target_link_libraries(yawlab_uncertainty PUBLIC yawlab_model_io yawlab_model)
 yawlab_warnings(yawlab_uncertainty)
+
+# Runs spread over threads and MPI ranks (parallel_map.h); MPI stays inside parallel_map.cc.
+add_library(yawlab_parallel parallel_map.cc)
+yawlab_library_includes(yawlab_parallel)
+find_package(Threads REQUIRED)
+target_link_libraries(yawlab_parallel PUBLIC Threads::Threads)
+if(YAWLAB_HAVE_MPI)
+  target_compile_definitions(yawlab_parallel PRIVATE YAWLAB_HAVE_MPI)
+  target_link_libraries(yawlab_parallel PRIVATE MPI::MPI_CXX)
+endif()
+yawlab_warnings(yawlab_parallel)
 
 add_library(yawlab_tuning
   cost.cc
@@ -16,7 +27,7 @@ add_library(yawlab_tuning
   verify.cc
 )
 yawlab_library_includes(yawlab_tuning)
-target_link_libraries(yawlab_tuning PUBLIC yawlab_uncertainty yawlab_control_io yawlab_control
+target_link_libraries(yawlab_tuning PUBLIC yawlab_parallel yawlab_uncertainty yawlab_control_io yawlab_control
                                            yawlab_model_io yawlab_model Ceres::ceres NLopt::nlopt)
 yawlab_warnings(yawlab_tuning)
 

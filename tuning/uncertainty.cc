@@ -33,7 +33,7 @@ std::pair<double, double> UncertaintySet::FrictionOffsetRange() const {
   return r;
 }
 
-UncertaintySet LoadUncertaintySet(const std::string& path) {
+UncertaintySet LoadUncertaintySet(const std::string& path, bool require_corners) {
   const nlohmann::json doc = ParseJsonFile(path);
   JsonObjectReader r(doc, path);
   UncertaintySet set;
@@ -43,7 +43,9 @@ UncertaintySet LoadUncertaintySet(const std::string& path) {
   std::vector<std::string> fields;
   VehicleParamsd().Visit(
       [&](const char* name, double&, const FieldInfo&) { fields.push_back(name); });
-  for (JsonObjectReader& c : r.ObjectArray("corners", 1)) {
+  std::vector<JsonObjectReader> corners;
+  if (require_corners || r.Has("corners")) corners = r.ObjectArray("corners", 1);
+  for (JsonObjectReader& c : corners) {
     UncertaintyCorner corner;
     corner.name = c.String("name");
     if (c.Has("plant_factors")) {
@@ -63,6 +65,10 @@ UncertaintySet LoadUncertaintySet(const std::string& path) {
     corner.index = set.corners.size();
     c.Finish();
     set.corners.push_back(corner);
+  }
+  set.distributions = ReadDistributions(r);
+  if (!require_corners && set.distributions.empty()) {
+    r.Get("distributions");  // the missing-key error: montecarlo samples the distributions
   }
   r.Finish();
   return set;

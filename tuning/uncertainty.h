@@ -10,6 +10,8 @@
 // nominal vehicle) and adds friction_offset to every friction value of the road (floored at 0.05).
 // The shipped default (TUNING.md): the nominal plant and the corners +10 % mass, +15 % yaw inertia,
 // -15 % tire stiffness, each at the scenario's mu and at mu - 0.1: eight corners.
+// A file may also (or instead) hold "distributions" (tuning/distributions.h): what `yawlab
+// montecarlo` samples. tune and verify use the corners only, montecarlo the distributions only.
 #pragma once
 
 #include <map>
@@ -17,6 +19,7 @@
 #include <vector>
 
 #include "model/scenario.h"
+#include "tuning/distributions.h"
 
 namespace yawlab {
 
@@ -33,13 +36,16 @@ struct UncertaintySet {
   std::string description;
   std::string file;
   std::vector<UncertaintyCorner> corners;
+  std::vector<UncertaintyDistribution> distributions;
   // The box the corners span: per vehicle field the smallest and largest factor (1 where a corner
   // leaves the field alone), and the friction offsets.
   std::map<std::string, std::pair<double, double>> FactorRanges() const;
   std::pair<double, double> FrictionOffsetRange() const;
 };
 
-UncertaintySet LoadUncertaintySet(const std::string& path);
+// Loads an uncertainty file. "corners" is required (at least one) when `require_corners`, as tune
+// and verify need; else ("yawlab montecarlo") "distributions" is.
+UncertaintySet LoadUncertaintySet(const std::string& path, bool require_corners = true);
 // Only the nominal plant (no corners beyond the scenario itself): what tune uses without a file.
 UncertaintySet NominalOnly();
 // The scenario as seen on `corner`. Throws InputError, naming the uncertainty file and the corner's

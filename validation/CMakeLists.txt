@@ -5,6 +5,9 @@ add_library(yawlab_validation
   fmvss126.cc
   iso3888.cc
   iso7401.cc
+  montecarlo.cc
+  montecarlo_output.cc
+  montecarlo_stats.cc
   plot.cc
   report.cc
   suite.cc

@@ -20,13 +20,6 @@
 namespace yawlab {
 namespace {
 
-std::string CsvText(std::string s) {
-  for (char& c : s) {
-    if (c == ',' || c == '\n') c = ';';
-  }
-  return s;
-}
-
 const char* PartTag(Iso3888Part part) {
   return part == Iso3888Part::kDoubleLaneChange ? "iso3888_1" : "iso3888_2";
 }
@@ -157,40 +150,6 @@ std::string SuiteSummaryJson(const SuiteResult& result, const SuiteOptions& opti
   root["format"] = "yawlab suite summary 1";
   root["controllers"] = controllers;
   return root.dump(2) + "\n";
-}
-
-void ParallelFor(int jobs, size_t n, const std::function<void(size_t)>& fn) {
-  std::vector<std::exception_ptr> errors(n);
-  if (jobs <= 1 || n <= 1) {
-    for (size_t i = 0; i < n; ++i) {
-      try {
-        fn(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-      }
-    }
-  } else {
-    std::atomic<size_t> next{0};
-    std::vector<std::thread> pool;
-    const size_t threads = std::min<size_t>(static_cast<size_t>(jobs), n);
-    for (size_t k = 0; k < threads; ++k) {
-      pool.emplace_back([&]() {
-        for (;;) {
-          const size_t i = next.fetch_add(1);
-          if (i >= n) return;
-          try {
-            fn(i);
-          } catch (...) {
-            errors[i] = std::current_exception();
-          }
-        }
-      });
-    }
-    for (std::thread& t : pool) t.join();
-  }
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
 }
 
 SuiteResult RunSuite(const SuiteOptions& options) {

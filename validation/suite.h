@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
+#include "tuning/parallel_map.h"  // ParallelFor
 #include "validation/comparison.h"
 #include "validation/fmvss126.h"
 #include "validation/iso3888.h"
@@ -94,9 +95,5 @@ std::string SuiteSummary(const SuiteResult& result, const SuiteOptions& options)
 //                 yaw_rate_rms_error_radps, spun (the 15 deg verdict) } ] ]
 // It holds no paths, times or thread counts: the same bytes for any --jobs.
 std::string SuiteSummaryJson(const SuiteResult& result, const SuiteOptions& options);
-
-// Calls fn(0) ... fn(n - 1) on up to `jobs` threads (inline when jobs <= 1). If calls throw, the
-// exception of the lowest index is rethrown after all have finished.
-void ParallelFor(int jobs, size_t n, const std::function<void(size_t)>& fn);
 
 }  // namespace yawlab

@@ -196,4 +196,11 @@ std::string FormatCsvNumber(double value) {
   return buffer;
 }
 
+std::string CsvText(std::string s) {
+  for (char& c : s) {
+    if (c == ',' || c == '\n') c = ';';
+  }
+  return s;
+}
+
 }  // namespace yawlab

@@ -40,4 +40,7 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 // A number for a CSV cell: printf "%.9g"; NaN (no value) becomes the empty cell.
 std::string FormatCsvNumber(double value);
 
+// Free text for a CSV cell: commas and line breaks become ';' (the readers split on every comma).
+std::string CsvText(std::string s);
+
 }  // namespace yawlab

@@ -1,6 +1,7 @@
 #include "model/io/scenario_io.h"
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -248,20 +249,117 @@ Scenario ReadScenario(const nlohmann::json& value, const std::string& file) {
   if (reader.Has("sensors")) {
     JsonObjectReader sensors = reader.Object("sensors");
     SensorModel& m = scenario.sensors;
-    m.yaw_rate_noise_radps = sensors.NumberOr("yaw_rate_noise_radps", 0.0, 0.0, 1.0, "rad/s");
-    m.yaw_rate_bias_radps = sensors.NumberOr("yaw_rate_bias_radps", 0.0, -1.0, 1.0, "rad/s");
-    m.ay_noise_mps2 = sensors.NumberOr("ay_noise_mps2", 0.0, 0.0, 10.0, "m/s^2");
-    m.ay_bias_mps2 = sensors.NumberOr("ay_bias_mps2", 0.0, -10.0, 10.0, "m/s^2");
-    m.ax_noise_mps2 = sensors.NumberOr("ax_noise_mps2", 0.0, 0.0, 10.0, "m/s^2");
-    m.ax_bias_mps2 = sensors.NumberOr("ax_bias_mps2", 0.0, -10.0, 10.0, "m/s^2");
-    m.speed_noise_mps = sensors.NumberOr("speed_noise_mps", 0.0, 0.0, 10.0, "m/s");
-    m.wheel_speed_noise_radps =
-        sensors.NumberOr("wheel_speed_noise_radps", 0.0, 0.0, 100.0, "rad/s");
+    m.VisitFields([&](const char* name, double& field, double lo, double hi, const char* unit) {
+      field = sensors.NumberOr(name, 0.0, lo, hi, unit);
+    });
     m.seed = static_cast<unsigned>(sensors.IntegerOr("seed", 1, 0, 2147483647));
     sensors.Finish();
   }
   reader.Finish();
   return scenario;
+}
+
+namespace {
+
+nlohmann::json FrictionToJson(const FrictionMap& f) {
+  nlohmann::json j = nlohmann::json::object();
+  j["type"] = FrictionMap::KindName(f.kind);
+  if (f.kind == FrictionMap::Kind::kZones) {
+    nlohmann::json zones = nlohmann::json::array();
+    for (const FrictionZone& z : f.zones) {
+      zones.push_back({{"start_x_m", z.start_x_m}, {"friction_coefficient", z.mu}});
+    }
+    j["zones"] = zones;
+  } else {
+    j["friction_coefficient"] = f.mu;
+  }
+  if (f.kind == FrictionMap::Kind::kTimeStep) {
+    j["friction_after"] = f.mu_after;
+    j["switch_time_s"] = f.switch_time_s;
+  }
+  j["right_side_factor"] = f.right_factor;
+  return j;
+}
+
+nlohmann::json SteeringToJson(const SteeringProfile& s, const std::string& table_csv) {
+  using Kind = SteeringProfile::Kind;
+  nlohmann::json j = nlohmann::json::object();
+  j["type"] = SteeringProfile::KindName(s.kind);
+  if (s.kind == Kind::kTable) {
+    j["csv"] = table_csv;
+    return j;
+  }
+  j["start_s"] = s.start_s;
+  j["amplitude_sw_deg"] = s.amplitude_deg;
+  switch (s.kind) {
+    case Kind::kRamp:
+      j["end_s"] = s.end_s;
+      break;
+    case Kind::kStep:
+    case Kind::kIncreasing:
+      j["rate_deg_per_s"] = s.rate_deg_per_s;
+      break;
+    case Kind::kSine:
+      j["period_s"] = s.period_s;
+      j["cycles"] = s.cycles;
+      break;
+    case Kind::kPaperDlc:
+      j["period_s"] = s.period_s;
+      j["pause_s"] = s.pause_s;
+      break;
+    case Kind::kSineWithDwell:
+      j["frequency_hz"] = s.frequency_hz;
+      j["dwell_s"] = s.dwell_s;
+      break;
+    case Kind::kTable:
+      break;
+  }
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json ScenarioToJson(const Scenario& scenario, const std::string& table_csv) {
+  nlohmann::json j = nlohmann::json::object();
+  j["name"] = scenario.name;
+  j["description"] = scenario.description;
+  j["vehicle"] = ParseJsonText(VehicleToJson(scenario.vehicle, "vehicle_of_" + scenario.name, ""),
+                               scenario.name + " (vehicle)");
+  nlohmann::json factors = nlohmann::json::object();
+  for (const auto& [field, factor] : scenario.plant_factors) factors[field] = factor;
+  j["plant_factors"] = factors;
+  j["initial_speed_mps"] = scenario.initial_speed_mps;
+  j["friction"] = FrictionToJson(scenario.friction);
+  j["steering"] = SteeringToJson(scenario.steering, table_csv);
+  j["duration_s"] = scenario.duration_s;
+  j["dt_s"] = scenario.dt_s;
+  j["controller_dt_s"] = scenario.controller_dt_s;
+  j["log_dt_s"] = scenario.log_dt_s;
+  j["score_from_s"] = scenario.score_from_s;
+  j["spin_beta_deg"] = scenario.spin_beta_deg;
+  j["terminate_beta_deg"] = scenario.terminate_beta_deg;
+  j["drive_torque_Nm"] = scenario.drive_torque_Nm;
+  if (scenario.sensors.Active()) {
+    SensorModel m = scenario.sensors;
+    nlohmann::json sensors = nlohmann::json::object();
+    m.VisitFields([&](const char* name, double& value, double, double, const char*) {
+      sensors[name] = value;
+    });
+    sensors["seed"] = m.seed;
+    j["sensors"] = sensors;
+  }
+  return j;
+}
+
+std::string SteeringTableCsv(const SteeringProfile& steering) {
+  std::string csv = "t_s,steer_sw_deg\n";
+  char line[64];
+  for (size_t i = 0; i < steering.table_time_s.size(); ++i) {
+    std::snprintf(line, sizeof line, "%.17g,%.17g\n", steering.table_time_s[i],
+                  steering.table_steer_deg[i]);
+    csv += line;
+  }
+  return csv;
 }
 
 Scenario LoadScenario(const std::string& path) { return ReadScenario(ParseJsonFile(path), path); }

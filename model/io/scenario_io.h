@@ -57,4 +57,13 @@ Scenario LoadScenario(const std::string& path);
 // `file`'s folder).
 Scenario ReadScenario(const nlohmann::json& value, const std::string& file);
 
+// The scenario file of `scenario`, self-contained: the nominal vehicle embedded as an object, every
+// key written (defaults too), numbers in nlohmann's shortest round-trip form, so that
+// ReadScenario of it gives back the same values bit for bit (and the same run). A table steering
+// profile refers to `table_csv` (relative to the written file's folder), which the caller writes
+// with SteeringTableCsv. The sensors block is written only when a noise or bias is set.
+nlohmann::json ScenarioToJson(const Scenario& scenario, const std::string& table_csv = "");
+// The steering table of a `table` profile as a CSV file (t_s, steer_sw_deg), numbers exact.
+std::string SteeringTableCsv(const SteeringProfile& steering);
+
 }  // namespace yawlab

@@ -1,0 +1,124 @@
+// `yawlab montecarlo`: failure probabilities of a controller over sampled plants, roads and
+// sensors (validation/montecarlo.h, docs/montecarlo.md).
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+#include "cli/args.h"
+#include "cli/commands.h"
+#include "cli/interrupt.h"
+#include "model/io/atomic_file.h"
+#include "model/io/scenario_io.h"
+#include "tuning/parallel_map.h"
+#include "validation/montecarlo.h"
+
+namespace yawlab::cli {
+
+namespace {
+const char kMonteCarloHelp[] =
+    "usage: yawlab montecarlo [--controller none|FILE] [--scenarios FILE[,FILE...]]\n"
+    "                         [--uncertainty FILE] [--samples N] [--seed K] [--jobs J]\n"
+    "                         [--out DIR] [--no-plots] [--quiet]\n"
+    "Runs the controller on every scenario for each of N samples of the uncertainty file's\n"
+    "distributions (tuning/distributions.h) and writes DIR/montecarlo.json (per scenario: spin,\n"
+    "sideslip-bound and wheel-lock probabilities with 95 % Clopper-Pearson intervals, metric\n"
+    "percentiles 5/50/95 and maximum), DIR/samples.csv (every sample's values and metrics),\n"
+    "DIR/worst/ (the 5 samples with the largest peak |beta| per scenario, as scenario files that\n"
+    "`yawlab simulate --scenario FILE --controller C` reproduces) and DIR/plots/ (histograms,\n"
+    "peak |beta| against every sampled value; not with --no-plots).\n"
+    "Sample i depends on (K, i) only: the files are the same bytes for any --jobs and any number\n"
+    "of MPI ranks (mpirun -np R yawlab montecarlo ...: docs/montecarlo.md). Progress and an ETA\n"
+    "on stderr (not with --quiet). Ctrl-C stops after the samples running, writes the finished\n"
+    "ones marked \"interrupted\": true.\n"
+    "Defaults: --controller DATA/controllers/msmc_default.json, --scenarios\n"
+    "DATA/scenarios/jturn_slippery.json, --uncertainty DATA/uncertainty/paper_montecarlo.json,\n"
+    "--samples 1000, --seed 1, --jobs = the hardware threads, --out results/montecarlo.\n"
+    "Exit code: 0 written, 1 interrupted or a run diverged, was impossible or failed (counted in\n"
+    "montecarlo.json), 2 bad usage or input.\n";
+}  // namespace
+
+int MonteCarlo(const std::vector<std::string>& argv) {
+  const Args args(argv,
+                  {"controller", "scenarios", "uncertainty", "samples", "seed", "jobs", "out"},
+                  {"no-plots", "quiet"});
+  if (args.help()) {
+    std::cout << kMonteCarloHelp;
+    return 0;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const std::string data = DataDir();
+  MonteCarloOptions options;
+  options.samples = static_cast<std::uint64_t>(args.Integer("samples", 1000, 1, 100000000));
+  options.seed = static_cast<std::uint64_t>(args.Integer("seed", 1, 0, 9223372036854775807LL));
+  const long long cores = std::max(1u, std::thread::hardware_concurrency());
+  options.jobs = static_cast<int>(args.Integer("jobs", cores, 1, 256));
+  options.out_dir = args.Get("out", "results/montecarlo");
+  while (options.out_dir.size() > 1 && options.out_dir.back() == '/') options.out_dir.pop_back();
+  options.plots = !args.Flag("no-plots");
+  options.progress = !args.Flag("quiet");
+  options.controller_file = args.Get("controller", data + "/controllers/msmc_default.json");
+  options.controller = LoadControllerSpec(options.controller_file);
+  for (const std::string& f :
+       SplitList(args.Get("scenarios", data + "/scenarios/jturn_slippery.json"))) {
+    options.scenarios.push_back(LoadScenario(f));
+  }
+  if (options.scenarios.empty()) throw UsageError("--scenarios names no file");
+  options.uncertainty = LoadUncertaintySet(
+      args.Get("uncertainty", data + "/uncertainty/paper_montecarlo.json"), false);
+  if (Ranks::root()) PrepareOutputFile(options.out_dir + "/montecarlo.json");
+
+  if (options.progress && Ranks::root()) {
+    std::fprintf(stderr,
+                 "montecarlo: %llu samples x %zu scenario(s), %d thread(s) x %d rank(s); Ctrl-C "
+                 "stops and writes the finished samples\n",
+                 static_cast<unsigned long long>(options.samples), options.scenarios.size(),
+                 options.jobs, Ranks::size());
+  }
+  const MonteCarloResult result = [&] {
+    const InterruptScope interrupt;
+    options.interrupt = &InterruptScope::flag();
+    return RunMonteCarlo(options);
+  }();
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (!Ranks::root()) return result.interrupted || result.any_fault ? 1 : 0;  // it wrote nothing
+  for (const auto& s : result.summary["scenarios"]) {
+    const auto& f = s["failures"];
+    const auto line = [&](const char* name) {
+      const auto& e = f[name];
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "  %-22s %6llu of %6llu  p = %.4f  95 %% CI [%.4f, %.4f]\n",
+                    name, e["count"].get<unsigned long long>(),
+                    s["scored_runs"].get<unsigned long long>(),
+                    e["probability"].is_null() ? 0.0 : e["probability"].get<double>(),
+                    e["ci95_low"].get<double>(), e["ci95_high"].get<double>());
+      std::cout << buf;
+    };
+    const auto& beta = s["metrics"]["peak_abs_beta_rad"];
+    std::cout << s["scenario"].get<std::string>() << ": " << s["runs"] << " runs, " << s["faults"]
+              << " faults\n";
+    line("spin");
+    line("beta_bound_violation");
+    line("wheel_lock");
+    if (!beta["p50"].is_null()) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf,
+                    "  peak |beta| rad: p5 %.4f  p50 %.4f  p95 %.4f  max %.4f (sample %llu)\n",
+                    beta["p5"].get<double>(), beta["p50"].get<double>(), beta["p95"].get<double>(),
+                    beta["max"].get<double>(),
+                    s["worst"].empty() ? 0ull : s["worst"][0]["sample"].get<unsigned long long>());
+      std::cout << buf;
+    }
+  }
+  for (const std::string& w : result.warnings) std::cerr << "yawlab: warning: " << w << "\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "wrote %s/montecarlo.json (%zu files)%s; wall time %.1f s\n",
+                options.out_dir.c_str(), result.files.size(),
+                result.interrupted ? ", INTERRUPTED" : "", wall_s);
+  std::cout << line;
+  return result.interrupted || result.any_fault ? 1 : 0;
+}
+
+}  // namespace yawlab::cli

@@ -1,0 +1,229 @@
+#include "tuning/parallel_map.h"
+
+#include <algorithm>
+#include <atomic>
+#include <climits>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <thread>
+
+#include "model/io/errors.h"
+
+#ifdef YAWLAB_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace yawlab {
+namespace {
+
+int g_rank = 0;
+int g_size = 1;
+bool g_initialized = false;
+
+// What a run left in its slot of the gathered bytes: its result, or why it has none.
+enum Outcome : std::uint8_t { kResult = 0, kInputError = 1, kOtherError = 2 };
+
+#ifdef YAWLAB_HAVE_MPI
+// Whether an MPI launcher started this process (mpirun, mpiexec, srun with PMI or PMIx). A plain
+// `yawlab` does not initialise MPI at all: it is one rank, exactly as the build without MPI.
+bool LaunchedByMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
+    const char* value = std::getenv(v);
+    if (value != nullptr && *value != '\0') return true;
+  }
+  return false;
+}
+
+void Check(int code, const char* call) {
+  if (code == MPI_SUCCESS) return;
+  char text[MPI_MAX_ERROR_STRING];
+  int length = 0;
+  MPI_Error_string(code, text, &length);
+  throw RankFailure(std::string("MPI: ") + call + " failed on rank " + std::to_string(g_rank) +
+                    ": " + std::string(text, static_cast<size_t>(length)) +
+                    " (a rank has died or the MPI runtime lost it); no output written");
+}
+
+// Every rank's `mine`, concatenated in rank order.
+std::string AllGatherBytes(const std::string& mine, std::vector<long long>* sizes) {
+  long long my_size = static_cast<long long>(mine.size());
+  sizes->assign(static_cast<size_t>(g_size), 0);
+  Check(MPI_Allgather(&my_size, 1, MPI_LONG_LONG, sizes->data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD),
+        "MPI_Allgather");
+  std::vector<int> counts(static_cast<size_t>(g_size)), offsets(static_cast<size_t>(g_size));
+  long long total = 0;
+  for (int r = 0; r < g_size; ++r) {
+    offsets[static_cast<size_t>(r)] = static_cast<int>(total);
+    counts[static_cast<size_t>(r)] = static_cast<int>((*sizes)[static_cast<size_t>(r)]);
+    total += (*sizes)[static_cast<size_t>(r)];
+    if (total > INT_MAX) throw RankFailure("MPI: the results of one batch exceed 2 GB");
+  }
+  std::string all(static_cast<size_t>(total), '\0');
+  Check(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_CHAR, all.data(),
+                       counts.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD),
+        "MPI_Allgatherv");
+  return all;
+}
+#endif
+
+}  // namespace
+
+int Ranks::rank() { return g_rank; }
+int Ranks::size() { return g_size; }
+bool Ranks::built_with_mpi() {
+#ifdef YAWLAB_HAVE_MPI
+  return true;
+#else
+  return false;
+#endif
+}
+
+MpiSession::MpiSession(int* argc, char*** argv) {
+#ifdef YAWLAB_HAVE_MPI
+  if (!LaunchedByMpi()) return;
+  int provided = 0;
+  if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
+    std::fprintf(stderr, "yawlab: MPI_Init_thread failed\n");
+    std::exit(2);
+  }
+  g_initialized = true;
+  MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
+  MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+#endif
+}
+
+MpiSession::~MpiSession() {
+#ifdef YAWLAB_HAVE_MPI
+  if (g_initialized) MPI_Finalize();
+#endif
+}
+
+void AbortOtherRanks(int code) {
+#ifdef YAWLAB_HAVE_MPI
+  if (g_initialized && g_size > 1) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, code);
+  }
+#endif
+}
+
+void ParallelFor(int jobs, size_t n, const std::function<void(size_t)>& fn) {
+  std::vector<std::exception_ptr> errors(n);
+  if (jobs <= 1 || n <= 1) {
+    for (size_t i = 0; i < n; ++i) {
+      try {
+        fn(i);
+      } catch (...) {
+        errors[i] = std::current_exception();
+      }
+    }
+  } else {
+    std::atomic<size_t> next{0};
+    std::vector<std::thread> pool;
+    const size_t threads = std::min<size_t>(static_cast<size_t>(jobs), n);
+    for (size_t k = 0; k < threads; ++k) {
+      pool.emplace_back([&]() {
+        for (;;) {
+          const size_t i = next.fetch_add(1);
+          if (i >= n) return;
+          try {
+            fn(i);
+          } catch (...) {
+            errors[i] = std::current_exception();
+          }
+        }
+      });
+    }
+    for (std::thread& t : pool) t.join();
+  }
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+}
+
+void ParallelRun(int jobs, size_t n, const std::function<void(size_t)>& run,
+                 const std::function<void(size_t, ByteWriter&)>& save,
+                 const std::function<void(size_t, ByteReader&)>& load) {
+  if (g_size <= 1) {
+    ParallelFor(jobs, n, run);
+    return;
+  }
+#ifdef YAWLAB_HAVE_MPI
+  const size_t ranks = static_cast<size_t>(g_size), me = static_cast<size_t>(g_rank);
+  const size_t mine = n > me ? (n - me + ranks - 1) / ranks : 0;
+  std::vector<std::string> slots(mine);
+  ParallelFor(jobs, mine, [&](size_t k) {
+    const size_t i = me + k * ranks;
+    ByteWriter w;
+    try {
+      run(i);
+      w(static_cast<std::uint8_t>(kResult));
+      save(i, w);
+    } catch (const InputError& e) {
+      w = ByteWriter();
+      w(static_cast<std::uint8_t>(kInputError));
+      w(std::string(e.what()));
+    } catch (const std::exception& e) {
+      w = ByteWriter();
+      w(static_cast<std::uint8_t>(kOtherError));
+      w(std::string(e.what()));
+    }
+    slots[k] = w.Take();
+  });
+  ByteWriter packed;
+  for (const std::string& s : slots) packed(s);
+  std::vector<long long> sizes;
+  const std::string all = AllGatherBytes(packed.bytes(), &sizes);
+
+  // Unpack rank by rank; slot k of rank r is index r + k * ranks.
+  size_t first_error = n;
+  std::uint8_t error_kind = kResult;
+  std::string error_text;
+  size_t offset = 0;
+  for (size_t r = 0; r < ranks; ++r) {
+    const std::string block = all.substr(offset, static_cast<size_t>(sizes[r]));
+    offset += static_cast<size_t>(sizes[r]);
+    ByteReader blocks(block);
+    for (size_t i = r; i < n; i += ranks) {
+      std::string slot;
+      blocks(slot);
+      ByteReader reader(slot);
+      std::uint8_t outcome = kResult;
+      reader(outcome);
+      if (outcome != kResult) {
+        if (i < first_error) {
+          first_error = i;
+          error_kind = outcome;
+          reader(error_text);
+        }
+      } else if (r != me) {
+        load(i, reader);
+      }
+    }
+  }
+  if (first_error < n) {
+    if (error_kind == kInputError) throw InputError(error_text);
+    throw std::runtime_error(error_text);
+  }
+#else
+  (void)save;
+  (void)load;
+#endif
+}
+
+bool AnyRank(bool flag) {
+#ifdef YAWLAB_HAVE_MPI
+  if (g_size > 1) {
+    int mine = flag ? 1 : 0, any = 0;
+    Check(MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD), "MPI_Allreduce");
+    return any != 0;
+  }
+#endif
+  return flag;
+}
+
+}  // namespace yawlab
