@@ -10,6 +10,7 @@
 #include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
 #include "tuning/design_spec.h"
+#include "tuning/parallel_map.h"
 #include "tuning/standards_evaluation.h"
 #include "tuning/tune.h"
 #include "tuning/verify.h"
@@ -73,7 +74,7 @@ int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string&
   options.global_share = spec.search.global_share;
   options.variables = spec.variables;
   StandardsEvaluator evaluator(spec, jobs);
-  PrepareOutputFile(options.out_file);  // fail now, not at the first improvement
+  if (Ranks::root()) PrepareOutputFile(options.out_file);  // fail now, not at the first improvement
   std::cerr << "tune: design spec " << spec.file << " (" << evaluator.RequirementCount()
             << " requirements), " << jobs
             << " thread(s); Ctrl-C stops and keeps the best so far in " << options.out_file << "\n";
@@ -225,7 +226,7 @@ int Tune(const std::vector<std::string>& argv) {
     *w = v;
   }
   const CostFunction cost(scenarios, uncertainty, weights, jobs);
-  PrepareOutputFile(options.out_file);  // fail now, not at the first improvement
+  if (Ranks::root()) PrepareOutputFile(options.out_file);  // fail now, not at the first improvement
   std::cerr << "tune: " << cost.runs_per_evaluation() << " runs per evaluation on " << jobs
             << " thread(s); Ctrl-C stops and keeps the best so far in " << options.out_file << "\n";
   const TuneResult r = [&] {

@@ -1,11 +1,9 @@
 #include "tuning/cost.h"
 
 #include <algorithm>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "model/io/vehicle_io.h"
+#include "tuning/parallel_map.h"
 
 namespace yawlab {
 
@@ -34,28 +32,9 @@ CostFunction::CaseResult CostFunction::RunCase(const ControllerSpec& spec, size_
 }
 
 CostTerms CostFunction::Evaluate(const ControllerSpec& spec) const {
-  const size_t n = cases_.size();
-  std::vector<CaseResult> results(n);
-  std::exception_ptr failure;
-  std::mutex failure_mutex;
-  const auto run = [&](size_t worker) {
-    for (size_t i = worker; i < n; i += static_cast<size_t>(jobs_)) {
-      try {
-        results[i] = RunCase(spec, i);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(failure_mutex);
-        if (!failure) failure = std::current_exception();
-      }
-    }
-  };
-  if (jobs_ == 1 || n == 1) {
-    run(0);
-  } else {
-    std::vector<std::thread> workers;
-    for (int w = 0; w < jobs_ && static_cast<size_t>(w) < n; ++w) workers.emplace_back(run, w);
-    for (std::thread& t : workers) t.join();
-  }
-  if (failure) std::rethrow_exception(failure);
+  // Over threads and MPI ranks (tuning/parallel_map.h); CaseResult travels as bytes.
+  std::vector<CaseResult> results(cases_.size());
+  ParallelMap(jobs_, &results, [&](size_t i) { return RunCase(spec, i); });
   return Sum(results);
 }
 

@@ -11,8 +11,9 @@
 //   chattering            afs_chattering_radps / 1 rad/s + brake_chattering_Nmps / 1e5 N*m/s
 //   speed_loss            speed_loss_mps                             5 m/s
 // Each term is the mean over the runs of metric/scale; the cost is sum(weight * term). The runs
-// of one evaluation are independent and run on `jobs` threads; their results are summed in a
-// fixed order, so the cost is bit-identical whatever the thread count.
+// of one evaluation are independent and run on `jobs` threads (and over MPI ranks:
+// tuning/parallel_map.h); their results are summed in a fixed order, so the cost is bit-identical
+// whatever the thread and rank count.
 #pragma once
 
 #include <string>

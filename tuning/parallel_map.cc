@@ -215,6 +215,13 @@ void ParallelRun(int jobs, size_t n, const std::function<void(size_t)>& run,
 #endif
 }
 
+void RunJobs(int jobs, const std::vector<ParallelJob>& list) {
+  ParallelRun(
+      jobs, list.size(), [&](size_t i) { list[i].run(); },
+      [&](size_t i, ByteWriter& w) { list[i].save(w); },
+      [&](size_t i, ByteReader& r) { list[i].load(r); });
+}
+
 bool AnyRank(bool flag) {
 #ifdef YAWLAB_HAVE_MPI
   if (g_size > 1) {

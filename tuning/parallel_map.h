@@ -83,6 +83,22 @@ void ParallelMap(int jobs, std::vector<T>* out, Fn fn) {
       [&](size_t i, ByteReader& r) { r((*out)[i]); });
 }
 
+// One run of a heterogeneous batch: what it computes into the caller's variables, and how those
+// variables travel to the other ranks (MakeJob: one field list for both directions).
+struct ParallelJob {
+  std::function<void()> run;
+  std::function<void(ByteWriter&)> save;
+  std::function<void(ByteReader&)> load;
+};
+// `fields` is a generic callable fields(io) calling io(x) on every variable `run` sets.
+template <class FieldList>
+ParallelJob MakeJob(std::function<void()> run, FieldList fields) {
+  return {std::move(run), [fields](ByteWriter& w) { fields(w); },
+          [fields](ByteReader& r) { fields(r); }};
+}
+// ParallelRun over the jobs.
+void RunJobs(int jobs, const std::vector<ParallelJob>& list);
+
 // True on every rank when `flag` is true on any (an MPI_LOR reduction; `flag` itself without MPI).
 bool AnyRank(bool flag);
 

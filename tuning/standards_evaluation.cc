@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "model/units.h"
+#include "validation/result_codec.h"
 #include "validation/suite.h"
 
 namespace yawlab {
@@ -126,25 +127,29 @@ void StandardsEvaluator::ComputeUncontrolled() {
   const size_t n_lane = spec_.iso3888.size();
   std::vector<SpeedSearch> lane(n_lane);
   Iso4138Result ramp;
-  std::vector<std::function<void()>> jobs;
+  std::vector<ParallelJob> jobs;
   for (size_t i = 0; i < n_lane; ++i) {
-    jobs.push_back([&, i]() {
-      lane[i] = SearchHighestPassedSpeed(LaneBase(spec_.base, spec_.iso3888[i].mu), none,
-                                         Part(spec_.iso3888[i]), lane_);
-    });
+    jobs.push_back(MakeJob(
+        [&, i]() {
+          lane[i] = SearchHighestPassedSpeed(LaneBase(spec_.base, spec_.iso3888[i].mu), none,
+                                             Part(spec_.iso3888[i]), lane_);
+        },
+        [&lane, i](auto& io) { io(lane[i]); }));
   }
   if (spec_.iso7401) {
-    jobs.push_back([&]() {
-      const SisRun left = RunSlowlyIncreasingSteer(spec_.base, none, -1, fmvss_);
-      const SisRun right = RunSlowlyIncreasingSteer(spec_.base, none, 1, fmvss_);
-      const double a = CombineA(left, right, nullptr);
-      Iso4138Config r;
-      if (std::isfinite(a)) r.max_steer_deg = std::min(r.max_steer_deg, 2.0 * a);
-      ramp = RunSteadyStateRamp(spec_.base, none, iso7401_.direction, r, iso7401_.target_ay_mps2,
-                                false);
-    });
+    jobs.push_back(MakeJob(
+        [&]() {
+          const SisRun left = RunSlowlyIncreasingSteer(spec_.base, none, -1, fmvss_);
+          const SisRun right = RunSlowlyIncreasingSteer(spec_.base, none, 1, fmvss_);
+          const double a = CombineA(left, right, nullptr);
+          Iso4138Config r;
+          if (std::isfinite(a)) r.max_steer_deg = std::min(r.max_steer_deg, 2.0 * a);
+          ramp = RunSteadyStateRamp(spec_.base, none, iso7401_.direction, r,
+                                    iso7401_.target_ay_mps2, false);
+        },
+        [&ramp](auto& io) { io(ramp); }));
   }
-  ParallelFor(jobs_, jobs.size(), [&](size_t i) { jobs[i](); });
+  RunJobs(jobs_, jobs);
   for (const SpeedSearch& s : lane) uncontrolled_.iso3888_kmh.push_back(s.highest_passed_kmh);
   if (spec_.iso7401) {
     if (!std::isfinite(ramp.steer_at_target_ay_deg)) {
@@ -161,6 +166,23 @@ void StandardsEvaluator::ComputeUncontrolled() {
 
 void StandardsEvaluator::Prepare(const ControllerSpec& start) { ComputeUncontrolled(); }
 
+void StandardsEvaluator::AddIso7401AndCases(const ControllerSpec& spec, StandardsFigures* f,
+                                            std::vector<CostFunction::CaseResult>* cases,
+                                            std::vector<ParallelJob>* jobs) const {
+  if (spec_.iso7401) {
+    jobs->push_back(MakeJob(
+        [this, &spec, f]() {
+          f->iso7401 = RunStepSteerAtTargetAy(spec_.base, spec, uncontrolled_.iso7401_amplitude_deg,
+                                              iso7401_, false);
+        },
+        [f](auto& io) { io(f->iso7401); }));
+  }
+  for (size_t i = 0; i < cases->size(); ++i) {
+    jobs->push_back(MakeJob([this, &spec, cases, i]() { (*cases)[i] = cost_.RunCase(spec, i); },
+                            [cases, i](auto& io) { io((*cases)[i]); }));
+  }
+}
+
 StandardsFigures StandardsEvaluator::EvaluateFull(const ControllerSpec& spec) {
   ComputeUncontrolled();
   StandardsFigures f;
@@ -171,30 +193,26 @@ StandardsFigures StandardsEvaluator::EvaluateFull(const ControllerSpec& spec) {
   std::vector<SpeedSearch> lane(n_lane);
   SisRun sis[2];
   // Stage 1: the long jobs first (speed searches, SIS, ISO 7401), then the scenario runs.
-  std::vector<std::function<void()>> jobs;
+  std::vector<ParallelJob> jobs;
   for (size_t i = 0; i < n_lane; ++i) {
-    jobs.push_back([&, i]() {
-      lane[i] = SearchHighestPassedSpeed(LaneBase(spec_.base, spec_.iso3888[i].mu), spec,
-                                         Part(spec_.iso3888[i]), lane_);
-    });
+    jobs.push_back(MakeJob(
+        [&, i]() {
+          lane[i] = SearchHighestPassedSpeed(LaneBase(spec_.base, spec_.iso3888[i].mu), spec,
+                                             Part(spec_.iso3888[i]), lane_);
+        },
+        [&lane, i](auto& io) { io(lane[i]); }));
   }
   if (spec_.fmvss126) {
     for (int k = 0; k < 2; ++k) {
-      jobs.push_back([&, k]() {
-        sis[k] = RunSlowlyIncreasingSteer(spec_.base, spec, k == 0 ? -1 : 1, fmvss_);
-      });
+      jobs.push_back(MakeJob(
+          [&, k]() {
+            sis[k] = RunSlowlyIncreasingSteer(spec_.base, spec, k == 0 ? -1 : 1, fmvss_);
+          },
+          [&sis, k](auto& io) { io(sis[k]); }));
     }
   }
-  if (spec_.iso7401) {
-    jobs.push_back([&]() {
-      f.iso7401 = RunStepSteerAtTargetAy(spec_.base, spec, uncontrolled_.iso7401_amplitude_deg,
-                                         iso7401_, false);
-    });
-  }
-  for (size_t i = 0; i < n_cases; ++i) {
-    jobs.push_back([&, i]() { cases[i] = cost_.RunCase(spec, i); });
-  }
-  ParallelFor(jobs_, jobs.size(), [&](size_t i) { jobs[i](); });
+  AddIso7401AndCases(spec, &f, &cases, &jobs);
+  RunJobs(jobs_, jobs);
   f.cost = cost_.Sum(cases);
   for (const SpeedSearch& s : lane) f.iso3888_kmh.push_back(s.highest_passed_kmh);
   // Stage 2: the sine-with-dwell series at this controller's A.
@@ -209,9 +227,9 @@ StandardsFigures StandardsEvaluator::EvaluateFull(const ControllerSpec& spec) {
       for (int direction : {-1, 1}) swd.push_back({a, direction});
     }
     f.swd.resize(swd.size());
-    ParallelFor(jobs_, swd.size(), [&](size_t i) {
-      f.swd[i] = RunSineWithDwell(spec_.base, spec, swd[i].amplitude.multiple,
-                                  swd[i].amplitude.amplitude_deg, swd[i].direction, fmvss_, false);
+    ParallelMap(jobs_, &f.swd, [&](size_t i) {
+      return RunSineWithDwell(spec_.base, spec, swd[i].amplitude.multiple,
+                              swd[i].amplitude.amplitude_deg, swd[i].direction, fmvss_, false);
     });
   }
   Requirements(&f);
@@ -229,35 +247,31 @@ StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) 
   const bool swd_needed = spec_.fmvss126 && (spec_.requirements.fmvss126_compliant ||
                                              spec_.requirements.has_max_wheel_lock);
   f.swd.resize(swd_needed ? critical_.size() : 0);
-  std::vector<std::function<void()>> jobs;
+  std::vector<ParallelJob> jobs;
   for (size_t i = 0; i < lane.size(); ++i) {
-    jobs.push_back([&, i]() {
-      const Iso3888Case& c = spec_.iso3888[i / 2];
-      const double u = uncontrolled_.iso3888_kmh[i / 2];
-      const double base_kmh = std::isfinite(u) ? u : lane_.min_speed_kmh - lane_.resolution_kmh;
-      const double limit =
-          std::min(base_kmh + spec_.requirements.iso3888_margin_kmh, lane_.max_speed_kmh);
-      const double speed = limit + (i % 2 == 0 ? 0.0 : kSearchSpeedStepKmh);
-      lane[i] = RunLaneChange(LaneBase(spec_.base, c.mu), spec, Part(c), speed, lane_, false);
-    });
-  }
-  if (spec_.iso7401) {
-    jobs.push_back([&]() {
-      f.iso7401 = RunStepSteerAtTargetAy(spec_.base, spec, uncontrolled_.iso7401_amplitude_deg,
-                                         iso7401_, false);
-    });
+    jobs.push_back(MakeJob(
+        [&, i]() {
+          const Iso3888Case& c = spec_.iso3888[i / 2];
+          const double u = uncontrolled_.iso3888_kmh[i / 2];
+          const double base_kmh = std::isfinite(u) ? u : lane_.min_speed_kmh - lane_.resolution_kmh;
+          const double limit =
+              std::min(base_kmh + spec_.requirements.iso3888_margin_kmh, lane_.max_speed_kmh);
+          const double speed = limit + (i % 2 == 0 ? 0.0 : kSearchSpeedStepKmh);
+          lane[i] = RunLaneChange(LaneBase(spec_.base, c.mu), spec, Part(c), speed, lane_, false);
+        },
+        [&lane, i](auto& io) { io(lane[i]); }));
   }
   for (size_t i = 0; i < f.swd.size(); ++i) {
-    jobs.push_back([&, i]() {
-      f.swd[i] =
-          RunSineWithDwell(spec_.base, spec, critical_[i].multiple, critical_[i].amplitude_deg,
-                           critical_direction_[i], fmvss_, false);
-    });
+    jobs.push_back(MakeJob(
+        [&, i]() {
+          f.swd[i] =
+              RunSineWithDwell(spec_.base, spec, critical_[i].multiple, critical_[i].amplitude_deg,
+                               critical_direction_[i], fmvss_, false);
+        },
+        [&f, i](auto& io) { io(f.swd[i]); }));
   }
-  for (size_t i = 0; i < n_cases; ++i) {
-    jobs.push_back([&, i]() { cases[i] = cost_.RunCase(spec, i); });
-  }
-  ParallelFor(jobs_, jobs.size(), [&](size_t i) { jobs[i](); });
+  AddIso7401AndCases(spec, &f, &cases, &jobs);
+  RunJobs(jobs_, jobs);
   f.cost = cost_.Sum(cases);
   for (size_t k = 0; k < n_lane && lane_needed; ++k) {
     const LaneChangeRun& at = lane[2 * k];

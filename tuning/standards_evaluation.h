@@ -39,14 +39,16 @@
 //     0.2 + 0.8 min(1, cone excess / 0.5 m) (1 when the car did not reach the end).
 //   Tune verifies on the full set every candidate for the best point, so the best point and the
 //   final verdict are always full evaluations.
-// Every run of one evaluation goes on `jobs` threads (ParallelFor) into its own slot; results are
-// combined in a fixed order, so the numbers are identical for any thread count.
+// Every run of one evaluation goes on `jobs` threads and over the MPI ranks (RunJobs,
+// tuning/parallel_map.h) into its own slot; results are combined in a fixed order, so the numbers
+// are identical for any thread and rank count.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "tuning/design_spec.h"
+#include "tuning/parallel_map.h"
 #include "tuning/tune.h"
 #include "validation/fmvss126.h"
 #include "validation/iso3888.h"
@@ -114,6 +116,10 @@ class StandardsEvaluator : public TuneEvaluator {
   void Requirements(StandardsFigures* f) const;
   TunePoint ToPoint(const StandardsFigures& f) const;
   void UpdateCritical(const StandardsFigures& full);
+  // The ISO 7401 step steer (when the spec has it) and every scenario case, as jobs of a batch.
+  void AddIso7401AndCases(const ControllerSpec& spec, StandardsFigures* f,
+                          std::vector<CostFunction::CaseResult>* cases,
+                          std::vector<ParallelJob>* jobs) const;
 
   DesignSpec spec_;
   int jobs_;

@@ -12,6 +12,7 @@
 #include "model/io/atomic_file.h"
 #include "model/io/errors.h"
 #include "model/units.h"
+#include "tuning/parallel_map.h"
 
 namespace yawlab {
 namespace {
@@ -240,7 +241,7 @@ class Search {
   double Seconds() const { return std::chrono::duration<double>(Clock::now() - began_).count(); }
 
   void WriteCheckpoint() {
-    if (options_.out_file.empty() || !have_best_) return;
+    if (options_.out_file.empty() || !have_best_ || !Ranks::root()) return;
     ControllerSpec out = result_->best;
     // The tuned file is named after itself and says where it came from.
     std::string stem = options_.out_file.substr(options_.out_file.find_last_of('/') + 1);
@@ -290,8 +291,13 @@ class Search {
 
   const TunePoint& At(const std::vector<double>& u, bool count_against_budget = true) {
     if (have_last_ && u == last_.u) return last_.point;
-    if (stop_ != nullptr && stop_->load()) Stop("interrupted");
-    if (options_.time_budget_s > 0.0 && Seconds() >= options_.time_budget_s) Stop("time budget");
+    // Decided by every MPI rank together (each sees its own clock and signals), so that all
+    // ranks stop at the same evaluation (tuning/parallel_map.h); one process: the flags as they
+    // are.
+    if (AnyRank(stop_ != nullptr && stop_->load())) Stop("interrupted");
+    if (AnyRank(options_.time_budget_s > 0.0 && Seconds() >= options_.time_budget_s)) {
+      Stop("time budget");
+    }
     if (count_against_budget && stage_evaluations_ >= budget_) Stop("stage budget");
     const ControllerSpec spec = SpecAt(u);
     Cached c;

@@ -16,6 +16,7 @@
 #include "tuning/cost.h"
 #include "validation/plot.h"
 #include "validation/report.h"
+#include "validation/result_codec.h"
 
 namespace yawlab {
 namespace {
@@ -199,51 +200,69 @@ SuiteResult RunSuite(const SuiteOptions& options) {
   EnsureDirectory(out);
 
   // ---- Stage 1: the paper's scenarios, each controller's SIS -> ISO 4138 -> ISO 7401 chain and
-  // the lane-change speed searches. ----
-  std::vector<std::function<void()>> stage1;
-  stage1.push_back([&]() {
-    result.paper = RunComparison(paper, specs, out + "/paper", options.plots, options.command_line);
-  });
+  // the lane-change speed searches; over threads and MPI ranks (each job says what it sets). The
+  // comparison writes its files itself: it stays job 0, which runs on the root rank. ----
+  std::vector<ParallelJob> stage1;
+  stage1.push_back(MakeJob(
+      [&]() {
+        result.paper =
+            RunComparison(paper, specs, out + "/paper", options.plots, options.command_line);
+      },
+      [&](auto& io) { io(result.paper); }));
   for (size_t ci = 0; ci < n_ctrl; ++ci) {
-    stage1.push_back([&, ci]() {
-      SuiteControllerResult& c = result.controllers[ci];
-      c.fmvss126.sis[0] = RunSlowlyIncreasingSteer(base, c.spec, -1, options.fmvss126);
-      c.fmvss126.sis[1] = RunSlowlyIncreasingSteer(base, c.spec, 1, options.fmvss126);
-      c.fmvss126.a_deg = CombineA(c.fmvss126.sis[0], c.fmvss126.sis[1], &c.fmvss126.error);
-      Iso4138Config ramp = options.iso4138;
-      if (std::isfinite(c.fmvss126.a_deg)) {
-        ramp.max_steer_deg = std::min(ramp.max_steer_deg, 2.0 * c.fmvss126.a_deg);
-      }
-      c.iso4138[0] =
-          RunSteadyStateRamp(base, c.spec, -1, ramp, options.iso7401.target_ay_mps2, false);
-      c.iso4138[1] =
-          RunSteadyStateRamp(base, c.spec, 1, ramp, options.iso7401.target_ay_mps2, true);
-      const double amplitude =
-          c.iso4138[options.iso7401.direction < 0 ? 0 : 1].steer_at_target_ay_deg;
-      if (std::isfinite(amplitude)) {
-        c.iso7401 = RunStepSteerAtTargetAy(base, c.spec, amplitude, options.iso7401, true);
-      } else {
-        c.iso7401.status = RunStatus::kCompleted;
-        c.iso7401.message = "the ISO 4138 ramp never reached the target ay";
-        c.iso7401.yaw_rate.error = c.iso7401.ay.error = c.iso7401.message;
-      }
-    });
+    SuiteControllerResult& c_ = result.controllers[ci];
+    stage1.push_back(MakeJob(
+        [&, ci]() {
+          SuiteControllerResult& c = result.controllers[ci];
+          c.fmvss126.sis[0] = RunSlowlyIncreasingSteer(base, c.spec, -1, options.fmvss126);
+          c.fmvss126.sis[1] = RunSlowlyIncreasingSteer(base, c.spec, 1, options.fmvss126);
+          c.fmvss126.a_deg = CombineA(c.fmvss126.sis[0], c.fmvss126.sis[1], &c.fmvss126.error);
+          Iso4138Config ramp = options.iso4138;
+          if (std::isfinite(c.fmvss126.a_deg)) {
+            ramp.max_steer_deg = std::min(ramp.max_steer_deg, 2.0 * c.fmvss126.a_deg);
+          }
+          c.iso4138[0] =
+              RunSteadyStateRamp(base, c.spec, -1, ramp, options.iso7401.target_ay_mps2, false);
+          c.iso4138[1] =
+              RunSteadyStateRamp(base, c.spec, 1, ramp, options.iso7401.target_ay_mps2, true);
+          const double amplitude =
+              c.iso4138[options.iso7401.direction < 0 ? 0 : 1].steer_at_target_ay_deg;
+          if (std::isfinite(amplitude)) {
+            c.iso7401 = RunStepSteerAtTargetAy(base, c.spec, amplitude, options.iso7401, true);
+          } else {
+            c.iso7401.status = RunStatus::kCompleted;
+            c.iso7401.message = "the ISO 4138 ramp never reached the target ay";
+            c.iso7401.yaw_rate.error = c.iso7401.ay.error = c.iso7401.message;
+          }
+        },
+        [&c_](auto& io) {
+          io(c_.fmvss126.sis[0]);
+          io(c_.fmvss126.sis[1]);
+          io(c_.fmvss126.a_deg);
+          io(c_.fmvss126.error);
+          io(c_.iso4138[0]);
+          io(c_.iso4138[1]);
+          io(c_.iso7401);
+        }));
     for (size_t part = 0; part < 2; ++part) {
       for (size_t mi = 0; mi < n_mu; ++mi) {
-        stage1.push_back([&, ci, part, mi]() {
-          SuiteControllerResult& c = result.controllers[ci];
-          Scenario b = base;
-          b.friction = FrictionMap();
-          b.friction.mu = options.lane_change_mu[mi];
-          c.lane_change[part * n_mu + mi] = SearchHighestPassedSpeed(
-              b, c.spec,
-              part == 0 ? Iso3888Part::kDoubleLaneChange : Iso3888Part::kObstacleAvoidance,
-              options.lane_change);
-        });
+        SpeedSearch& search = c_.lane_change[part * n_mu + mi];
+        stage1.push_back(MakeJob(
+            [&, ci, part, mi]() {
+              SuiteControllerResult& c = result.controllers[ci];
+              Scenario b = base;
+              b.friction = FrictionMap();
+              b.friction.mu = options.lane_change_mu[mi];
+              c.lane_change[part * n_mu + mi] = SearchHighestPassedSpeed(
+                  b, c.spec,
+                  part == 0 ? Iso3888Part::kDoubleLaneChange : Iso3888Part::kObstacleAvoidance,
+                  options.lane_change);
+            },
+            [&search](auto& io) { io(search); }));
       }
     }
   }
-  ParallelFor(jobs, stage1.size(), [&](size_t i) { stage1[i](); });
+  RunJobs(jobs, stage1);
 
   // ---- Stage 2: the sine-with-dwell series. ----
   struct SwdJob {
@@ -269,25 +288,25 @@ SuiteResult RunSuite(const SuiteOptions& options) {
     }
   }
   std::vector<SwdRun> swd_runs(swd.size());
-  ParallelFor(jobs, swd.size(), [&](size_t i) {
+  ParallelMap(jobs, &swd_runs, [&](size_t i) {
     const SwdJob& j = swd[i];
-    swd_runs[i] =
-        RunSineWithDwell(base, result.controllers[j.controller].spec, j.amplitude.multiple,
-                         j.amplitude.amplitude_deg, j.direction, options.fmvss126, j.keep_trace);
+    return RunSineWithDwell(base, result.controllers[j.controller].spec, j.amplitude.multiple,
+                            j.amplitude.amplitude_deg, j.direction, options.fmvss126, j.keep_trace);
   });
   for (size_t i = 0; i < swd.size(); ++i) {
     result.controllers[swd[i].controller].fmvss126.runs.push_back(std::move(swd_runs[i]));
   }
 
-  // ---- Stage 3: files, plots, report. ----
+  // ---- Stage 3: files, plots, report (the root rank only). ----
+  for (const ComparisonRun& r : result.paper.runs) {
+    if (r.status == RunStatus::kDiverged) result.any_diverged = true;
+  }
+  if (!Ranks::root()) return result;
   std::vector<PlotJob> plots;
   const auto write = [&](const std::string& path, const std::string& content) {
     WriteFileAtomic(path, content);
     result.files.push_back(path);
   };
-  for (const ComparisonRun& r : result.paper.runs) {
-    if (r.status == RunStatus::kDiverged) result.any_diverged = true;
-  }
 
   // FMVSS 126 files.
   const std::string fdir = out + "/fmvss126";
