@@ -9,6 +9,8 @@ CMAKE_ARGS ?=
 # Debian 12 packages yawlab needs to build, test and plot.
 DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libgtest-dev \
                libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox
+# MPI for montecarlo, tune and suite across ranks (docs/montecarlo.md; CMake YAWLAB_MPI).
+DEB_PACKAGES += libopenmpi-dev openmpi-bin
 
 BUILD_FUZZ   ?= build-fuzz
 FUZZ_SECONDS ?= 60

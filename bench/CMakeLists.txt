@@ -1,6 +1,7 @@
 # Google Benchmark programs. Speed is measured here, never in unit tests.
 add_executable(yawlab_bench
   fit_bench.cc
+  montecarlo_bench.cc
   simulate_bench.cc
   design_bench.cc
   tune_bench.cc

@@ -1,8 +1,11 @@
 // Fuzz target for uncertainty sets (tuning/uncertainty.h): the input is the content of an
 // uncertainty file. The loader may reject it only with an InputError; a set it accepts must give
 // its factor and friction-offset ranges, and every corner must apply to a shipped scenario and give
-// a plant with finite fields. Anything else aborts.
+// a plant with finite fields; its distributions' draws must lie in their supports. Loaded both as
+// tune does (corners required) and as montecarlo does (distributions required). Anything else
+// aborts.
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -36,6 +39,23 @@ void CheckLoaded(const UncertaintySet& set) {
     });
     if (!(scenario.friction.mu >= 0.05)) fuzz::Die("corner friction below the floor of 0.05");
   }
+  // Distributions: every draw lies in its support and gives a plant with finite fields (or the
+  // sample is impossible: an InputError).
+  for (std::uint64_t i = 0; i < 4; ++i) {
+    const DrawnSample drawn = DrawSample(set.distributions, 1, i);
+    for (size_t k = 0; k < drawn.values.size(); ++k) {
+      const UncertaintyDistribution& d = set.distributions[k];
+      const double v = drawn.values[k];
+      const bool in = d.kind == UncertaintyDistribution::Kind::kDiscrete
+                          ? std::find(d.values.begin(), d.values.end(), v) != d.values.end()
+                          : v >= d.min && v <= d.max;
+      if (!in) fuzz::Die("a draw of " + d.name + " outside its distribution");
+    }
+    const Scenario scenario = ApplySample(BaseScenario(), set.distributions, drawn);
+    scenario.Plant().Visit([&](const char* name, const double& value, const FieldInfo&) {
+      if (!std::isfinite(value)) fuzz::Die(std::string("non-finite sampled plant field ") + name);
+    });
+  }
 }
 
 }  // namespace
@@ -51,5 +71,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   yawlab::fuzz::WriteFile(path, data, size);
   yawlab::fuzz::ExpectOnlyInputErrors(
       path, [&] { yawlab::CheckLoaded(yawlab::LoadUncertaintySet(path)); });
+  yawlab::fuzz::ExpectOnlyInputErrors(
+      path, [&] { yawlab::CheckLoaded(yawlab::LoadUncertaintySet(path, false)); });
   return 0;
 }

@@ -5,6 +5,11 @@ include(GoogleTest)
 
 # One test executable per *_test.cc, mirroring the source tree (tests/model/dynamics_test.cc tests
 # model/dynamics.h). Every test links the whole stack; the libraries are small.
+# The MPI launcher for the tests under mpirun (tests/cli/mpi_test.cc); "" without MPI: they skip.
+set(YAWLAB_TEST_MPIEXEC "")
+if(YAWLAB_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  set(YAWLAB_TEST_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+endif()
 file(GLOB_RECURSE YAWLAB_TEST_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*_test.cc")
 foreach(src ${YAWLAB_TEST_SOURCES})
   file(RELATIVE_PATH rel "${CMAKE_CURRENT_SOURCE_DIR}" "${src}")
@@ -16,7 +21,8 @@ foreach(src ${YAWLAB_TEST_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
                                              YAWLAB_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-                                             YAWLAB_BINARY="$<TARGET_FILE:yawlab>")
+                                             YAWLAB_BINARY="$<TARGET_FILE:yawlab>"
+                                             YAWLAB_MPIEXEC="${YAWLAB_TEST_MPIEXEC}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 

@@ -14,45 +14,13 @@
 namespace yawlab {
 namespace {
 
+using test::ExpectSameBytes;
+using test::Files;
+using test::Names;
+using test::RunAndCollect;
 using test::RunYawlab;
 using test::Slurp;
 using test::YawlabRun;
-using Files = std::map<std::string, std::string>;  // path under the output folder -> bytes
-
-// Runs `yawlab ARGS` in `dir`; returns every file under dir/OUT and removes OUT.
-Files RunAndCollect(const std::string& dir, const std::string& args, const std::string& out,
-                    std::string* printed = nullptr) {
-  const YawlabRun run = RunYawlab(args, dir);
-  EXPECT_EQ(run.exit_code, 0) << args << "\n" << run.err;
-  if (printed != nullptr) *printed = run.out;
-  Files files;
-  const std::filesystem::path root = dir + "/" + out;
-  if (std::filesystem::is_regular_file(root)) {
-    files[out] = Slurp(root.string());
-  } else if (std::filesystem::is_directory(root)) {
-    for (const auto& entry : std::filesystem::recursive_directory_iterator(root)) {
-      if (!entry.is_regular_file()) continue;
-      files[std::filesystem::relative(entry.path(), root).string()] = Slurp(entry.path().string());
-    }
-  }
-  std::filesystem::remove_all(root);
-  return files;
-}
-
-std::string Names(const Files& files) {
-  std::string names;
-  for (const auto& [name, bytes] : files) names += name + " ";
-  return names;
-}
-
-// The same set of files with the same bytes (a differing file is named, not dumped).
-void ExpectSameBytes(const Files& a, const Files& b) {
-  ASSERT_EQ(Names(a), Names(b));
-  for (const auto& [name, bytes] : a) {
-    EXPECT_TRUE(bytes == b.at(name)) << name << " differs between the two runs";
-  }
-}
-
 // The same command twice: the same files, bytes and stdout. Returns the first run's files.
 Files RunTwiceExpectingTheSameBytes(const std::string& dir, const std::string& args,
                                     const std::string& out) {
