@@ -240,6 +240,15 @@ void ScenarioPlots(const MonteCarloOptions& options, const MonteCarloResult& res
                 "set arrow from graph 0, first %.12g to graph 1, first %.12g nohead dt 2 lc rgb "
                 "'black'",
                 options.scenarios[s].spin_beta_deg, options.scenarios[s].spin_beta_deg);
+  // The y range reaches the spin threshold, so that its line is always in view.
+  double top_deg = options.scenarios[s].spin_beta_deg;
+  for (const MonteCarloSample& sample : result.samples) {
+    if (sample.ran && IsScored(sample.runs[s].status)) {
+      top_deg = std::max(top_deg, sample.runs[s].metrics.peak_abs_beta_rad * kRadToDeg);
+    }
+  }
+  char range[64];
+  std::snprintf(range, sizeof range, "set yrange [0:%.12g]", 1.05 * top_deg);
   for (const UncertaintyDistribution& d : options.uncertainty.distributions) {
     PlotToDraw p;
     p.png = dir + "/" + label + "_peak_beta_vs_" + d.name + ".png";
@@ -248,7 +257,7 @@ void ScenarioPlots(const MonteCarloOptions& options, const MonteCarloResult& res
     p.spec.y_label = "peak |beta| (deg)";
     p.spec.series.push_back(
         {scatter, d.name, "peak_abs_beta_rad", "samples", kRadToDeg, "points pt 7 ps 0.4"});
-    p.spec.extra_commands = {spin};
+    p.spec.extra_commands = {spin, range};
     plots->push_back(p);
   }
 }

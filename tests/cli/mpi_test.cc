@@ -21,7 +21,8 @@ using test::RunAndCollect;
 // fail every rank, so its leak check is off for the ranks (the rest of ASan stays on).
 std::string Mpirun(int ranks) {
   return std::string(YAWLAB_MPIEXEC) +
-         " --allow-run-as-root --oversubscribe -x ASAN_OPTIONS=detect_leaks=0 -np " +
+         " --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 "
+         "-x ASAN_OPTIONS=detect_leaks=0 -np " +
          std::to_string(ranks);
 }
 
