@@ -103,6 +103,12 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
 
   // Sensor noise: one seeded generator per run, drawn in a fixed order, so runs are reproducible.
   const bool sensors_active = scenario.sensors.Active();
+  // With biases only (every noise 0, as yawlab montecarlo's sampled biases often are) no noise is
+  // drawn: each draw would be multiplied by 0, so the sums are the same, a tenth of a run faster.
+  const SensorModel& sm = scenario.sensors;
+  const bool noise_active = sm.yaw_rate_noise_radps > 0 || sm.ay_noise_mps2 > 0 ||
+                            sm.ax_noise_mps2 > 0 || sm.speed_noise_mps > 0 ||
+                            sm.wheel_speed_noise_radps > 0;
   std::mt19937_64 rng(scenario.sensors.seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const bool position_dependent_friction = scenario.friction.kind == FrictionMap::Kind::kZones;
@@ -144,7 +150,11 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       meas.ax_mps2 = out.ax_mps2;
       meas.ay_mps2 = out.ay_mps2;
       for (int i = 0; i < kNumWheels; ++i) meas.omega_radps[i] = x[kOmega + i];
-      if (sensors_active) {
+      if (sensors_active && !noise_active) {
+        meas.yaw_rate_radps += sm.yaw_rate_bias_radps;
+        meas.ax_mps2 += sm.ax_bias_mps2;
+        meas.ay_mps2 += sm.ay_bias_mps2;
+      } else if (sensors_active) {
         meas.vx_mps += scenario.sensors.speed_noise_mps * noise(rng);
         meas.yaw_rate_radps += scenario.sensors.yaw_rate_bias_radps +
                                scenario.sensors.yaw_rate_noise_radps * noise(rng);
