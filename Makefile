@@ -51,10 +51,13 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # Line tables only (-g1) are enough for the sanitizers' stack traces, and no benchmarks: the build
-# takes 6.5 instead of 8.5 minutes on two cores.
+# takes 6.5 instead of 8.5 minutes on two cores. Without MPI: Open MPI's own allocations and
+# uninstrumented buffers are not ours to judge (the threads-only path is the one every command
+# takes with one rank; the MPI tests skip).
 test-sanitize: deps
 	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON \
-	  -DYAWLAB_BUILD_BENCH=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" $(CMAKE_ARGS)
+	  -DYAWLAB_BUILD_BENCH=OFF -DYAWLAB_MPI=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+	  $(CMAKE_ARGS)
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS)
 
