@@ -17,12 +17,10 @@ using test::ExpectSameBytes;
 using test::Files;
 using test::RunAndCollect;
 
-// Open MPI's own allocations are still held at exit: LeakSanitizer (make test-sanitize) would
-// fail every rank, so its leak check is off for the ranks (the rest of ASan stays on).
+// Idle ranks yield the core (the machine is shared), as root (CI's user), on any core count.
 std::string Mpirun(int ranks) {
   return std::string(YAWLAB_MPIEXEC) +
-         " --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 "
-         "-x ASAN_OPTIONS=detect_leaks=0 -np " +
+         " --allow-run-as-root --oversubscribe --mca mpi_yield_when_idle 1 -np " +
          std::to_string(ranks);
 }
 
