@@ -12,6 +12,9 @@
 #include "model/io/errors.h"
 
 #ifdef YAWLAB_HAVE_MPI
+// The C API only: the deprecated C++ bindings would come along otherwise.
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 #endif
 
@@ -20,12 +23,13 @@ namespace {
 
 int g_rank = 0;
 int g_size = 1;
-bool g_initialized = false;
 
 // What a run left in its slot of the gathered bytes: its result, or why it has none.
 enum Outcome : std::uint8_t { kResult = 0, kInputError = 1, kOtherError = 2 };
 
 #ifdef YAWLAB_HAVE_MPI
+bool g_initialized = false;
+
 // Whether an MPI launcher started this process (mpirun, mpiexec, srun with PMI or PMIx). A plain
 // `yawlab` does not initialise MPI at all: it is one rank, exactly as the build without MPI.
 bool LaunchedByMpi() {
