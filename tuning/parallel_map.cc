@@ -87,6 +87,11 @@ bool Ranks::built_with_mpi() {
 MpiSession::MpiSession(int* argc, char*** argv) {
 #ifdef YAWLAB_HAVE_MPI
   if (!LaunchedByMpi()) return;
+  // A rank that waits for the others in a gather yields its core instead of spinning on it (Open
+  // MPI's default when not oversubscribed): the batches end at different times on each rank, and
+  // the spinning took CPU from the ranks still running on a shared machine. The user's setting
+  // wins.
+  setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
   int provided = 0;
   if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
     std::fprintf(stderr, "yawlab: MPI_Init_thread failed\n");

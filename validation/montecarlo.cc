@@ -125,9 +125,11 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
   result.samples.resize(options.samples);
   // Batches: progress, and a Ctrl-C is seen by every rank at the same batch boundary. Within a
   // batch, a run that sees the interrupt skips its sample (left `ran` = false).
+  // 32 samples a worker: about 0.2 s of work on this machine, so that the wait at each gather for
+  // the slowest worker stays a small share.
   const std::uint64_t batch =
-      std::max<std::uint64_t>(64, 16ull * static_cast<std::uint64_t>(Ranks::size()) *
-                                      static_cast<std::uint64_t>(std::max(1, options.jobs)));
+      std::max<std::uint64_t>(128, 32ull * static_cast<std::uint64_t>(Ranks::size()) *
+                                       static_cast<std::uint64_t>(std::max(1, options.jobs)));
   const auto interrupted = [&] {
     return options.interrupt != nullptr && options.interrupt->load();
   };
