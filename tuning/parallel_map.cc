@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <climits>
 #include <cstdint>
 #include <cstdio>
@@ -50,12 +51,26 @@ void Check(int code, const char* call) {
                     " (a rank has died or the MPI runtime lost it); no output written");
 }
 
+// Waits for `request`, sleeping 0.2 ms between tests: a rank that is done with its share of a
+// batch gives its core to the ranks (and other programs) still running instead of spinning.
+void Wait(MPI_Request* request, const char* call) {
+  for (;;) {
+    int done = 0;
+    Check(MPI_Test(request, &done, MPI_STATUS_IGNORE), call);
+    if (done) return;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+}
+
 // Every rank's `mine`, concatenated in rank order.
 std::string AllGatherBytes(const std::string& mine, std::vector<long long>* sizes) {
   long long my_size = static_cast<long long>(mine.size());
   sizes->assign(static_cast<size_t>(g_size), 0);
-  Check(MPI_Allgather(&my_size, 1, MPI_LONG_LONG, sizes->data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD),
-        "MPI_Allgather");
+  MPI_Request request;
+  Check(MPI_Iallgather(&my_size, 1, MPI_LONG_LONG, sizes->data(), 1, MPI_LONG_LONG, MPI_COMM_WORLD,
+                       &request),
+        "MPI_Iallgather");
+  Wait(&request, "MPI_Iallgather");
   std::vector<int> counts(static_cast<size_t>(g_size)), offsets(static_cast<size_t>(g_size));
   long long total = 0;
   for (int r = 0; r < g_size; ++r) {
@@ -67,7 +82,7 @@ std::string AllGatherBytes(const std::string& mine, std::vector<long long>* size
   std::string all(static_cast<size_t>(total), '\0');
   Check(MPI_Allgatherv(mine.data(), static_cast<int>(mine.size()), MPI_CHAR, all.data(),
                        counts.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD),
-        "MPI_Allgatherv");
+        "MPI_Allgatherv");  // the sizes are in: nobody waits long here
   return all;
 }
 #endif
@@ -87,10 +102,8 @@ bool Ranks::built_with_mpi() {
 MpiSession::MpiSession(int* argc, char*** argv) {
 #ifdef YAWLAB_HAVE_MPI
   if (!LaunchedByMpi()) return;
-  // A rank that waits for the others in a gather yields its core instead of spinning on it (Open
-  // MPI's default when not oversubscribed): the batches end at different times on each rank, and
-  // the spinning took CPU from the ranks still running on a shared machine. The user's setting
-  // wins.
+  // Open MPI spins while it waits (unless oversubscribed); let it yield the core instead (the
+  // user's setting wins). The long waits, at the end of each batch, sleep: Wait above.
   setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
   int provided = 0;
   if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
