@@ -122,7 +122,7 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
     throw InputError(options.uncertainty.file + ": key 'distributions': none to sample");
   }
   MonteCarloResult result;
-  result.samples.resize(options.samples);
+  result.samples.resize(Ranks::root() ? options.samples : 0);
   // Batches: progress, and a Ctrl-C is seen by every rank at the same batch boundary. Within a
   // batch, a run that sees the interrupt skips its sample (left `ran` = false).
   // 32 samples a worker: about 0.2 s of work on this machine, so that the wait at each gather for
@@ -142,7 +142,11 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
     });
     for (std::uint64_t k = 0; k < n; ++k) {
       result.finished += slots[k].ran ? 1 : 0;
-      result.samples[first + k] = std::move(slots[k]);
+      for (const SampleRun& r : slots[k].runs) {
+        result.any_fault = result.any_fault || !IsScored(r.status);
+      }
+      // Only the root writes: the other ranks keep no samples (a million of them are a GB).
+      if (Ranks::root()) result.samples[first + k] = std::move(slots[k]);
     }
     progress.Update(result.finished, false);
     if (AnyRank(interrupted())) {
@@ -151,9 +155,6 @@ MonteCarloResult RunMonteCarlo(const MonteCarloOptions& options) {
     }
   }
   progress.Update(result.finished, true);
-  for (const MonteCarloSample& s : result.samples) {
-    for (const SampleRun& r : s.runs) result.any_fault = result.any_fault || !IsScored(r.status);
-  }
   if (Ranks::root()) WriteMonteCarloOutputs(options, &result);
   return result;
 }

@@ -74,7 +74,8 @@ struct MonteCarloOptions {
 };
 
 struct MonteCarloResult {
-  std::vector<MonteCarloSample> samples;  // every index; `ran` says which were run
+  std::vector<MonteCarloSample> samples;  // every index (root rank; empty on the others); `ran`
+                                          // says which were run
   std::uint64_t finished = 0;
   bool interrupted = false;
   bool any_fault = false;             // a diverged, invalid or error run
