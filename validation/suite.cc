@@ -210,7 +210,7 @@ SuiteResult RunSuite(const SuiteOptions& options) {
       },
       [&](auto& io) { io(result.paper); }));
   for (size_t ci = 0; ci < n_ctrl; ++ci) {
-    SuiteControllerResult& c_ = result.controllers[ci];
+    SuiteControllerResult& slot = result.controllers[ci];  // what its jobs set
     stage1.push_back(MakeJob(
         [&, ci]() {
           SuiteControllerResult& c = result.controllers[ci];
@@ -235,18 +235,18 @@ SuiteResult RunSuite(const SuiteOptions& options) {
             c.iso7401.yaw_rate.error = c.iso7401.ay.error = c.iso7401.message;
           }
         },
-        [&c_](auto& io) {
-          io(c_.fmvss126.sis[0]);
-          io(c_.fmvss126.sis[1]);
-          io(c_.fmvss126.a_deg);
-          io(c_.fmvss126.error);
-          io(c_.iso4138[0]);
-          io(c_.iso4138[1]);
-          io(c_.iso7401);
+        [&slot](auto& io) {
+          io(slot.fmvss126.sis[0]);
+          io(slot.fmvss126.sis[1]);
+          io(slot.fmvss126.a_deg);
+          io(slot.fmvss126.error);
+          io(slot.iso4138[0]);
+          io(slot.iso4138[1]);
+          io(slot.iso7401);
         }));
     for (size_t part = 0; part < 2; ++part) {
       for (size_t mi = 0; mi < n_mu; ++mi) {
-        SpeedSearch& search = c_.lane_change[part * n_mu + mi];
+        SpeedSearch& search = slot.lane_change[part * n_mu + mi];
         stage1.push_back(MakeJob(
             [&, ci, part, mi]() {
               SuiteControllerResult& c = result.controllers[ci];
