@@ -12,6 +12,8 @@ DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx
                libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox \
                python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pandas \
                python3-matplotlib
+# MPI for montecarlo, tune and suite across ranks (docs/montecarlo.md; CMake YAWLAB_MPI).
+DEB_PACKAGES += libopenmpi-dev openmpi-bin
 
 BUILD_FUZZ   ?= build-fuzz
 FUZZ_SECONDS ?= 60
@@ -56,10 +58,13 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 # Line tables only (-g1) are enough for the sanitizers' stack traces, and no benchmarks: the build
-# takes 6.5 instead of 8.5 minutes on two cores.
+# takes 6.5 instead of 8.5 minutes on two cores. Without MPI: Open MPI's own allocations and
+# uninstrumented buffers are not ours to judge (the threads-only path is the one every command
+# takes with one rank; the MPI tests skip).
 test-sanitize: deps
 	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON \
-	  -DYAWLAB_BUILD_BENCH=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" $(CMAKE_ARGS)
+	  -DYAWLAB_BUILD_BENCH=OFF -DYAWLAB_MPI=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+	  $(CMAKE_ARGS)
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS)
 

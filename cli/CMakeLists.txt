@@ -7,6 +7,7 @@ add_library(yawlab_commands STATIC
   data_dir.cc
   fit_command.cc
   interrupt.cc
+  montecarlo_command.cc
   run_verb.cc
   simulate_command.cc
   simulation_run.cc

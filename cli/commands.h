@@ -20,6 +20,7 @@ int Fit(const std::vector<std::string>& args);
 int Tune(const std::vector<std::string>& args);
 int Verify(const std::vector<std::string>& args);
 int Suite(const std::vector<std::string>& args);
+int MonteCarlo(const std::vector<std::string>& args);
 
 // A verb's options (cli/args.h): those that take a value and the flags, without the "--".
 struct VerbOptions {
@@ -27,7 +28,7 @@ struct VerbOptions {
   std::set<std::string> flags;
 };
 extern const VerbOptions kSimulateOptions, kCompareOptions, kFitOptions, kTuneOptions,
-    kVerifyOptions, kSuiteOptions;
+    kVerifyOptions, kSuiteOptions, kMonteCarloOptions;
 
 // The function and options of `verb` ("simulate", "fit", ...); false when there is no such verb.
 bool FindVerb(const std::string& verb, int (**function)(const std::vector<std::string>&),
@@ -36,9 +37,10 @@ bool FindVerb(const std::string& verb, int (**function)(const std::vector<std::s
 // How a verb ended, as the command line reports it.
 struct VerbOutcome {
   enum class Error {
-    kNone,      // the verb returned `exit_code`
-    kBadInput,  // a UsageError or an InputError (bad usage, a bad file): exit code 2
-    kOther,     // any other exception (e.g. an output that cannot be written): exit code 2
+    kNone,         // the verb returned `exit_code`
+    kBadInput,     // a UsageError or an InputError (bad usage, a bad file): exit code 2
+    kOther,        // any other exception (e.g. an output that cannot be written): exit code 2
+    kRankFailure,  // an MPI rank failed (tuning/parallel_map.h RankFailure): exit code 2
   };
   int exit_code = 0;
   Error error = Error::kNone;

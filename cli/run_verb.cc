@@ -3,6 +3,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "model/io/errors.h"
+#include "tuning/parallel_map.h"
 
 namespace yawlab::cli {
 
@@ -20,6 +21,7 @@ bool FindVerb(const std::string& verb, int (**function)(const std::vector<std::s
       {"tune", Tune, &kTuneOptions},
       {"verify", Verify, &kVerifyOptions},
       {"suite", Suite, &kSuiteOptions},
+      {"montecarlo", MonteCarlo, &kMonteCarloOptions},
   };
   for (const Entry& e : kVerbs) {
     if (verb != e.name) continue;
@@ -39,6 +41,8 @@ VerbOutcome RunAsVerb(const std::string& verb, const std::function<int()>& body)
   };
   try {
     out.exit_code = body();
+  } catch (const RankFailure& e) {
+    fail(VerbOutcome::Error::kRankFailure, e.what());
   } catch (const UsageError& e) {
     fail(VerbOutcome::Error::kBadInput, e.what());
   } catch (const InputError& e) {
