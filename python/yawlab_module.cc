@@ -37,6 +37,7 @@ void RaiseIfFailed(const cli::VerbOutcome& outcome) {
     case cli::VerbOutcome::Error::kBadInput:
       throw InputError(outcome.message);
     case cli::VerbOutcome::Error::kOther:
+    case cli::VerbOutcome::Error::kRankFailure:
       throw std::runtime_error(outcome.message);
   }
 }
