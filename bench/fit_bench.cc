@@ -10,6 +10,7 @@
 #include <string>
 
 #include "model/io/vehicle_io.h"
+#include "tests/tuning/av21_fit_options.h"
 #include "tuning/fit.h"
 
 namespace yawlab {
@@ -57,12 +58,7 @@ void BM_FitAv21(benchmark::State& state) {
   const FitTrace trace =
       LoadFitTrace(std::string(YAWLAB_DATA_DIR "/traces/av21/") +
                    (state.range(0) == 0 ? "putnam_30_90s" : "putnam_300_360s") + ".csv");
-  FitOptions options;
-  options.free = {"front_cornering_stiffness_N_per_rad", "rear_cornering_stiffness_N_per_rad",
-                  "steering_delay_s"};
-  options.segments = 1;
-  options.max_step_s = 0.01;
-  options.progress = false;
+  const FitOptions options = Av21FitOptions();
   for (auto _ : state) benchmark::DoNotOptimize(FitVehicle({trace}, car, options).final_cost);
 }
 BENCHMARK(BM_FitAv21)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -12,6 +12,7 @@
 #include <cstdio>
 
 #include "model/io/vehicle_io.h"
+#include "tests/tuning/av21_fit_options.h"
 #include "tuning/fit.h"
 
 namespace yawlab {
@@ -19,19 +20,6 @@ namespace {
 
 const std::string kDataDir = YAWLAB_DATA_DIR;
 const char* const kWindows[] = {"putnam_30_90s", "putnam_300_360s"};
-
-// The options of the worked example (docs/fit.md): the command's --free, --segments and
-// --max-step-s. The yaw inertia stays at the vehicle file's 1000 kg*m^2: freed, it trades against
-// the steering delay and the stiffnesses (150 with a delay, 11600-20000 without; docs/fit.md).
-FitOptions Av21Options() {
-  FitOptions o;
-  o.free = {"front_cornering_stiffness_N_per_rad", "rear_cornering_stiffness_N_per_rad",
-            "steering_delay_s"};
-  o.segments = 1;
-  o.max_step_s = 0.01;
-  o.progress = false;
-  return o;
-}
 
 // The peer: x = (vy, r); inputs vx(t), delta(t) linear between rows; RK4, two steps per row.
 struct BicycleYawRate {
@@ -111,7 +99,7 @@ TEST(Av21, YawlabFitBeatsTheLinearBicyclePeerOnOneWindowAndIsWithinTwelvePercent
   for (const char* window : kWindows) {
     const FitTrace trace = LoadFitTrace(kDataDir + "/traces/av21/" + window + ".csv");
     const PeerFit peer = FitPeer(trace, start);
-    const FitResult r = FitVehicle({trace}, start, Av21Options());
+    const FitResult r = FitVehicle({trace}, start, Av21FitOptions());
     ASSERT_TRUE(r.ok) << window;
     double nrmse = NAN;
     for (const FitChannelReport& c : r.channels) {
