@@ -31,6 +31,7 @@ add_library(yawlab_tuning
   fit_trace.cc
   tune.cc
   verify.cc
+  verify_report.cc
 )
 yawlab_library_includes(yawlab_tuning)
 target_link_libraries(yawlab_tuning PUBLIC yawlab_parallel yawlab_uncertainty yawlab_control_io yawlab_control
