@@ -173,18 +173,14 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       meas.ax_mps2 = out.ax_mps2;
       meas.ay_mps2 = out.ay_mps2;
       for (int i = 0; i < kNumWheels; ++i) meas.omega_radps[i] = x[kOmega + i];
-      if (sensors_active && !noise_active) {
-        meas.yaw_rate_radps += sm.yaw_rate_bias_radps;
-        meas.ax_mps2 += sm.ax_bias_mps2;
-        meas.ay_mps2 += sm.ay_bias_mps2;
-      } else if (sensors_active) {
-        meas.vx_mps += scenario.sensors.speed_noise_mps * noise(rng);
-        meas.yaw_rate_radps += scenario.sensors.yaw_rate_bias_radps +
-                               scenario.sensors.yaw_rate_noise_radps * noise(rng);
-        meas.ax_mps2 += scenario.sensors.ax_bias_mps2 + scenario.sensors.ax_noise_mps2 * noise(rng);
-        meas.ay_mps2 += scenario.sensors.ay_bias_mps2 + scenario.sensors.ay_noise_mps2 * noise(rng);
-        for (double& w : meas.omega_radps)
-          w += scenario.sensors.wheel_speed_noise_radps * noise(rng);
+      if (sensors_active) {
+        // One draw per channel in a fixed order; none at all when every noise is 0.
+        const auto draw = [&](double sigma) { return noise_active ? sigma * noise(rng) : 0.0; };
+        meas.vx_mps += draw(sm.speed_noise_mps);
+        meas.yaw_rate_radps += sm.yaw_rate_bias_radps + draw(sm.yaw_rate_noise_radps);
+        meas.ax_mps2 += sm.ax_bias_mps2 + draw(sm.ax_noise_mps2);
+        meas.ay_mps2 += sm.ay_bias_mps2 + draw(sm.ay_noise_mps2);
+        for (double& w : meas.omega_radps) w += draw(sm.wheel_speed_noise_radps);
       }
       meas.steer_sw_deg = steer_sw_deg;
       meas.delta_driver_rad = delta_driver;
