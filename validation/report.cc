@@ -18,18 +18,18 @@ nlohmann::json NumberOrNull(double v) {
 std::string TraceCsv(const SimulationResult& result) {
   std::string out;
   if (result.trace.empty()) return out;
-  bool first = true;
+  size_t columns = 0;
   result.trace.front().VisitColumns([&](const char* name, double) {
-    if (!first) out += ',';
+    if (columns++ > 0) out += ',';
     out += name;
-    first = false;
   });
   out += '\n';
+  out.reserve(out.size() + result.trace.size() * columns * 12);  // about a cell's size
   for (const TraceRow& row : result.trace) {
-    first = true;
+    bool first = true;
     row.VisitColumns([&](const char*, double value) {
       if (!first) out += ',';
-      out += FormatCsvNumber(value);
+      AppendCsvNumber(value, &out);
       first = false;
     });
     out += '\n';

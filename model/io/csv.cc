@@ -1,8 +1,8 @@
 #include "model/io/csv.h"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -189,11 +189,18 @@ CsvTable ReadCsv(const std::string& path, const std::string& time_column) {
   return ParseCsvText(ReadInputFile(path), path, time_column);
 }
 
+void AppendCsvNumber(double value, std::string* out) {
+  if (std::isnan(value)) return;
+  char buffer[32];  // "%.9g" needs at most 16: -1.23456789e-308
+  const std::to_chars_result r =
+      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
+  out->append(buffer, r.ptr);
+}
+
 std::string FormatCsvNumber(double value) {
-  if (std::isnan(value)) return "";
-  char buffer[40];
-  std::snprintf(buffer, sizeof(buffer), "%.9g", value);
-  return buffer;
+  std::string out;
+  AppendCsvNumber(value, &out);
+  return out;
 }
 
 std::string CsvText(std::string s) {

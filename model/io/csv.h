@@ -37,8 +37,11 @@ CsvTable ReadCsv(const std::string& path, const std::string& time_column = "t_s"
 CsvTable ParseCsvText(const std::string& text, const std::string& file,
                       const std::string& time_column = "t_s");
 
-// A number for a CSV cell: printf "%.9g"; NaN (no value) becomes the empty cell.
+// A number for a CSV cell: 9 significant digits, the bytes of printf "%.9g" (std::to_chars);
+// NaN (no value) becomes the empty cell.
 std::string FormatCsvNumber(double value);
+// Appends FormatCsvNumber(value) to *out.
+void AppendCsvNumber(double value, std::string* out);
 
 // Free text for a CSV cell: commas and line breaks become ';' (the readers split on every comma).
 std::string CsvText(std::string s);

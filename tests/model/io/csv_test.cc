@@ -4,10 +4,14 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
+#include <random>
 #include <string>
+#include <vector>
 
 #include "tests/test_support.h"
 
@@ -133,6 +137,34 @@ TEST(FormatCsvNumberTest, NineSignificantDigitsAndEmptyForNaN) {
                    "x.csv");
   EXPECT_NEAR(table.rows[0][1], std::acos(-1.0), 1e-8);
   EXPECT_TRUE(std::isnan(table.rows[1][1]));
+}
+
+// The bytes of printf "%.9g" for every finite double (std::to_chars writes them): a spread of
+// magnitudes, signs, zeros, subnormals, the extremes and infinities.
+TEST(FormatCsvNumberTest, TheBytesOfPrintf) {
+  using L = std::numeric_limits<double>;
+  std::vector<double> values = {
+      0.0,  -0.0,   1e-5,     1e-4,     0.0001234, 123456789.0,   1234567890.0,  1e15,
+      1e16, 5e-324, L::min(), L::max(), -L::max(), L::infinity(), -L::infinity()};
+  std::mt19937_64 random(7);
+  for (int i = 0; i < 100000; ++i) {
+    const uint64_t bits = random();
+    double v = 0.0;
+    std::memcpy(&v, &bits, sizeof v);
+    if (!std::isnan(v)) values.push_back(v);
+    values.push_back(std::ldexp(static_cast<double>(bits >> 11) * 0x1p-53, -30 + i % 60) *
+                     (i % 2 ? -1.0 : 1.0));
+    values.push_back(std::round(static_cast<double>(bits % 2000000) - 1000000.0) / 1000.0);
+  }
+  for (const double v : values) {
+    char expected[40];
+    std::snprintf(expected, sizeof expected, "%.9g", v);
+    ASSERT_EQ(FormatCsvNumber(v), expected) << "bits of the value: " << std::hexfloat << v;
+  }
+  std::string appended = "x";
+  AppendCsvNumber(0.25, &appended);
+  AppendCsvNumber(std::numeric_limits<double>::quiet_NaN(), &appended);
+  EXPECT_EQ(appended, "x0.25");
 }
 
 }  // namespace
