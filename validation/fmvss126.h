@@ -1,6 +1,6 @@
 // FMVSS 126 (49 CFR 571.126) / UN GTR No. 8 electronic stability control test: the slowly
 // increasing steer (SIS) that fixes the steering amplitude unit A, and the sine with dwell (SWD)
-// series with its criteria (VALIDATION.md "Standard tests").
+// series with its criteria.
 //
 // What is implemented (section numbers of 571.126):
 // - S7.6 SIS: 80 km/h held constant (a PI speed holder on the drive torque, validation/
@@ -39,12 +39,10 @@
 //   The ratios are recorded signed (negative: the yaw rate has crossed zero) but judged on their
 //   magnitude: a yaw rate that has swung hard through zero to the other direction, or a car that
 //   spins on in the direction of the first steer (a large negative ratio), is not stable.
-//   [decision] Two more conditions, which the standard leaves to its ratios and which a simulation
-//   must make explicit: the first yaw-rate peak after the reversal must exist and reach
-//   min_peak_degps (1 deg/s: on a yaw rate that never reverses the filters' ripple makes
-//   micro-deg/s "peaks", while the smallest real one, 1.5A on mu 0.5, is about 11 deg/s; no peak:
-//   no ratio, a fail), and the car must not spin: peak |beta| over the run below spin_beta_deg (15
-//   deg, the simulator's spin verdict; the trace's sideslip, and in RunSineWithDwell the
+//   Two more conditions, which the standard leaves to its ratios and a simulation must make
+//   explicit: the first yaw-rate peak after the reversal must exist and reach min_peak_degps (a
+//   smaller one is filter ripple; no peak: no ratio, a fail), and the car must not spin: peak
+//   |beta| over the run below spin_beta_deg (the trace's sideslip, and in RunSineWithDwell the
 //   simulator's metrics at the plant rate). Signals without a sideslip record cannot be checked for
 //   a spin and fail. A run that ends early (the simulator's `spun` or `stopped`) fails.
 // Simplifications: the trace's ay is the body-frame acceleration at the CG (vy_dot + vx*r), so no
@@ -60,41 +58,9 @@
 #include "control/io/controller_io.h"
 #include "control/simulator.h"
 #include "model/scenario.h"
+#include "validation/signal.h"
 
 namespace yawlab {
-
-// ---- Signal helpers (shared with validation/iso7401.h) ----
-
-struct LinearFit {
-  double slope = 0.0;
-  double intercept = 0.0;
-  double r_squared = 0.0;
-  int n = 0;
-};
-// Least-squares line y = slope * x + intercept; n < 2 or constant x gives NaN slope.
-LinearFit FitLine(const std::vector<double>& x, const std::vector<double>& y);
-
-// Linear interpolation of v(t) at `t_query`; NaN outside [t.front(), t.back()].
-double InterpolateAt(const std::vector<double>& t, const std::vector<double>& v, double t_query);
-
-// The first time at or after index `from` where v crosses `level` (v[i-1] < level <= v[i] when
-// `rising`, v[i-1] > level >= v[i] otherwise), linearly interpolated; NaN if it never does.
-double FirstCrossing(const std::vector<double>& t, const std::vector<double>& v, double level,
-                     bool rising, size_t from = 0);
-
-// Zero-phase Butterworth low-pass: a digital Butterworth of even `order` (bilinear transform with
-// a prewarped cutoff, cascaded biquads) run forward and then backward, i.e. 2*order poles and a
-// gain of 0.5 (-6 dB) at cutoff_hz. The signal is padded with 1 s of its first and last values.
-std::vector<double> ZeroPhaseButterworth(const std::vector<double>& v, double sample_rate_hz,
-                                         double cutoff_hz, int order = 6);
-
-// Centred running average over `window` samples (odd; shortened at the ends).
-std::vector<double> RunningAverage(const std::vector<double>& v, int window);
-
-// dv/dt by central differences (one-sided at the ends).
-std::vector<double> TimeDerivative(const std::vector<double>& t, const std::vector<double>& v);
-
-// ---- FMVSS 126 ----
 
 struct Fmvss126Config {
   double speed_kmh = 80.0;

@@ -7,8 +7,8 @@
 
 #include "model/io/csv.h"
 #include "model/units.h"
-#include "validation/fmvss126.h"
 #include "validation/report.h"
+#include "validation/signal.h"
 
 namespace yawlab {
 namespace {

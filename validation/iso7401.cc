@@ -7,6 +7,8 @@
 
 #include "model/units.h"
 #include "validation/driver_model.h"
+#include "validation/fmvss126.h"
+#include "validation/signal.h"
 
 namespace yawlab {
 namespace {

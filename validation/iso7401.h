@@ -1,5 +1,5 @@
 // ISO 7401 lateral transient response (step steer) and ISO 4138 steady-state circular driving
-// (the constant-speed method with a slowly increasing steer), VALIDATION.md "Standard tests".
+// (the constant-speed method with a slowly increasing steer).
 //
 // ISO 7401 step steer, for a response y(t) (yaw rate, lateral acceleration) to the steering-wheel
 // angle delta_H(t), as implemented:
@@ -15,19 +15,16 @@
 //   gain       y_ss / delta_H,ss (yaw rate: (deg/s)/deg = 1/s; ay: (m/s^2)/deg)
 // The test: 80 km/h, a steering-wheel ramp in 0.1 s (10-90 % in 0.08 s; the standard asks for no
 // more than 0.15 s) to the angle that gives a steady-state ay of 4 m/s^2 (the standard's
-// preferred level), held for 10 s (the uncontrolled paper car creeps toward its steady state for
-// about 8 s at 80 km/h). The angle starts from the ISO 4138 ramp's angle at 4 m/s^2 and is
-// corrected (scaled by 4 / ay_ss, then by the secant through the last two runs) until ay_ss is
+// preferred level), held for 10 s. The angle starts from the ISO 4138 ramp's angle at 4 m/s^2 and
+// is corrected (scaled by 4 / ay_ss, then by the secant through the last two runs) until ay_ss is
 // within 0.05 m/s^2 (at most 6 runs; the last one is reported).
 // Simplification: the standard keeps the throttle constant; we hold the speed with the PI speed
 // holder (validation/driver_model.h), so the steady state is at the test speed.
 //
 // ISO 4138, constant-speed method, continuous slowly increasing steer, as implemented: 80 km/h
-// held by the speed holder, steering ramped at 0.5 deg/s (quasi-steady; for the uncontrolled
-// paper car, whose slow yaw mode lags the ramp, U moves by about 1 % between 1 and 0.25 deg/s);
-// the steering-wheel angle gradient d(delta_H)/d(a_y) is the slope
-// of the least-squares line of delta_H against ay over 1 m/s^2 <= |ay| <= 4 m/s^2 (the linear
-// range), and the understeer gradient is
+// held by the speed holder, steering ramped at 0.5 deg/s (quasi-steady); the steering-wheel
+// angle gradient d(delta_H)/d(a_y) is the slope of the least-squares line of delta_H against ay
+// over 1 m/s^2 <= |ay| <= 4 m/s^2 (the linear range), and the understeer gradient is
 //   U = (d(delta_H)/d(a_y)) / i_s - l / v^2        (rad per m/s^2; reported in deg/g)
 // where l / v^2 is the gradient of the Ackermann angle l / R = l * a_y / v^2 at constant speed
 // (v: the mean speed over the window, i_s: the steering ratio of the nominal vehicle). delta_H is
@@ -41,7 +38,7 @@
 #include "control/io/controller_io.h"
 #include "control/simulator.h"
 #include "model/scenario.h"
-#include "validation/fmvss126.h"
+#include "validation/signal.h"
 
 namespace yawlab {
 
