@@ -4,7 +4,6 @@
 #include "cli/commands.h"
 #include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
-#include "tuning/cost.h"
 #include "validation/comparison.h"
 
 namespace yawlab::cli {

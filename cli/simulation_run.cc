@@ -4,7 +4,6 @@
 
 #include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
-#include "tuning/cost.h"
 
 namespace yawlab::cli {
 

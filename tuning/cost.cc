@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "model/io/vehicle_io.h"
 #include "tuning/parallel_map.h"
 
 namespace yawlab {
@@ -68,15 +67,6 @@ CostTerms CostFunction::Sum(const std::vector<CaseResult>& results) const {
             w.brake_effort * c.brake_effort + w.afs_effort * c.afs_effort +
             w.chattering * c.chattering + w.speed_loss * c.speed_loss;
   return c;
-}
-
-Scenario WithVehicle(const Scenario& scenario, const VehicleParamsd& vehicle,
-                     const std::string& vehicle_file) {
-  Scenario s = scenario;
-  s.vehicle = vehicle;
-  CheckVehicle(s.Plant(), vehicle_file, "params",
-               "the plant's (on scenario " + scenario.name + ", its plant_factors applied)");
-  return s;
 }
 
 }  // namespace yawlab

@@ -86,10 +86,4 @@ class CostFunction {
   std::vector<Scenario> cases_;  // scenario x corner
 };
 
-// `scenario` with another nominal vehicle (`yawlab ... --vehicle FILE`): its plant_factors still
-// apply. Throws InputError naming `vehicle_file` when the resulting plant is physically
-// impossible (the checks of a vehicle file).
-Scenario WithVehicle(const Scenario& scenario, const VehicleParamsd& vehicle,
-                     const std::string& vehicle_file);
-
 }  // namespace yawlab

@@ -14,6 +14,6 @@ add_library(yawlab_validation
   suite.cc
 )
 yawlab_library_includes(yawlab_validation)
-target_link_libraries(yawlab_validation PUBLIC yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io
+target_link_libraries(yawlab_validation PUBLIC yawlab_parallel yawlab_uncertainty yawlab_control_io yawlab_control yawlab_model_io
                                                nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_validation)

@@ -13,7 +13,6 @@
 #include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
 #include "model/units.h"
-#include "tuning/cost.h"
 #include "validation/plot.h"
 #include "validation/report.h"
 #include "validation/result_codec.h"

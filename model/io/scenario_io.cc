@@ -381,4 +381,13 @@ std::string SteeringTableCsv(const SteeringProfile& steering) {
 
 Scenario LoadScenario(const std::string& path) { return ReadScenario(ParseJsonFile(path), path); }
 
+Scenario WithVehicle(const Scenario& scenario, const VehicleParamsd& vehicle,
+                     const std::string& vehicle_file) {
+  Scenario s = scenario;
+  s.vehicle = vehicle;
+  CheckVehicle(s.Plant(), vehicle_file, "params",
+               "the plant's (on scenario " + scenario.name + ", its plant_factors applied)");
+  return s;
+}
+
 }  // namespace yawlab

@@ -67,4 +67,10 @@ nlohmann::json ScenarioToJson(const Scenario& scenario, const std::string& table
 // The steering table of a `table` profile as a CSV file (t_s, steer_sw_deg), numbers exact.
 std::string SteeringTableCsv(const SteeringProfile& steering);
 
+// `scenario` with another nominal vehicle (`yawlab ... --vehicle FILE`): its plant_factors still
+// apply. Throws InputError naming `vehicle_file` when the resulting plant is physically
+// impossible (the checks of a vehicle file).
+Scenario WithVehicle(const Scenario& scenario, const VehicleParamsd& vehicle,
+                     const std::string& vehicle_file);
+
 }  // namespace yawlab
