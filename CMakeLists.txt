@@ -31,6 +31,15 @@ if(YAWLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Position-independent code: the static libraries go into shared modules (cli/ yawlab_verbs, the
+# Python module). With -fPIC alone GCC must assume that any global function may be interposed at
+# load time, so it inlines none of them into their callers (the closed loop runs slower); the
+# libraries are static and nothing interposes their functions.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

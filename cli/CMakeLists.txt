@@ -1,29 +1,56 @@
-# cli: the yawlab command (thin: parses arguments, calls the libraries). The verbs are a library of
-# their own, yawlab_commands, so that the Python module (python/) runs the very code the command
-# runs; the command itself is main.cc.
-add_library(yawlab_commands STATIC
+# cli: the yawlab command (thin: parses arguments, calls the libraries). The verbs are libraries, so
+# that the Python module (python/) runs the very code the command runs:
+#   yawlab_commands_light  simulate and compare (no MPI, Ceres or NLopt) and the command-line driver
+#   yawlab_commands        every verb
+# The command links only the first; the others reach it through the module yawlab_verbs, which it
+# loads (dlopen) for them alone, so that `yawlab simulate` loads none of their shared libraries.
+add_library(yawlab_commands_light STATIC
   args.cc
+  command_line.cc
   compare_command.cc
   data_dir.cc
+  simulate_command.cc
+  simulation_run.cc
+)
+target_include_directories(yawlab_commands_light PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(yawlab_commands_light PUBLIC yawlab_validation yawlab_control_io yawlab_control
+                                                   yawlab_model_io)
+# Its data (cli/data_dir.cc DataDir): YAWLAB_DATA_DIR in the environment, else the installed data
+# beside the binary (<prefix>/bin/../share/yawlab/data), else the source tree's (a build-tree binary).
+file(RELATIVE_PATH data_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_DATADIR}")
+target_compile_definitions(yawlab_commands_light PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
+                                                         YAWLAB_DATA_DIR_FROM_BINARY="${data_from_binary}")
+yawlab_warnings(yawlab_commands_light)
+
+add_library(yawlab_commands STATIC
   fit_command.cc
   interrupt.cc
   montecarlo_command.cc
   run_verb.cc
-  simulate_command.cc
-  simulation_run.cc
   suite_command.cc
   tune_command.cc
   verify_command.cc
 )
-target_include_directories(yawlab_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(yawlab_commands PUBLIC yawlab_design yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io)
-# Its data (cli/data_dir.cc DataDir): YAWLAB_DATA_DIR in the environment, else the installed data
-# beside the binary (<prefix>/bin/../share/yawlab/data), else the source tree's (a build-tree binary).
-file(RELATIVE_PATH data_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_DATADIR}")
-target_compile_definitions(yawlab_commands PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
-                                                   YAWLAB_DATA_DIR_FROM_BINARY="${data_from_binary}")
+target_link_libraries(yawlab_commands PUBLIC yawlab_commands_light yawlab_design yawlab_validation
+                                             yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io)
 yawlab_warnings(yawlab_commands)
 
+# The verbs module: the static libraries' symbols stay inside it (only yawlab_verbs_main is seen).
+set(YAWLAB_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/yawlab")
+add_library(yawlab_verbs MODULE verbs_module.cc)
+target_link_libraries(yawlab_verbs PRIVATE yawlab_commands)
+target_link_options(yawlab_verbs PRIVATE -Wl,--exclude-libs,ALL)
+set_target_properties(yawlab_verbs PROPERTIES CXX_VISIBILITY_PRESET hidden)
+yawlab_warnings(yawlab_verbs)
+install(TARGETS yawlab_verbs LIBRARY DESTINATION ${YAWLAB_INSTALL_MODULEDIR})
+
 add_executable(yawlab main.cc)
-target_link_libraries(yawlab PRIVATE yawlab_commands)
+# --as-needed: the shared libraries the light verbs' objects do not call (MPI's, Ceres's) are not
+# recorded, so they are not loaded.
+target_link_libraries(yawlab PRIVATE yawlab_commands_light ${CMAKE_DL_LIBS})
+target_link_options(yawlab PRIVATE -Wl,--as-needed)
+file(RELATIVE_PATH module_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_MODULEDIR}")
+target_compile_definitions(yawlab PRIVATE YAWLAB_VERBS_MODULE="$<TARGET_FILE_NAME:yawlab_verbs>"
+                                          YAWLAB_VERBS_MODULE_FROM_BINARY="${module_from_binary}")
+add_dependencies(yawlab yawlab_verbs)
 yawlab_warnings(yawlab)

@@ -1,6 +1,10 @@
 // The yawlab verbs. Each returns the process exit code: 0 success, 1 a failed check (or a run that
-// diverged), 2 bad usage or bad input. They are the library yawlab_commands, which the command
-// (cli/main.cc) and the Python module (python/) both run.
+// diverged), 2 bad usage or bad input.
+//
+// Two libraries: yawlab_commands_light holds the verbs that need neither MPI, Ceres nor NLopt
+// (simulate, compare) and the command-line driver; yawlab_commands adds every other verb. The
+// command (cli/main.cc) links only the first and loads the second, as the module yawlab_verbs
+// (cli/verbs_module.cc), for the other verbs; the Python module (python/) links both.
 #pragma once
 
 #include <functional>
@@ -30,9 +34,18 @@ struct VerbOptions {
 extern const VerbOptions kSimulateOptions, kCompareOptions, kFitOptions, kTuneOptions,
     kVerifyOptions, kSuiteOptions, kMonteCarloOptions;
 
-// The function and options of `verb` ("simulate", "fit", ...); false when there is no such verb.
-bool FindVerb(const std::string& verb, int (**function)(const std::vector<std::string>&),
-              const VerbOptions** options);
+using VerbFunction = int (*)(const std::vector<std::string>&);
+struct VerbEntry {
+  const char* name;
+  VerbFunction function;
+  const VerbOptions* options;
+};
+// The entry `verb` of `table`: its function and options (each when not null); false when none.
+bool FindVerbIn(const std::vector<VerbEntry>& table, const std::string& verb,
+                VerbFunction* function, const VerbOptions** options);
+// ... of the light verbs (yawlab_commands_light), and of every verb (yawlab_commands).
+bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbOptions** options);
+bool FindVerb(const std::string& verb, VerbFunction* function, const VerbOptions** options);
 
 // How a verb ended, as the command line reports it.
 struct VerbOutcome {
@@ -51,5 +64,18 @@ struct VerbOutcome {
 VerbOutcome RunAsVerb(const std::string& verb, const std::function<int()>& body);
 // `yawlab VERB ARGS...` in-process. An unknown verb is kBadInput.
 VerbOutcome RunVerb(const std::string& verb, const std::vector<std::string>& args);
+
+// `yawlab ARGS...` (without the program name) as the command runs it, finding the verb with
+// `find`: the usage (exit code 2 without arguments, 0 for --help), --version, an unknown verb
+// (2), else the verb's outcome printed to stderr and its exit code.
+using FindVerbFunction = bool (*)(const std::string&, VerbFunction*, const VerbOptions**);
+int RunCommandLine(const std::vector<std::string>& args, FindVerbFunction find);
+
+// True when the process was started by an MPI launcher (mpirun, srun: the variables
+// tuning/parallel_map.cc's MpiSession checks).
+bool LaunchedByMpiLauncher();
+// True when `yawlab ARGS...` needs the verbs module: a verb other than the light ones, or any
+// command line under an MPI launcher (the module holds the MPI session).
+bool NeedsVerbsModule(const std::vector<std::string>& args);
 
 }  // namespace yawlab::cli

@@ -1,66 +1,49 @@
-// yawlab: the command. Thin: parses the verb and hands over to cli/*_command.cc.
+// yawlab: the command. Runs the light verbs (cli/commands.h) itself, and hands every other command
+// line to the verbs module, loaded only then, so that `yawlab simulate` loads no MPI, Ceres or
+// NLopt library.
+#include <dlfcn.h>
+
 #include <cstdio>
-#include <iostream>
+#include <filesystem>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "cli/commands.h"
-#include "tuning/parallel_map.h"
-
-namespace {
-const char kUsage[] =
-    "yawlab " YAWLAB_VERSION
-    ": a workbench for vehicle lateral-stability controllers (AFS + DYC, MIMO sliding mode)\n"
-    "usage: yawlab <verb> [options]   (yawlab <verb> --help for each)\n"
-    "  simulate   run one scenario, write trace.csv and metrics.json\n"
-    "  compare    every controller on every scenario: table, plots, report\n"
-    "  fit        fit vehicle/tire parameters to measured traces (Ceres)\n"
-    "  tune       search controller gains against the scenario set (NLopt)\n"
-    "  verify     check the gains against the sliding-condition bounds\n"
-    "  suite      the paper's scenarios and the standard tests, one report\n"
-    "  montecarlo failure probabilities over sampled plants, roads and sensors\n";
-}  // namespace
 
 namespace {
 
-int Run(int argc, char** argv) {
-  std::vector<std::string> args(argv + 1, argv + argc);
-  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
-    std::cout << kUsage;
-    return args.empty() ? 2 : 0;
-  }
-  if (args[0] == "--version") {
-    std::cout << "yawlab " << YAWLAB_VERSION << "\n";
-    return 0;
-  }
-  const std::string verb = args[0];
-  args.erase(args.begin());
-  if (!yawlab::cli::FindVerb(verb, nullptr, nullptr)) {
-    std::cerr << "yawlab: unknown verb '" << verb << "'\n" << kUsage;
+// The verbs module: beside the binary (a build tree), else where it is installed relative to it.
+std::string VerbsModulePath() {
+  std::error_code error;
+  const std::filesystem::path binary = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return YAWLAB_VERBS_MODULE;  // the dynamic loader's search path
+  const std::filesystem::path beside = binary.parent_path() / YAWLAB_VERBS_MODULE;
+  if (std::filesystem::exists(beside, error)) return beside.string();
+  return (binary.parent_path() / YAWLAB_VERBS_MODULE_FROM_BINARY / YAWLAB_VERBS_MODULE)
+      .lexically_normal()
+      .string();
+}
+
+int RunInVerbsModule(int argc, char** argv) {
+  const std::string path = VerbsModulePath();
+  // RTLD_GLOBAL: MPI's own plugins, loaded later, resolve against the MPI library it brings.
+  void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  const auto entry =
+      module == nullptr
+          ? nullptr
+          : reinterpret_cast<int (*)(int, char**)>(dlsym(module, "yawlab_verbs_main"));
+  if (entry == nullptr) {
+    std::fprintf(stderr, "yawlab: cannot load the verbs module %s: %s\n", path.c_str(), dlerror());
     return 2;
   }
-  const yawlab::cli::VerbOutcome outcome = yawlab::cli::RunVerb(verb, args);
-  if (outcome.error == yawlab::cli::VerbOutcome::Error::kRankFailure) {
-    // Rank-specific: printed by every rank that sees it (the others' std::cerr is quiet).
-    std::fprintf(stderr, "%s\n", outcome.message.c_str());
-  } else if (!outcome.message.empty()) {
-    std::cerr << outcome.message << "\n";
-  }
-  return outcome.exit_code;
+  return entry(argc, argv);  // the module stays loaded until the process ends
 }
 
 }  // namespace
 
-// Under mpirun every rank runs the command (tuning/parallel_map.h); only rank 0 prints. A rank
-// that fails on its own would leave the others waiting in the next collective: a failing command
-// ends every rank (MPI_Abort) when there are several.
 int main(int argc, char** argv) {
-  const yawlab::MpiSession mpi(&argc, &argv);
-  if (!yawlab::Ranks::root()) {
-    std::cout.setstate(std::ios::badbit);
-    std::cerr.setstate(std::ios::badbit);
-  }
-  const int code = Run(argc, argv);
-  if (code == 2) yawlab::AbortOtherRanks(code);
-  return code;
+  const std::vector<std::string> args(argv + 1, argv + argc);
+  if (yawlab::cli::NeedsVerbsModule(args)) return RunInVerbsModule(argc, argv);
+  return yawlab::cli::RunCommandLine(args, yawlab::cli::FindLightVerb);
 }

@@ -44,13 +44,3 @@ elseif(NOT YAWLAB_BUILD_PYTHON STREQUAL "OFF")
     message(STATUS "Python module: off (pybind11 or Python 3's development files not found)")
   endif()
 endif()
-
-if(YAWLAB_PYTHON_ENABLED)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
-  # With -fPIC alone GCC must assume that any global function may be interposed at load time, so
-  # it inlines none of them into their callers: the closed loop ran about 25 % slower in every
-  # program. The libraries are static, nothing interposes their functions.
-  if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-    add_compile_options(-fno-semantic-interposition)
-  endif()
-endif()
