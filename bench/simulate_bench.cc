@@ -1,9 +1,23 @@
 // Speed of the plant: one 8 s open-loop jturn_slippery run (1 ms RK4, the shipped scenario file),
-// one RK4 step, and one evaluation of the right-hand side alone. Run with
+// one RK4 step, one evaluation of the right-hand side alone, and the whole `yawlab simulate`
+// process against the same command in-process. Run with
 //   make bench   (or build/bench/yawlab_bench --benchmark_repetitions=10)
 // and quote medians; BM_Derivative is the baseline the others are ratios of.
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <streambuf>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
 #include "cli/simulation_run.h"
 #include "control/io/controller_io.h"
 #include "control/simulator.h"
@@ -136,6 +150,90 @@ void BM_MsmcDefaultControllerSteps(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MsmcDefaultControllerSteps)->Unit(benchmark::kMillisecond);
+
+// `yawlab simulate` of jturn_slippery closed loop (the default MSMC), trace.csv and metrics.json
+// written, three ways in each iteration: the run alone in-process (files read, nothing written:
+// run_ms), the verb in-process (cli::RunVerb, output written, its printing discarded:
+// in_process_ms) and the whole process (posix_spawn of the command, waited for: the benchmark's
+// time). process_over_run and process_over_in_process are ratios of the sums, measured in the
+// same loop. The output goes to a folder under /tmp (Arg 0) or under /dev/shm (Arg 1, memory: the
+// writes' fsync cost nothing).
+class NullBuffer : public std::streambuf {
+ protected:
+  int overflow(int c) override { return c; }
+};
+
+double Seconds(std::chrono::steady_clock::time_point from) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - from).count();
+}
+
+// Runs `args` (args[0] the program) with stdout on /dev/null; its exit code, -1 if it did not run.
+int RunProcess(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  int status = 0;
+  if (spawned != 0 || waitpid(pid, &status, 0) != pid || !WIFEXITED(status)) return -1;
+  return WEXITSTATUS(status);
+}
+
+void BM_SimulateProcessVsInProcess(benchmark::State& state) {
+  std::string dir = std::string(state.range(0) == 0 ? "/tmp" : "/dev/shm") + "/yawlab_bench_XXXXXX";
+  if (mkdtemp(dir.data()) == nullptr) {
+    state.SkipWithError("cannot make an output folder");
+    return;
+  }
+  const std::string scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json";
+  const std::string controller = YAWLAB_DATA_DIR "/controllers/msmc_default.json";
+  const std::vector<std::string> verb_args = {"--scenario", scenario, "--controller",
+                                              controller,   "--out",  dir + "/in_process"};
+  std::vector<std::string> process_args = {YAWLAB_BINARY, "simulate",      "--scenario",
+                                           scenario,      "--controller",  controller,
+                                           "--out",       dir + "/process"};
+  NullBuffer null;
+  double run_s = 0.0, in_process_s = 0.0, process_s = 0.0;
+  for (auto _ : state) {
+    auto start = std::chrono::steady_clock::now();
+    const cli::SimulationRun run = cli::RunSimulationFiles(scenario, controller, std::nullopt);
+    benchmark::DoNotOptimize(run.result.metrics.peak_abs_beta_rad);
+    run_s += Seconds(start);
+
+    std::streambuf* const cout = std::cout.rdbuf(&null);
+    start = std::chrono::steady_clock::now();
+    const cli::VerbOutcome outcome = cli::RunVerb("simulate", verb_args);
+    in_process_s += Seconds(start);
+    std::cout.rdbuf(cout);
+
+    start = std::chrono::steady_clock::now();
+    const int code = RunProcess(process_args);
+    const double process = Seconds(start);
+    process_s += process;
+    state.SetIterationTime(process);
+    if (outcome.exit_code != 0 || code != 0) {
+      state.SkipWithError("yawlab simulate failed");
+      break;
+    }
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["run_ms"] = 1e3 * run_s / n;
+  state.counters["in_process_ms"] = 1e3 * in_process_s / n;
+  state.counters["process_over_run"] = process_s / run_s;
+  state.counters["process_over_in_process"] = process_s / in_process_s;
+  std::error_code ignored;
+  std::filesystem::remove_all(dir, ignored);
+}
+BENCHMARK(BM_SimulateProcessVsInProcess)
+    ->ArgName("shm")
+    ->Arg(0)
+    ->Arg(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace yawlab

@@ -194,7 +194,7 @@ void AppendCsvNumber(double value, std::string* out) {
   char buffer[32];  // "%.9g" needs at most 16: -1.23456789e-308
   const std::to_chars_result r =
       std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
-  out->append(buffer, r.ptr);
+  out->append(buffer, static_cast<size_t>(r.ptr - buffer));
 }
 
 std::string FormatCsvNumber(double value) {
