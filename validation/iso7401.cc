@@ -15,16 +15,8 @@ namespace {
 
 double Mean(const std::vector<double>& t, const std::vector<double>& v, double from_s, double to_s,
             int* n_out) {
-  double sum = 0.0;
-  int n = 0;
-  for (size_t i = 0; i < t.size(); ++i) {
-    if (t[i] >= from_s && t[i] <= to_s) {
-      sum += v[i];
-      ++n;
-    }
-  }
-  *n_out = n;
-  return n > 0 ? sum / n : NAN;
+  const double mean = MeanOver(t, v, from_s, to_s, n_out);
+  return *n_out > 0 ? mean : NAN;
 }
 }  // namespace
 

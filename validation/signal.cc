@@ -59,7 +59,7 @@ double SampleRateHz(const std::vector<double>& t) {
 }
 
 double MeanOver(const std::vector<double>& t, const std::vector<double>& v, double from_s,
-                double to_s) {
+                double to_s, int* count) {
   double sum = 0.0;
   int n = 0;
   for (size_t i = 0; i < t.size(); ++i) {
@@ -68,6 +68,7 @@ double MeanOver(const std::vector<double>& t, const std::vector<double>& v, doub
       ++n;
     }
   }
+  if (count != nullptr) *count = n;
   return n > 0 ? sum / n : 0.0;
 }
 

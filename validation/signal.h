@@ -19,9 +19,10 @@ LinearFit FitLine(const std::vector<double>& x, const std::vector<double>& y);
 // The mean sample rate (Hz) of t; throws std::invalid_argument for fewer than two samples.
 double SampleRateHz(const std::vector<double>& t);
 
-// The mean of v over the samples with from_s <= t <= to_s; 0 when there are none.
+// The mean of v over the samples with from_s <= t <= to_s; 0 when there are none. *count, when
+// given, is set to their number.
 double MeanOver(const std::vector<double>& t, const std::vector<double>& v, double from_s,
-                double to_s);
+                double to_s, int* count = nullptr);
 
 // The index of the first sample at or after t_s (t.size() when there is none).
 size_t FirstIndexAtOrAfter(const std::vector<double>& t, double t_s);
