@@ -12,6 +12,11 @@ add_library(yawlab_validation
   report.cc
   signal.cc
   suite.cc
+  suite_csv.cc
+  suite_json.cc
+  suite_markdown.cc
+  suite_plots.cc
+  suite_stages.cc
 )
 yawlab_library_includes(yawlab_validation)
 target_link_libraries(yawlab_validation PUBLIC yawlab_parallel yawlab_uncertainty yawlab_control_io yawlab_control yawlab_model_io
