@@ -118,6 +118,20 @@ TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
   EXPECT_EQ(RunYawlab("simulate --controller data/controllers/nope.json", dir).exit_code, 2);
 }
 
+// The command loads MPI, Ceres and NLopt only with the verbs module, for the verbs that need them
+// (cli/main.cc): the libraries the loader gives the command itself are none of theirs, and a verb
+// of the module still runs.
+TEST(Cli, TheCommandItselfLoadsNoMpiCeresOrNloptLibrary) {
+  const std::string dir = Scratch("libraries");
+  const YawlabRun loaded = RunYawlab("", dir, "LD_TRACE_LOADED_OBJECTS=1");
+  ASSERT_EQ(loaded.exit_code, 0) << loaded.err;
+  EXPECT_NE(loaded.out.find("libc.so"), std::string::npos) << loaded.out;
+  for (const char* library : {"libmpi", "libceres", "libnlopt", "libglog", "libcholmod"}) {
+    EXPECT_EQ(loaded.out.find(library), std::string::npos) << library << " in\n" << loaded.out;
+  }
+  EXPECT_EQ(RunYawlab("verify --help", dir).exit_code, 0);
+}
+
 TEST(Cli, AnUnwritableOutputFolderIsAClearErrorAndLeavesNoFile) {
   const std::string dir = Scratch("unwritable");
   std::ofstream(dir + "/blocker") << "a file where the output folder should go\n";
