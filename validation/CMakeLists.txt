@@ -1,4 +1,5 @@
-# validation: run outputs (trace, metrics, summaries), plots and reports; later the standard tests.
+# validation: run outputs (trace, metrics, summaries), plots and reports, the signal tools, the
+# standard tests (FMVSS 126, ISO 3888, ISO 7401 / 4138), the suite and the Monte Carlo study.
 add_library(yawlab_validation
   comparison.cc
   driver_model.cc
