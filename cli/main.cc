@@ -27,7 +27,7 @@ std::string VerbsModulePath() {
 
 int RunInVerbsModule(int argc, char** argv) {
   const std::string path = VerbsModulePath();
-  // RTLD_GLOBAL: MPI's own plugins, loaded later, resolve against the MPI library it brings.
+  // RTLD_GLOBAL, as if linked: the plugins Open MPI loads later look its symbols up globally.
   void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
   const auto entry =
       module == nullptr
