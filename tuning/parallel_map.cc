@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <climits>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -85,9 +86,47 @@ std::string AllGatherBytes(const std::string& mine, std::vector<long long>* size
         "MPI_Allgatherv");  // the sizes are in: nobody waits long here
   return all;
 }
+
+// Each rank's share of the next batch (SharesFromThroughput); the same on every rank.
+std::vector<long long> g_share;
 #endif
 
 }  // namespace
+
+std::vector<long long> SharesFromThroughput(const std::vector<size_t>& items,
+                                            const std::vector<double>& seconds,
+                                            std::vector<long long> previous) {
+  std::vector<double> rate(items.size(), 0.0);
+  double fastest = 0.0;
+  for (size_t r = 0; r < items.size(); ++r) {
+    // A batch too short to time (or a rank with no item) says nothing: keep the shares.
+    if (items[r] == 0 || !(seconds[r] >= 1e-3)) return previous;
+    rate[r] = static_cast<double>(items[r]) / seconds[r];
+    fastest = std::max(fastest, rate[r]);
+  }
+  for (size_t r = 0; r < items.size(); ++r) {
+    // No rank below a quarter of the fastest: one slow batch must not starve a rank for good.
+    previous[r] = std::max<long long>(kFullShare / 4, std::llround(kFullShare * rate[r] / fastest));
+  }
+  return previous;
+}
+
+std::vector<int> SplitByShares(size_t n, const std::vector<long long>& shares) {
+  long long total = 0;
+  for (long long s : shares) total += s;
+  std::vector<long long> credit(shares.size(), 0);
+  std::vector<int> owner(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    size_t best = 0;
+    for (size_t r = 0; r < shares.size(); ++r) {
+      credit[r] += shares[r];
+      if (credit[r] > credit[best]) best = r;
+    }
+    credit[best] -= total;
+    owner[i] = static_cast<int>(best);
+  }
+  return owner;
+}
 
 int Ranks::rank() { return g_rank; }
 int Ranks::size() { return g_size; }
@@ -176,10 +215,16 @@ void ParallelRun(int jobs, size_t n, const std::function<void(size_t)>& run,
   }
 #ifdef YAWLAB_HAVE_MPI
   const size_t ranks = static_cast<size_t>(g_size), me = static_cast<size_t>(g_rank);
-  const size_t mine = n > me ? (n - me + ranks - 1) / ranks : 0;
-  std::vector<std::string> slots(mine);
-  ParallelFor(jobs, mine, [&](size_t k) {
-    const size_t i = me + k * ranks;
+  if (g_share.size() != ranks) g_share.assign(ranks, kFullShare);
+  const std::vector<int> owner = SplitByShares(n, g_share);
+  std::vector<size_t> my_items;
+  for (size_t i = 0; i < n; ++i) {
+    if (owner[i] == g_rank) my_items.push_back(i);
+  }
+  std::vector<std::string> slots(my_items.size());
+  const auto start = std::chrono::steady_clock::now();
+  ParallelFor(jobs, my_items.size(), [&](size_t k) {
+    const size_t i = my_items[k];
     ByteWriter w;
     try {
       run(i);
@@ -196,21 +241,30 @@ void ParallelRun(int jobs, size_t n, const std::function<void(size_t)>& run,
     }
     slots[k] = w.Take();
   });
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   ByteWriter packed;
+  packed(seconds);
   for (const std::string& s : slots) packed(s);
   std::vector<long long> sizes;
   const std::string all = AllGatherBytes(packed.bytes(), &sizes);
 
-  // Unpack rank by rank; slot k of rank r is index r + k * ranks.
+  // Unpack rank by rank, each rank's slots in index order (every rank has the same `owner`); then
+  // learn each rank's throughput for the next split.
   size_t first_error = n;
   std::uint8_t error_kind = kResult;
   std::string error_text;
   size_t offset = 0;
+  std::vector<double> rank_seconds(ranks, 0.0);
+  std::vector<size_t> rank_items(ranks, 0);
   for (size_t r = 0; r < ranks; ++r) {
     const std::string block = all.substr(offset, static_cast<size_t>(sizes[r]));
     offset += static_cast<size_t>(sizes[r]);
     ByteReader blocks(block);
-    for (size_t i = r; i < n; i += ranks) {
+    blocks(rank_seconds[r]);
+    for (size_t i = 0; i < n; ++i) {
+      if (owner[i] != static_cast<int>(r)) continue;
+      ++rank_items[r];
       std::string slot;
       blocks(slot);
       ByteReader reader(slot);
@@ -227,6 +281,7 @@ void ParallelRun(int jobs, size_t n, const std::function<void(size_t)>& run,
       }
     }
   }
+  g_share = SharesFromThroughput(rank_items, rank_seconds, g_share);
   if (first_error < n) {
     if (error_kind == kInputError) throw InputError(error_text);
     throw std::runtime_error(error_text);

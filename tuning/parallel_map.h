@@ -3,8 +3,9 @@
 //
 // The model is SPMD: every rank runs the whole command (reads the same inputs, makes the same
 // decisions); only where a command has a batch of independent runs does ParallelRun split them.
-// Index i runs on rank i % R (a static interleaved partition), there on up to `jobs` threads
-// (dynamic order within the rank); then every rank receives every result, so all ranks continue
+// The items are interleaved over the ranks in proportion to each rank's throughput in the
+// previous batch (equal shares at first), and run there on up to `jobs` threads (dynamic order
+// within the rank); then every rank receives every result, so all ranks continue
 // with identical data and the output cannot depend on R or on `jobs`. Only the root rank (0)
 // prints and writes files (Ranks::root()).
 //
@@ -98,6 +99,22 @@ ParallelJob MakeJob(std::function<void()> run, FieldList fields) {
 }
 // ParallelRun over the jobs.
 void RunJobs(int jobs, const std::vector<ParallelJob>& list);
+
+// How ParallelRun splits a batch over R ranks; pure functions, the same on every rank.
+// A rank's share is in parts of kFullShare; the fastest rank has the full share.
+constexpr long long kFullShare = 1024;
+// The rank of each of n items: interleaved (neighbouring items go to different ranks, so a list
+// ordered by cost is spread evenly), each rank taking items in proportion to its share (smooth
+// weighted round robin, in integers). Equal shares give i % R.
+std::vector<int> SplitByShares(size_t n, const std::vector<long long>& shares);
+// The shares for the next batch: each rank's items per second in the last one (`items` run in
+// `seconds` of wall time), relative to the fastest, never below a quarter. `previous` is returned
+// unchanged when a rank had no item or a time under 1 ms. Ranks are rarely equally fast (a core
+// the machine also gives to other work, a slower node), and a static split would wait for the
+// slowest rank at every gather. The results never depend on the split.
+std::vector<long long> SharesFromThroughput(const std::vector<size_t>& items,
+                                            const std::vector<double>& seconds,
+                                            std::vector<long long> previous);
 
 // True on every rank when `flag` is true on any (an MPI_LOR reduction; `flag` itself without MPI).
 bool AnyRank(bool flag);
