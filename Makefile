@@ -61,12 +61,19 @@ test: build
 # takes 6.5 instead of 8.5 minutes on two cores. Without MPI: Open MPI's own allocations and
 # uninstrumented buffers are not ours to judge (the threads-only path is the one every command
 # takes with one rank; the MPI tests skip).
+# Not run under the sanitizers (they run in `make test`): the five longest Ceres fits, 6-20 times
+# slower instrumented (117, 89, 61, 47 and 41 s of the 777 s the sanitized tests took). They
+# iterate the same cost functions, trace loading and report code that the other fit tests
+# (Fit.*, FitQualityGate.*, FitCli.*, FitChecks.*) run instrumented, so the sanitizers lose no
+# code path; what these five add is numerical convergence, which instrumentation does not change.
+SANITIZE_SKIP = ^(Av21\..*|FitThrottle\..*|Determinism\.FitTwiceWritesTheSameBytes|SteeringActuator\.TheFitRecoversTheDelayAndTheLag|Fit\.AStopRequestKeepsTheBestIterateSoFar)$$
+
 test-sanitize: deps
 	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON \
 	  -DYAWLAB_BUILD_BENCH=OFF -DYAWLAB_MPI=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
 	  $(CMAKE_ARGS)
 	cmake --build $(BUILD_SAN) -j $(JOBS)
-	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 
 # The paper's J-turn on the slippery road: uncontrolled, MAC, the paper's MSMC and the default MSMC.
 demo: build
