@@ -52,6 +52,7 @@ CostTerms CostFunction::Sum(const std::vector<CaseResult>& results) const {
     c.speed_loss += m.speed_loss_mps / 5.0;
     c.max_peak_beta_rad = std::max(c.max_peak_beta_rad, m.peak_abs_beta_rad);
     c.peak_beta_rad.push_back(m.peak_abs_beta_rad);
+    c.yaw_rate_rms_error_radps.push_back(m.yaw_rate_rms_error_radps);
     c.max_wheel_lock_s = std::max(c.max_wheel_lock_s, m.longest_wheel_lock_s);
     if (m.spun) ++c.spun_runs;
     if (results[i].status == RunStatus::kDiverged) ++c.diverged_runs;

@@ -45,7 +45,8 @@ struct CostTerms {
   int spun_runs = 0;
   int diverged_runs = 0;
   int runs = 0;
-  std::vector<double> peak_beta_rad;  // per run, in the order scenario x corner
+  std::vector<double> peak_beta_rad;             // per run, in the order scenario x corner
+  std::vector<double> yaw_rate_rms_error_radps;  // per run, in the same order
 
   template <class V>
   void VisitTerms(V&& v) const {

@@ -191,14 +191,22 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
       req.has_max_wheel_lock = true;
       req.max_wheel_lock_s = q.Number("max_wheel_lock_s", 0.001, 100.0, "s");
     }
-    for (const char* section : {"peak_beta_rad", "peak_beta_rad_nominal_plant"}) {
-      if (!q.Has(section)) continue;
-      JsonObjectReader pb = q.Object(section);
-      auto& list = std::string(section) == "peak_beta_rad" ? req.peak_beta_rad
-                                                           : req.peak_beta_rad_nominal_plant;
+    struct PerScenario {
+      const char* section;
+      std::vector<std::pair<std::string, double>>* list;
+      double max;
+      const char* unit;
+    };
+    for (const PerScenario& l :
+         {PerScenario{"peak_beta_rad", &req.peak_beta_rad, 3.2, "rad"},
+          PerScenario{"peak_beta_rad_nominal_plant", &req.peak_beta_rad_nominal_plant, 3.2, "rad"},
+          PerScenario{"yaw_rate_rms_radps_nominal_plant", &req.yaw_rate_rms_radps_nominal_plant,
+                      10.0, "rad/s"}}) {
+      if (!q.Has(l.section)) continue;
+      JsonObjectReader pb = q.Object(l.section);
       for (const std::string& key : pb.Keys()) {
         check_name(pb, key, key);
-        list.push_back({key, pb.Number(key, 1e-6, 3.2, "rad")});
+        l.list->push_back({key, pb.Number(key, 1e-6, l.max, l.unit)});
       }
       pb.Finish();
     }

@@ -36,6 +36,8 @@
 //                        peak_beta_rad_nominal_plant: {scenario name: limit}, on the corner
 //                          without factors or friction offset: corners replace the scenario's
 //                          plant factors, so that is the nominal plant (none such: every corner)
+//                        yaw_rate_rms_radps_nominal_plant: {scenario name: limit}, the RMS of the
+//                          yaw rate's error from the scenario's reference (rad/s), on that corner
 //                        iso7401_yaw_gain_of: "uncontrolled" (default) or "neutral_steer": what
 //                          the floor below is a fraction of; a neutral-steer car's gain is
 //                          vx/(l*i_s) at the test speed (the nominal vehicle's wheelbase and
@@ -78,6 +80,7 @@ struct DesignRequirements {
   double max_wheel_lock_s = 0.0;
   std::vector<std::pair<std::string, double>> peak_beta_rad;  // in key order
   std::vector<std::pair<std::string, double>> peak_beta_rad_nominal_plant;
+  std::vector<std::pair<std::string, double>> yaw_rate_rms_radps_nominal_plant;
   bool has_iso7401_gain_floor = false;
   double iso7401_yaw_gain_floor = 0.0;
   bool iso7401_gain_of_neutral_steer = false;  // iso7401_yaw_gain_of: "neutral_steer"

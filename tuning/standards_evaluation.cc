@@ -118,7 +118,8 @@ size_t StandardsEvaluator::RequirementCount() const {
   const DesignRequirements& q = spec_.requirements;
   return (q.fmvss126_compliant ? 1 : 0) + (q.has_iso3888_margin ? spec_.iso3888.size() : 0) +
          q.no_spin.size() + (q.has_max_wheel_lock ? 1 : 0) + q.peak_beta_rad.size() +
-         q.peak_beta_rad_nominal_plant.size() + (q.has_iso7401_gain_floor ? 1 : 0);
+         q.peak_beta_rad_nominal_plant.size() + q.yaw_rate_rms_radps_nominal_plant.size() +
+         (q.has_iso7401_gain_floor ? 1 : 0);
 }
 
 void StandardsEvaluator::ComputeUncontrolled() {
@@ -412,24 +413,45 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
       break;
     }
   }
-  for (const auto& [name, limit] : q.peak_beta_rad_nominal_plant) {
-    RequirementResult r;
-    r.name = "peak_beta_rad_nominal_plant." + name;
-    r.unit = "rad";
-    double peak = 0.0;
-    size_t index = 0;
-    scenario_peak(name, &peak, &index);
-    if (shipped < n_corners) {
-      const size_t i = index * n_corners + shipped;
-      if (i < f->cost.peak_beta_rad.size()) peak = f->cost.peak_beta_rad[i];
+  // A per-run figure of scenario `name` on the nominal plant (the largest over the corners when
+  // there is no plain corner).
+  const auto nominal_plant = [&](const std::string& name, const std::vector<double>& per_run) {
+    double value = 0.0;
+    for (size_t s = 0; s < spec_.scenarios.size(); ++s) {
+      if (spec_.scenarios[s].name != name) continue;
+      for (size_t c = 0; c < n_corners; ++c) {
+        const size_t i = s * n_corners + c;
+        if (i < per_run.size() && (shipped == n_corners || c == shipped)) {
+          value = std::max(value, per_run[i]);
+        }
+      }
     }
-    r.value = peak;
-    r.limit = limit;
-    r.constraint = (r.value - r.limit) / r.limit;
-    r.detail = shipped < n_corners
-                   ? "the nominal plant (the corner without factors or offset)"
-                   : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
-    add(r, false);
+    return value;
+  };
+  const std::string nominal_detail =
+      shipped < n_corners ? "the nominal plant (the corner without factors or offset)"
+                          : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
+  struct NominalLimit {
+    const char* prefix;
+    const char* unit;
+    const std::vector<std::pair<std::string, double>>& limits;
+    const std::vector<double>& per_run;
+  };
+  for (const NominalLimit& l :
+       {NominalLimit{"peak_beta_rad_nominal_plant.", "rad", q.peak_beta_rad_nominal_plant,
+                     f->cost.peak_beta_rad},
+        NominalLimit{"yaw_rate_rms_radps_nominal_plant.", "rad/s",
+                     q.yaw_rate_rms_radps_nominal_plant, f->cost.yaw_rate_rms_error_radps}}) {
+    for (const auto& [name, limit] : l.limits) {
+      RequirementResult r;
+      r.name = l.prefix + name;
+      r.unit = l.unit;
+      r.value = nominal_plant(name, l.per_run);
+      r.limit = limit;
+      r.constraint = (r.value - r.limit) / r.limit;
+      r.detail = nominal_detail;
+      add(r, false);
+    }
   }
   if (q.has_iso7401_gain_floor) {
     RequirementResult r;

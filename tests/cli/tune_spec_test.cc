@@ -76,6 +76,32 @@ TEST(TuneSpec, AnInfeasibleRequirementExitsOneWritesTheBestAndNamesIt) {
   EXPECT_FALSE(tuned["provenance"]["after"]["all_requirements_met"].get<bool>());
 }
 
+TEST(TuneSpec, TheYawRateRmsRequirementIsTheScenariosOwnMetric) {
+  // Without an uncertainty set the "nominal plant" is the scenario's own: the requirement's value
+  // at the start point must be what `yawlab simulate` of the start controller reports.
+  nlohmann::json j = TinySpec();
+  j["requirements"] = {{"yaw_rate_rms_radps_nominal_plant", {{"jturn_slippery", 1e-4}}}};
+  j["search"]["max_evaluations"] = 2;
+  const std::string spec = Write("rms_spec.json", j.dump(2));
+  const std::string out = testing::TempDir() + "/rms_tuned.json";
+  const test::YawlabRun r = RunYawlab("tune --spec '" + spec + "' --out '" + out + "' --quiet");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;  // 1e-4 rad/s is out of reach
+  EXPECT_NE(r.out.find("FAILED yaw_rate_rms_radps_nominal_plant.jturn_slippery"), std::string::npos)
+      << r.out;
+  const nlohmann::json tuned = nlohmann::json::parse(Slurp(out));
+  const nlohmann::json& before = tuned["provenance"]["before"]["requirements"];
+  ASSERT_EQ(before.size(), 1u);
+  const std::string dir = testing::TempDir() + "/rms_simulate";
+  const test::YawlabRun sim = RunYawlab(
+      "simulate --scenario " + kData + "/scenarios/jturn_slippery.json --controller " +
+      std::string(YAWLAB_TEST_DIR) + "/data/controllers/tune_test_start.json --out '" + dir + "'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.out << sim.err;
+  const double rms =
+      nlohmann::json::parse(Slurp(dir + "/metrics.json"))["metrics"]["yaw_rate_rms_error_radps"];
+  EXPECT_GT(rms, 1e-4);
+  EXPECT_DOUBLE_EQ(before[0]["value"].get<double>(), rms);
+}
+
 TEST(TuneSpec, SameBytesWithOneThreadAndWithTwo) {
   nlohmann::json j = TinySpec();
   j["search"]["max_evaluations"] = 5;

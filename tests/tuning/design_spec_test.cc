@@ -60,6 +60,9 @@ TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   EXPECT_TRUE(s.requirements.fmvss126_compliant);
   EXPECT_EQ(s.requirements.no_spin.size(), 3u);
   EXPECT_EQ(s.requirements.peak_beta_rad_nominal_plant.size(), 3u);
+  ASSERT_EQ(s.requirements.yaw_rate_rms_radps_nominal_plant.size(), 1u);
+  EXPECT_EQ(s.requirements.yaw_rate_rms_radps_nominal_plant[0].first, "jturn_slippery");
+  EXPECT_DOUBLE_EQ(s.requirements.yaw_rate_rms_radps_nominal_plant[0].second, 0.006);
   EXPECT_DOUBLE_EQ(s.requirements.iso7401_yaw_gain_floor, 0.8);
   EXPECT_TRUE(s.requirements.iso7401_gain_of_neutral_steer);
   EXPECT_EQ(s.search.global_algorithm, "GN_ISRES");
@@ -108,6 +111,11 @@ TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
        "requirements.iso7401_yaw_gain_floor"},
       {"shipped_name", R"({"requirements": {"peak_beta_rad_nominal_plant": {"jturn_ice": 0.1}}})",
        "requirements.peak_beta_rad_nominal_plant.jturn_ice"},
+      {"rms_name", R"({"requirements": {"yaw_rate_rms_radps_nominal_plant": {"jturn": 0.01}}})",
+       "requirements.yaw_rate_rms_radps_nominal_plant.jturn"},
+      {"rms_negative",
+       R"({"requirements": {"yaw_rate_rms_radps_nominal_plant": {"jturn_slippery": -0.01}}})",
+       "requirements.yaw_rate_rms_radps_nominal_plant.jturn_slippery"},
       {"margin_part", R"({"evaluation": {"standard_tests": {"iso3888": [{"part": 2, "mu": 1}]}},
                           "requirements": {"iso3888_margin_kmh": {"iso3888_1": 5, "iso3888_3": 0}}})",
        "requirements.iso3888_margin_kmh.iso3888_3"},
