@@ -237,6 +237,16 @@ StandardsFigures StandardsEvaluator::EvaluateFull(const ControllerSpec& spec) {
   return f;
 }
 
+double StandardsEvaluator::Iso3888FloorKmh() const {
+  return lane_.min_speed_kmh - lane_.resolution_kmh;
+}
+
+double StandardsEvaluator::Iso3888LimitKmh(size_t k) const {
+  const double u = uncontrolled_.iso3888_kmh[k];
+  const double margin = spec_.requirements.Iso3888MarginKmh(spec_.iso3888[k].part);
+  return std::min((std::isfinite(u) ? u : Iso3888FloorKmh()) + margin, lane_.max_speed_kmh);
+}
+
 StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) {
   ComputeUncontrolled();
   StandardsFigures f;
@@ -253,10 +263,11 @@ StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) 
     jobs.push_back(MakeJob(
         [&, i]() {
           const Iso3888Case& c = spec_.iso3888[i / 2];
-          const double u = uncontrolled_.iso3888_kmh[i / 2];
-          const double base_kmh = std::isfinite(u) ? u : lane_.min_speed_kmh - lane_.resolution_kmh;
-          const double limit =
-              std::min(base_kmh + spec_.requirements.Iso3888MarginKmh(c.part), lane_.max_speed_kmh);
+          const double limit = Iso3888LimitKmh(i / 2);
+          if (limit <= Iso3888FloorKmh()) {  // met whatever the car does: nothing to run
+            lane[i].passed = true;
+            return;
+          }
           const double speed = limit + (i % 2 == 0 ? 0.0 : kSearchSpeedStepKmh);
           lane[i] = RunLaneChange(LaneBase(spec_.base, c.mu), spec, Part(c), speed, lane_, false);
         },
@@ -333,9 +344,9 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
       r.name = CaseName(spec_.iso3888[k]) + "_entry_speed";
       r.unit = "km/h";
       const double u = uncontrolled_.iso3888_kmh[k];
-      const double floor_kmh = lane_.min_speed_kmh - lane_.resolution_kmh;
+      const double floor_kmh = Iso3888FloorKmh();
       const double margin = q.Iso3888MarginKmh(spec_.iso3888[k].part);
-      r.limit = std::min((std::isfinite(u) ? u : floor_kmh) + margin, lane_.max_speed_kmh);
+      r.limit = Iso3888LimitKmh(k);
       r.detail = "uncontrolled " + (std::isfinite(u) ? Number(u, 0) : std::string("< 40")) +
                  " km/h + " + Number(margin, 1);
       if (f->full) {

@@ -114,6 +114,11 @@ class StandardsEvaluator : public TuneEvaluator {
 
  private:
   void Requirements(StandardsFigures* f) const;
+  // ISO 3888 case k: the entry speed to reach (the uncontrolled car's + the margin, at most the
+  // search's maximum), and the figure of a car that passes no speed (the search's minimum less
+  // one step): a limit at or below it is met by any car.
+  double Iso3888LimitKmh(size_t k) const;
+  double Iso3888FloorKmh() const;
   TunePoint ToPoint(const StandardsFigures& f) const;
   void UpdateCritical(const StandardsFigures& full);
   // The ISO 7401 step steer (when the spec has it) and every scenario case, as jobs of a batch.

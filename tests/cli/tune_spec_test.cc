@@ -102,6 +102,20 @@ TEST(TuneSpec, TheYawRateRmsRequirementIsTheScenariosOwnMetric) {
   EXPECT_DOUBLE_EQ(before[0]["value"].get<double>(), rms);
 }
 
+TEST(TuneSpec, AnIso3888LimitBelowTheSearchedSpeedsIsMetWithoutRunning) {
+  // A margin of -100 km/h puts the limit below 0 km/h: every car meets it. It once reached the
+  // lane change as a negative entry speed and ended the tune with "nlopt forced stop".
+  nlohmann::json j = TinySpec();
+  j["evaluation"]["standard_tests"] = {{"iso3888", {{{"part", 2}, {"mu", 1.0}}}}};
+  j["requirements"] = {{"iso3888_margin_kmh", -100}};
+  j["search"]["max_evaluations"] = 2;
+  const std::string spec = Write("low_limit_spec.json", j.dump(2));
+  const std::string out = testing::TempDir() + "/low_limit_tuned.json";
+  const test::YawlabRun r = RunYawlab("tune --spec '" + spec + "' --out '" + out + "' --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("met    iso3888_2_mu1_entry_speed"), std::string::npos) << r.out;
+}
+
 TEST(TuneSpec, SameBytesWithOneThreadAndWithTwo) {
   nlohmann::json j = TinySpec();
   j["search"]["max_evaluations"] = 5;
