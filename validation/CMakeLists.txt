@@ -10,6 +10,7 @@ add_library(yawlab_validation
   montecarlo_stats.cc
   plot.cc
   report.cc
+  smoothest_line.cc
   suite.cc
 )
 yawlab_library_includes(yawlab_validation)

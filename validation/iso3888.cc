@@ -3,12 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <memory>
+#include <mutex>
 
 #include "model/io/csv.h"
 #include "model/units.h"
 #include "validation/fmvss126.h"
 #include "validation/report.h"
+#include "validation/smoothest_line.h"
 
 namespace yawlab {
 namespace {
@@ -184,6 +187,49 @@ Path Track::DriverPath(const DriverLine& line, double exit_m) const {
   return Path(std::move(x), std::move(y));
 }
 
+Path SmoothestDriverPath(const Track& track, const VehicleParamsd& vehicle,
+                         const BodyGeometry& body, const DriverLine& line, double exit_m) {
+  LineBody b;
+  b.front_m = vehicle.cg_to_front_axle_m + body.front_overhang_m;
+  b.rear_m = vehicle.cg_to_rear_axle_m + body.rear_overhang_m;
+  b.half_width_m = 0.5 * body.width_m;
+  b.clearance_m = line.clearance_m;
+  std::vector<Gate> gates;
+  for (const TrackSection& s : track.sections) {
+    if (s.gated) gates.push_back({s.start_x_m, s.end_x_m(), s.left_y_m, s.right_y_m});
+  }
+  // The line depends on the course and the body only: solved once for each (every speed of a
+  // search, every evaluation of a tune drives the same one).
+  std::vector<double> key = {b.front_m, b.rear_m, b.half_width_m, b.clearance_m, exit_m};
+  for (const Gate& g : gates)
+    key.insert(key.end(), {g.start_x_m, g.end_x_m, g.left_y_m, g.right_y_m});
+  static std::mutex mutex;
+  static std::map<std::vector<double>, Path> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = cache.find(key);
+    if (it != cache.end()) return it->second;
+  }
+  const SmoothestLine solved = SolveSmoothestLine(gates, b);
+  // Straight at y = 0 from x = 0 to the grid, the grid, straight on beyond it.
+  std::vector<double> x, y;
+  for (double xi = 0.0; xi < solved.x_m.front() - 1e-9; xi += kPathSpacing_m) {
+    x.push_back(xi);
+    y.push_back(0.0);
+  }
+  x.insert(x.end(), solved.x_m.begin(), solved.x_m.end());
+  y.insert(y.end(), solved.y_m.begin(), solved.y_m.end());
+  const double end = track.end_x_m() + exit_m;
+  for (double xi = solved.x_m.back() + kPathSpacing_m; xi <= end + kPathSpacing_m;
+       xi += kPathSpacing_m) {
+    x.push_back(xi);
+    y.push_back(solved.y_m.back());
+  }
+  Path path(std::move(x), std::move(y));
+  const std::lock_guard<std::mutex> lock(mutex);
+  return cache.emplace(std::move(key), std::move(path)).first->second;
+}
+
 BodyGeometry DefaultBody(const VehicleParamsd& vehicle) {
   BodyGeometry b;
   b.width_m = vehicle.track_width_m + 0.30;
@@ -269,7 +315,10 @@ LaneChangeRun RunLaneChange(const Scenario& base, const ControllerSpec& spec, Is
   PreviewDriverConfig driver_config = config.driver;
   driver_config.hold_speed = true;
   if (part == Iso3888Part::kObstacleAvoidance) driver_config.coast_from_x_m = track.start_x_m;
-  PreviewDriver driver(track.DriverPath(config.line, config.exit_m), driver_config);
+  PreviewDriver driver(config.line.smoothest
+                           ? SmoothestDriverPath(track, plant, body, config.line, config.exit_m)
+                           : track.DriverPath(config.line, config.exit_m),
+                       driver_config);
   SimulationOptions options;
   options.actuator_limits = spec.limits;
   options.driver = &driver;

@@ -91,6 +91,10 @@ struct Cone {
 struct DriverLine {
   double lane_use = 0.0;
   double transition_extension_m = 0.0;
+  // Instead of the knots: the smoothest line that keeps the body `clearance_m` inside every gate
+  // (validation/smoothest_line.h); lane_use and transition_extension_m then do not apply.
+  bool smoothest = false;
+  double clearance_m = 0.1;
 };
 
 struct Track {
@@ -117,6 +121,10 @@ struct BodyGeometry {
   double rear_overhang_m = 0.75;
 };
 BodyGeometry DefaultBody(const VehicleParamsd& vehicle);
+// The driver's path along the smoothest line of `track` for this vehicle's body (DriverLine::
+// smoothest), from x = 0 to the track's end + exit_m; solved once per course and body.
+Path SmoothestDriverPath(const Track& track, const VehicleParamsd& vehicle,
+                         const BodyGeometry& body, const DriverLine& line, double exit_m);
 
 // The four body corners in the ground frame: front-left, front-right, rear-left, rear-right.
 std::array<std::array<double, 2>, 4> BodyCorners(double x_m, double y_m, double psi_rad,
