@@ -1,47 +1,17 @@
-// One controller against a design spec's evaluation set (tuning/design_spec.h): the cost terms of
-// the scenarios on every uncertainty corner, and each requirement with its value, limit, margin
-// and a normalised constraint (<= 0 met), for `yawlab tune --spec` (docs/tuning-to-standards.md).
+// One controller against a design spec's evaluation set (tuning/design_spec.h), for
+// `yawlab tune --spec`: the cost terms of the scenarios on every uncertainty corner (the
+// objective, tuning/cost.h; 0 with no scenarios), and each requirement the spec names, in the
+// order fmvss126_compliant, iso3888_<part>_mu<mu>, no_spin.<scenario>, max_wheel_lock_s,
+// peak_beta_rad[_nominal_plant].<scenario>, iso7401_yaw_gain, with its value, limit, margin (its
+// own unit, >= 0 met) and normalised constraint (<= 0 met). Definitions of every value, limit
+// and constraint: docs/tuning-to-standards.md, "Requirements".
 //
-// Requirements, in this order (those the spec names):
-//   fmvss126_compliant      value: failed SWD runs (limit 0). A run passes when
-//                           Fmvss126Figures::pass, it completed and its peak |beta| < 15 deg.
-//                           Constraint: the largest run violation, max of
-//                           (ratio_1000 - 0.35) / 0.35, (ratio_1750 - 0.20) / 0.20,
-//                           (1.83 m - displacement) / 1.83 m from 5A, and 1 + (peak |beta| -
-//                           15 deg) / 15 deg for a spin or an unfinished run (NaN counts 1;
-//                           each run capped at 5). No A (the SIS failed): 1.
-//   iso3888_<part>_mu<mu>   value: highest entry speed passed (km/h; "< 40" counts as 39), limit:
-//                           the uncontrolled car's + iso3888_margin_kmh (at most the search's
-//                           maximum). Constraint (limit - value) / 5 km/h.
-//   no_spin.<scenario>      value: max peak |beta| over the corners (deg), limit: the scenario's
-//                           spin_beta_deg. Constraint (value - limit) / limit.
-//   max_wheel_lock_s        value: longest lock of any scenario run and any SWD run evaluated.
-//   peak_beta_rad.<scenario> value: max peak |beta| over the corners. (value - limit) / limit.
-//   iso7401_yaw_gain        value: steady-state yaw-rate gain / the uncontrolled car's (or a
-//                           neutral-steer car's, vx/(l*i_s), with iso7401_yaw_gain_of),
-//                           limit: the floor. Constraint (limit - value) / limit; no steady
-//                           state: 1.
-// The objective is the scenario cost (tuning/cost.h); with no scenarios it is 0.
-//
-// The uncontrolled car's figures (ISO 3888 speeds, the ISO 7401 angle for 4 m/s^2 and its gain)
-// are computed once, by Prepare, on the same base scenario (hence on the same vehicle).
-// The ISO 7401 step steer of a controller starts from the uncontrolled car's angle and is rescaled
-// to the target ay (RunStepSteerAtTargetAy).
-//
-// Two depths:
-//   Full (Verify, EvaluateFull): the SIS both ways (A with the controller active), the whole SWD
-//     series both ways, every ISO 3888 speed search, ISO 7401, every scenario on every corner.
-//   Search (Evaluate): every scenario on every corner and ISO 7401 as in the full evaluation; of
-//     FMVSS 126 only the critical runs: the fmvss126_critical_runs runs with the largest violation
-//     in the latest full evaluation, joined by those of earlier ones (at most twice as many), at
-//     the amplitudes of that evaluation (no SIS); of each ISO 3888 case one run at the limit speed
-//     and one 2 km/h above: passing both gives -0.4, passing at the limit 0, failing at the limit
-//     0.2 + 0.8 min(1, cone excess / 0.5 m) (1 when the car did not reach the end).
-//   Tune verifies on the full set every candidate for the best point, so the best point and the
-//   final verdict are always full evaluations.
-// Every run of one evaluation goes on `jobs` threads and over the MPI ranks (RunJobs,
-// tuning/parallel_map.h) into its own slot; results are combined in a fixed order, so the numbers
-// are identical for any thread and rank count.
+// Prepare computes the uncontrolled car's figures once, on the same base scenario (so on the
+// same vehicle). Verify / EvaluateFull run everything (the SIS and the whole sine-with-dwell
+// series both ways, every ISO 3888 speed search, ISO 7401, every scenario on every corner);
+// Evaluate, the search's depth, runs only the critical sine-with-dwell runs and two speeds per
+// ISO 3888 case (docs/tuning-to-standards.md). The runs go on `jobs` threads and MPI ranks
+// (tuning/parallel_map.h) into fixed slots, so the numbers do not depend on either count.
 #pragma once
 
 #include <string>

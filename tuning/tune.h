@@ -1,38 +1,19 @@
-// Gain search with NLopt (TUNING.md section 2): `yawlab tune`.
+// Gain search with NLopt: `yawlab tune` (docs/tuning.md, "The gain search").
 //
-// Decision vector: named numeric fields of the controller file (NumericFields), each with bounds
-// and optionally log-scaled, mapped to a unit box so every algorithm sees [0, 1]^n. Default set
-// for MSMC: K1, K2, K3, phi1, phi2, phi3 (log), chi_low, chi_high, the brake slip cap, the
-// reference time constant (log); for MAC its adaptation and model-following gains.
-// Stages: a global algorithm (GN_ISRES, GN_DIRECT_L, GN_CRS2_LM, G_MLSL_LDS, ...) for
-// global_share of the evaluations, then a local polish (LN_BOBYQA, LN_COBYLA, LN_SBPLX, ...) from
-// the best point, each selectable by NLopt name. Seeded (nlopt::srand), so a run is reproducible.
-// Constraints, as NLopt inequality constraints where the algorithm takes them (GN_ISRES,
-// LN_COBYLA) and through AUGLAG otherwise:
-//   no new spin:   max over the runs that did not spin at the start point of peak |beta| -
-//                  max_beta_deg <= 0 (a run the start already spins, like every controller's
-//                  jturn_ice_entry, stays in the cost but cannot make the problem infeasible)
-//   no wheel lock: max over runs of the longest lock - max_wheel_lock_s <= 0
-//   ordering:      chi_low - chi_high + 0.01 <= 0
-//   gain bounds:   K_min - K <= 0 per surface, when a gain-bound function is given (verify)
-// The best point is tracked here, not taken from NLopt's return: the best *feasible* evaluation
-// (constraints re-checked on our own numbers), written atomically to the output file at every
-// improvement, so Ctrl-C, the time budget or an exception inside the objective (caught, recorded,
-// turned into nlopt::forced_stop and reported) always leave a complete file with the best so far.
+// Searches named numeric fields of a controller file (NumericFields paths, each with bounds and
+// optionally log-scaled, mapped to the unit box) with a seeded global NLopt stage for
+// global_share of the evaluations, then a local polish from the best point; each stage is chosen
+// by its NLopt name. Constraints are NLopt inequality constraints (<= 0 met; through AUGLAG
+// where the algorithm takes none): with a CostFunction no new spin, no wheel lock beyond
+// max_wheel_lock_s, chi_low < chi_high and, when gain_bounds is given, K >= K_min per surface;
+// with any other TuneEvaluator its own normalised requirements.
 //
-// The search itself optimises any TuneEvaluator: objective = the evaluator's weighted cost,
-// constraints = its normalised violations (<= 0 met). The built-in evaluator is the cost above
-// with the constraints above (Tune with a CostFunction); tuning/standards_evaluation.h is a
-// requirement-driven one. An evaluator may evaluate only part of its problem during the search
-// (Evaluate) and check a candidate for the best point on the whole of it (Verify): the best point
-// is always ranked on verified numbers. The search keeps a "search best" too, on search numbers
-// (re-evaluated when the evaluator says its search evaluation changed): a point is verified only
-// when its search numbers beat those, so the expensive check runs at improvements only.
-// Ranking: a feasible point beats an infeasible one; two feasible points (or two infeasible ones,
-// unless the evaluator ranks them by violation) compare by objective; ranked by violation, two
-// infeasible points compare by how many constraints they fail, then by the sum of their positive
-// constraint values, then by objective.
-
+// The best point is tracked here, on verified numbers (the evaluator's full check), never taken
+// from NLopt's return: a feasible point beats an infeasible one, then the lower objective wins
+// (infeasible points of an evaluator that ranks by violation: fewer, then smaller violations).
+// It is written atomically to out_file at every improvement, so Ctrl-C, the time budget or an
+// exception inside the objective (caught, recorded in TuneResult::errors) always leave a
+// complete file. The same inputs and seed give the same result for any thread or rank count.
 #pragma once
 
 #include <atomic>
