@@ -1,5 +1,6 @@
-// Actuator models: the AFS motor and the four brakes, with range and rate limits (CONTROL.md).
-// Saturation happens here, on the plant side; the controller is told what was applied.
+// Actuator models: the AFS motor and the four brakes, with range and rate limits
+// (docs/controller.md, "What a controller sees"). Saturation happens here, on the plant side; the
+// controller is told what was applied.
 #pragma once
 
 #include "control/controller.h"

@@ -1,9 +1,9 @@
 // The one interface every controller implements, and what it sees and returns.
 //
-// A controller sees only what a car measures (CONTROL.md): vx, r, ax, ay, the four wheel speeds and
-// the driver's steering angle. `truth` carries the plant's hidden values (sideslip, tire forces,
-// friction) for observer tests and for ablations that are explicitly configured to use the truth;
-// a controller must not read it otherwise.
+// A controller sees only what a car measures (docs/controller.md, "What a controller sees"): vx, r,
+// ax, ay, the four wheel speeds and the driver's steering angle. `truth` carries the plant's hidden
+// values (sideslip, tire forces, friction) for observer tests and for ablations that are explicitly
+// configured to use the truth; a controller must not read it otherwise.
 #pragma once
 
 #include <array>

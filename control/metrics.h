@@ -1,5 +1,5 @@
-// The metrics of every run (VALIDATION.md), accumulated online at the full plant rate so that the
-// trace's row spacing never changes a figure.
+// The metrics of every run (docs/validation.md, "Metrics"), accumulated online at the full plant
+// rate so that the trace's row spacing never changes a figure.
 #pragma once
 
 #include <array>

@@ -7,11 +7,11 @@
 //   [beta_dot; r_dot] = f(x) + G U,  G = [1/(m vx), 0; a/Izz, 1/Izz]          (30)
 //   S = [beta - beta_d; r - r_d]                                                 (31)
 //   U = G_hat^-1 (zeta_d - f_hat - K tanh(S/phi)),  G_hat^-1 = [m vx, 0; -a m vx, Izz]   (36, 49)
-// [decision] (CONTROL.md) the eq. 36 form with K inside G^-1, as the stability proof (eqs. 40-44)
-// uses; K1 is in rad/s, K2 in rad/s^2. gain_placement "outside" gives eq. 49 as printed,
-// U = G_hat^-1 (zeta_d - f_hat) - diag(m vx, Izz) K tanh(S/phi), with the same gain units.
-// f_hat from eqs. 28-29 (nominal_model.h) with the driver's road-wheel angle, so U1 is the whole
-// AFS correction: ddelta = U1 / (2*C_alpha_hat).
+// [decision] (docs/controller.md, "Upper layer") the eq. 36 form with K inside G^-1, as the
+// stability proof (eqs. 40-44) uses; K1 is in rad/s, K2 in rad/s^2. gain_placement "outside" gives
+// eq. 49 as printed, U = G_hat^-1 (zeta_d - f_hat) - diag(m vx, Izz) K tanh(S/phi), with the same
+// gain units. f_hat from eqs. 28-29 (nominal_model.h) with the driver's road-wheel angle, so U1 is
+// the whole AFS correction: ddelta = U1 / (2*C_alpha_hat).
 //
 // Coordination (config `coordination`), chi and rho from the observer's beta, beta_dot:
 //   paper         AFS gets (1 - rho)*U1, DYC rho*U2, exactly as the paper describes;

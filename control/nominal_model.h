@@ -3,7 +3,8 @@
 // the pure-slip Dugoff inverse of the lower layer (eq. 52 -> lambda_d). Plain double; every
 // controller, the observer and the MAC baseline use these, so the plant's truth never leaks in.
 //
-// Eq. 28 [decision] (CONTROL.md): the paper drops an alpha^2. The axle force used here is
+// Eq. 28 [decision] (docs/controller.md, "Nominal model"): the paper drops an alpha^2. The axle
+// force used here is
 //   F(alpha) = C*alpha - sign(alpha)*C^2*alpha^2/(4*mu*Fz)   for |alpha| < 2*mu*Fz/C
 //            = sign(alpha)*mu*Fz                             otherwise,
 // with the axle stiffness C = 2*C_alpha (two tires) and the axle load Fz, so the peak mu*Fz is

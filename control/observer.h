@@ -1,5 +1,5 @@
 // Sideslip observer: the structure of Piyabongkarn et al. (IEEE TCST 2009) that the paper uses
-// (CONTROL.md). Two estimates of beta, blended by a complementary filter:
+// (docs/controller.md, "Observer"). Two estimates of beta, blended by a complementary filter:
 //   kinematic   beta_dot_kin = ay/vx - r                 (exact in transients, drifts with bias)
 //   model-based beta_model   = b*r/vx - alpha_r(Fyr)     (no drift, wrong near saturation)
 // where the rear axle force comes from the measured motion,

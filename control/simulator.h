@@ -8,13 +8,13 @@
 // also yields the measured accelerations) is evaluated once; metrics and the trace are recorded;
 // guards end the run; then the plant advances one RK4 step.
 //
-// Run status [decision] (MODEL.md): `completed`; `diverged` on any NaN/Inf in the state, with the
-// time and the offending state named (nothing non-finite is ever recorded); `spun` when |beta|
-// exceeds terminate_beta_deg while the total speed sqrt(vx^2 + vy^2) is at least 1 m/s (the model
-// is not valid for a car going backwards); `stopped` when the total speed is below 1 m/s. The spin
-// is tested first, and only above the stop speed, because beta = atan2(vy, vx) has no meaning at
-// standstill; the body vx alone is no stop test (a car sliding sideways at 15 m/s has vx near 0).
-// Separately the verdict `spun` of the metrics marks |beta| > spin_beta_deg (15 deg).
+// Run status [decision] (docs/model.md, "Run status"): `completed`; `diverged` on any NaN/Inf in
+// the state, with the time and the offending state named (nothing non-finite is ever recorded);
+// `spun` when |beta| exceeds terminate_beta_deg while the total speed sqrt(vx^2 + vy^2) is at least
+// 1 m/s (the model is not valid for a car going backwards); `stopped` when the total speed is below
+// 1 m/s. The spin is tested first, and only above the stop speed, because beta = atan2(vy, vx) has
+// no meaning at standstill; the body vx alone is no stop test (a car sliding sideways at 15 m/s has
+// vx near 0). Separately the verdict `spun` of the metrics marks |beta| > spin_beta_deg (15 deg).
 #pragma once
 
 #include <cmath>
@@ -32,7 +32,8 @@ namespace yawlab {
 enum class RunStatus { kCompleted, kStopped, kDiverged, kSpun };
 const char* RunStatusName(RunStatus status);
 
-// One row of the trace (INTERFACES.md). VisitColumns lists the columns once, for writers and tests.
+// One row of the trace (docs/file-formats.md, "trace.csv"). VisitColumns lists the columns once,
+// for writers and tests.
 struct TraceRow {
   double t_s, steer_sw_deg, delta_rw_rad, vx_mps, vy_mps, yaw_rate_radps, ax_mps2, ay_mps2,
       beta_rad, beta_dot_radps, roll_rad;
@@ -62,7 +63,7 @@ struct SimulationOptions {
   bool record_trace = true;
   Driver* driver = nullptr;  // nullptr: the scenario's steering profile and drive torque
   ActuatorLimits actuator_limits;
-  double reference_time_constant_s = 0.05;  // the scoring reference (MODEL.md)
+  double reference_time_constant_s = 0.05;  // the scoring reference (docs/validation.md, "Metrics")
 };
 
 struct SimulationResult {

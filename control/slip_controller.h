@@ -1,5 +1,5 @@
 // Lower layer: the corrective yaw moment becomes brake torques through a wheel-slip sliding-mode
-// controller (paper eqs. 52-62, CONTROL.md).
+// controller (paper eqs. 52-62; docs/controller.md, "Lower layer").
 //
 // Wheel selection: M_z > 0 (toward a right turn) brakes the right side, M_z < 0 the left side;
 // desired force F_x,d = -2*|M_z|/T (eq. 52), shared between that side's wheels. The paper brakes

@@ -1,9 +1,10 @@
 // The nonlinear 8-DOF vehicle model of the paper (section 2.1, eqs. 1-19), written once and
 // templated on the scalar: the simulator runs it on double, the Ceres fitter on ceres::Jet.
 //
-// Axes (MODEL.md): SAE body axes, x forward, y right, z down. Positive yaw rate r and positive
-// steer turn right. The left wheels sit at y = -T/2, the right ones at +T/2; front at x = a, rear
-// at -b. Positive roll phi is right side down: a right turn (ay > 0) rolls the body left (phi < 0).
+// Axes (docs/model.md, "Axes and signs"): SAE body axes, x forward, y right, z down. Positive yaw
+// rate r and positive steer turn right. The left wheels sit at y = -T/2, the right ones at +T/2;
+// front at x = a, rear at -b. Positive roll phi is right side down: a right turn (ay > 0) rolls the
+// body left (phi < 0).
 //
 // Body (I_xz = 0, Assumption 1):
 //   m*vx_dot  = m*vy*r + sum(F_x) - F_aero                                          (1)
@@ -36,7 +37,7 @@
 // Load-transfer filter: ax_f_dot = (ax - ax_f)/tau_a, ay_f_dot = (ay - ay_f)/tau_a, with the
 //   instantaneous ax = vx_dot - vy*r, ay = vy_dot + vx*r.
 //
-// [decision]s of MODEL.md, all here:
+// [decision]s (docs/model.md, "Modelling decisions"), all here:
 // - Rear axle longitudinal transfer is + m*ax*h/(2l): the paper prints the front's sign, a typo
 //   (braking, ax < 0, moves load to the front axle).
 // - Wheel spin with a brake torque magnitude (the paper's eq. 5 writes +T_b), no backward spin.

@@ -1,9 +1,10 @@
 // Fixed-step integrators, templated on the scalar and the state size.
 //
-// RK4 is the default (MODEL.md). f takes the time, so an input that is a known function of time
-// (the driver's steering) is evaluated at the stage times, while sampled inputs (controller
-// commands, road friction) are held over the step (zero-order hold) by the caller. The accuracy of
-// the default 1 ms step against a 10x smaller one is measured in tests/model/integrator_test.cc.
+// RK4 is the default (docs/model.md, "Integration"). f takes the time, so an input that is a known
+// function of time (the driver's steering) is evaluated at the stage times, while sampled inputs
+// (controller commands, road friction) are held over the step (zero-order hold) by the caller. The
+// accuracy of the default 1 ms step against a 10x smaller one is measured in
+// tests/model/integrator_test.cc.
 #pragma once
 
 #include <array>

@@ -1,6 +1,7 @@
 // Driver steering profiles: the steering-wheel angle (deg, positive turns right) as a function of
-// time. The paper's J-turn and double lane change (section 4, VALIDATION.md), the standard tests'
-// sine with dwell and slowly increasing steer, and a piecewise-linear table for measured inputs.
+// time. The paper's J-turn and double lane change (section 4; docs/validation.md, "The paper's
+// scenarios"), the standard tests' sine with dwell and slowly increasing steer, and a
+// piecewise-linear table for measured inputs.
 #pragma once
 
 #include <string>

@@ -22,10 +22,10 @@
 // saturated as eqs. 23-24 (the yaw-rate state is held at 0.85*mu*g/vx, the sideslip output at the
 // bound). In the linear range the car then matches its reference through a transient too, so a
 // controller tracking it acts on what the limit changes, not on the car's own yaw lag.
-// [decision] (MODEL.md) both targets pass a first-order filter (time constant
-// reference_time_constant_s, default 0.05 s), so the derivatives that eq. 32 needs exist and are
-// computed analytically ((target - filtered) / tau), never by differencing. mu is the friction
-// belief of whoever runs the model (the scenario's true mu for scoring, as in the paper).
+// [decision] (docs/model.md, "The reference model") both targets pass a first-order filter (time
+// constant reference_time_constant_s, default 0.05 s), so the derivatives that eq. 32 needs exist
+// and are computed analytically ((target - filtered) / tau), never by differencing. mu is the
+// friction belief of whoever runs the model (the scenario's true mu for scoring, as in the paper).
 #pragma once
 
 #include "model/first_order_filter.h"

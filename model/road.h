@@ -1,4 +1,4 @@
-// Road friction as a function of time, ground position and wheel (MODEL.md, VALIDATION.md).
+// Road friction as a function of time, ground position and wheel (docs/model.md, "Road friction").
 //
 // One small value type covers the maps the scenarios need:
 //   uniform    mu everywhere

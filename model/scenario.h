@@ -2,9 +2,10 @@
 // long and at which step sizes. Loaded from data/scenarios/*.json by model/io/scenario_io.h.
 //
 // The plant differs from the controller's nominal vehicle by multiplicative factors on named
-// vehicle fields (VALIDATION.md: the paper's +10 % mass, +15 % yaw inertia, -15 % tire stiffness
-// are mass_kg and sprung_mass_kg x 1.10, yaw_inertia_kgm2 x 1.15, and each axle's
-// front_/rear_cornering_stiffness_N_per_rad and front_/rear_longitudinal_stiffness_N x 0.85).
+// vehicle fields (docs/validation.md, "The paper's scenarios": the paper's +10 % mass, +15 % yaw
+// inertia, -15 % tire stiffness are mass_kg and sprung_mass_kg x 1.10, yaw_inertia_kgm2 x 1.15, and
+// each axle's front_/rear_cornering_stiffness_N_per_rad and front_/rear_longitudinal_stiffness_N x
+// 0.85).
 #pragma once
 
 #include <map>
@@ -16,8 +17,9 @@
 
 namespace yawlab {
 
-// What the car's sensors add to the truth the controllers see (CONTROL.md): white Gaussian noise
-// (standard deviations) on each sample, and constant biases. Seeded, so runs are reproducible.
+// What the car's sensors add to the truth the controllers see (docs/controller.md, "What a
+// controller sees"): white Gaussian noise (standard deviations) on each sample, and constant
+// biases. Seeded, so runs are reproducible.
 struct SensorModel {
   double yaw_rate_noise_radps = 0.0;
   double yaw_rate_bias_radps = 0.0;

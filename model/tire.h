@@ -6,10 +6,10 @@
 //         / (2*sqrt(C_lambda^2*lambda^2 + C_alpha^2*tan^2 alpha))
 //   f(s) = s*(2 - s) for s < 1, else 1.
 //
-// [decision] (MODEL.md) |lambda| in the factors (1 - |lambda|): the paper writes 1 - lambda, which
-// breaks for braking (lambda < 0). The friction reduction factor (1 - eps_r*v_x*...) is kept and
-// floored at 0 (it would turn negative, reversing the force, only beyond ~70 deg of slip angle at
-// 80 km/h).
+// [decision] (docs/model.md, "Modelling decisions") |lambda| in the factors (1 - |lambda|): the
+// paper writes 1 - lambda, which breaks for braking (lambda < 0). The friction reduction factor (1
+// - eps_r*v_x*...) is kept and floored at 0 (it would turn negative, reversing the force, only
+// beyond ~70 deg of slip angle at 80 km/h).
 //
 // Numerics: f(s)/(1 - |lambda|) is evaluated as q*(2 - s) with q = s/(1 - |lambda|), so a locked
 // wheel (lambda = -1) is finite; the two square roots carry named epsilons so that zero slip (the

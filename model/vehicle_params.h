@@ -1,7 +1,6 @@
 // Vehicle parameters of the 8-DOF model: Table 1 of the paper (Muhammad et al., "Coordination of
 // Active Front Steering and Direct Yaw Control Systems Using MIMO Sliding Mode Control"), plus the
-// few numerical constants our [decision]s add (see model/dynamics.h and the README's Model
-// section).
+// few numerical constants our [decision]s add (model/dynamics.h, docs/model.md).
 //
 // One struct, templated on the scalar so the same parameters drive the simulator (double) and the
 // Ceres fitter (ceres::Jet). SI units throughout, the unit in every name. One field list, Visit(),
@@ -90,7 +89,7 @@ struct VehicleParams {
   // the paper's car: the road wheels follow the command exactly.
   T steering_delay_s = T(0.0);
   T steering_lag_time_constant_s = T(0.0);
-  // [decision] numerical constants of MODEL.md.
+  // [decision] numerical constants (docs/model.md, "Modelling decisions").
   T min_speed_mps = T(0.5);                  // v_min in every division by a speed
   T accel_filter_time_constant_s = T(0.02);  // first-order filter of ax, ay for load transfer
 

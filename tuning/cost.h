@@ -1,5 +1,6 @@
-// The tuning cost (TUNING.md section 2): a weighted sum of normalised terms over a scenario set
-// and an uncertainty set (every scenario on every corner), plus the figures the constraints need.
+// The tuning cost (docs/tuning.md, "The cost"): a weighted sum of normalised terms over a scenario
+// set and an uncertainty set (every scenario on every corner), plus the figures the constraints
+// need.
 //
 //   term                  metric (control/metrics.h)                 scale (what counts as "1")
 //   yaw_rate_rms          yaw_rate_rms_error_radps                   0.02 rad/s

@@ -1,5 +1,5 @@
-// Fitting the 8-DOF model to measured traces with Ceres (TUNING.md section 1), and model
-// validation against data (VALIDATION.md): `yawlab fit`.
+// Fitting the 8-DOF model to measured traces with Ceres (docs/fit.md), and model
+// validation against data (docs/validation.md, "Model validation against data"): `yawlab fit`.
 //
 // Method
 // - Unknowns: the free parameters theta (any numeric VehicleParams field by its key name, e.g.
@@ -105,12 +105,12 @@
 //   measured channel), R^2 = 1 - SSE / SST. With no free parameters nothing is solved and this is
 //   the model validation.
 //
-// Assumptions: the trace's values are in the units of its column names (INTERFACES.md); the road
-// is uniform (one mu for all wheels at a time); torque mode: no drive torque (coasting or
-// braking); prescribed-speed mode: the drive or brake torque is what the speed implies; the
-// measurement noise is white and independent
-// between channels and rows; the first row's guess is within about one typical magnitude of the
-// true state (a straight run is ideal); the inputs are linear in time between rows.
+// Assumptions: the trace's values are in the units of its column names (docs/file-formats.md, "CSV
+// tables"); the road is uniform (one mu for all wheels at a time); torque mode: no drive torque
+// (coasting or braking); prescribed-speed mode: the drive or brake torque is what the speed
+// implies; the measurement noise is white and independent between channels and rows; the first
+// row's guess is within about one typical magnitude of the true state (a straight run is ideal);
+// the inputs are linear in time between rows.
 #pragma once
 
 #include <array>
@@ -349,8 +349,9 @@ std::string FitCurvesCsv(const FitCurves& curves);
 // Synthetic traces made by yawlab itself (data/traces/): the simulator on `scenario` (its plant is
 // the truth) with `controller` (nullptr: uncontrolled; a test's brake profile for torque-mode
 // traces), rows every scenario.log_dt_s, only t_s and `columns` (trace column names,
-// INTERFACES.md), with white Gaussian noise of the given sigma added per column (Box-Muller on a
-// seeded mt19937_64, drawn row by row in `columns` order, so the file is the same on any platform).
+// docs/file-formats.md, "trace.csv"), with white Gaussian noise of the given sigma added per column
+// (Box-Muller on a seeded mt19937_64, drawn row by row in `columns` order, so the file is the same
+// on any platform).
 struct SyntheticTraceSpec {
   Scenario scenario;
   Controller* controller = nullptr;

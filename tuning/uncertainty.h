@@ -8,9 +8,9 @@
 //                ...]}
 // A corner replaces the scenario's own plant_factors (it defines the plant relative to the
 // nominal vehicle) and adds friction_offset to every friction value of the road (floored at 0.05).
-// The shipped default (TUNING.md): the nominal plant and the corners +10 % mass, +15 % yaw inertia,
-// -15 % tire stiffness, each at the scenario's mu and at mu - 0.1: eight corners.
-// A file may also (or instead) hold "distributions" (tuning/distributions.h): what `yawlab
+// The shipped default (docs/tuning.md, "Uncertainty sets"): the nominal plant and the corners +10 %
+// mass, +15 % yaw inertia, -15 % tire stiffness, each at the scenario's mu and at mu - 0.1: eight
+// corners. A file may also (or instead) hold "distributions" (tuning/distributions.h): what `yawlab
 // montecarlo` samples. tune and verify use the corners only, montecarlo the distributions only.
 #pragma once
 

@@ -1,5 +1,6 @@
-// Closed-loop drivers for the standard tests (VALIDATION.md), as control/simulator.h `Driver`s:
-// the simulator samples them at every plant step and holds their command over the step.
+// Closed-loop drivers for the standard tests (docs/validation.md, "The driver model"), as
+// control/simulator.h `Driver`s: the simulator samples them at every plant step and holds their
+// command over the step.
 //
 // SpeedHolder: a PI on the drive torque (per driven wheel; the model drives all four):
 //   T = T_ff + kp * (v_target - vx) + ki * integral(v_target - vx) dt,  clamped to [T_min, T_max]

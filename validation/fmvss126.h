@@ -1,6 +1,6 @@
 // FMVSS 126 (49 CFR 571.126) / UN GTR No. 8 electronic stability control test: the slowly
 // increasing steer (SIS) that fixes the steering amplitude unit A, and the sine with dwell (SWD)
-// series with its criteria (VALIDATION.md "Standard tests").
+// series with its criteria (docs/validation.md, "FMVSS 126").
 //
 // What is implemented (section numbers of 571.126):
 // - S7.6 SIS: 80 km/h held constant (a PI speed holder on the drive torque, validation/

@@ -1,6 +1,6 @@
 // ISO 3888-1 (double lane change) and ISO 3888-2 (obstacle avoidance) severe lane-change tracks,
 // driven by the preview driver of validation/driver_model.h; cones hit and the highest entry
-// speed passed (VALIDATION.md "Standard tests").
+// speed passed (docs/validation.md, "ISO 3888").
 //
 // Tracks, for a vehicle (body) width W, in SAE ground axes (x along the track, y to the right);
 // the car enters on the centreline of lane 1 (y = 0) and changes lanes to the LEFT (negative y),

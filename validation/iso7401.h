@@ -1,5 +1,6 @@
 // ISO 7401 lateral transient response (step steer) and ISO 4138 steady-state circular driving
-// (the constant-speed method with a slowly increasing steer), VALIDATION.md "Standard tests".
+// (the constant-speed method with a slowly increasing steer), docs/validation.md, "ISO 7401 and ISO
+// 4138".
 //
 // ISO 7401 step steer, for a response y(t) (yaw rate, lateral acceleration) to the steering-wheel
 // angle delta_H(t), as implemented:

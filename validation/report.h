@@ -1,6 +1,6 @@
-// Writers of a run's outputs: the trace CSV (INTERFACES.md columns), metrics.json and the short
-// summary the commands print. Non-finite values (a diagnostic a controller does not have) are
-// written as empty CSV cells and JSON nulls, never as "nan".
+// Writers of a run's outputs: the trace CSV (docs/file-formats.md, "trace.csv"), metrics.json and
+// the short summary the commands print. Non-finite values (a diagnostic a controller does not have)
+// are written as empty CSV cells and JSON nulls, never as "nan".
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -8,7 +8,7 @@
 //   friction_belief      "estimated" (default: control/friction_estimator.h), "true" (the
 //                        scenario's mu, as in the paper) or a fixed number in [0.05, 1.5]
 //   friction_estimator   {initial_mu, max_mu, min_mu, saturation_share, min_slip_angle_rad,
-//                         fall_time_constant_s, rise_time_constant_s,
+//                         tracking_time_constant_s, rise_time_constant_s,
 //                         used_friction_time_constant_s}
 //   reference_time_constant_s
 //   actuators            {afs_max_deg, afs_rate_max_deg_per_s, brake_max_Nm,

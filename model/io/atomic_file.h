@@ -1,5 +1,5 @@
-// Atomic output files (INTERFACES.md: an interrupted run leaves either the old file or the complete
-// new one, never half a file).
+// Atomic output files (docs/file-formats.md, "Output files": an interrupted run leaves either the
+// old file or the complete new one, never half a file).
 #pragma once
 
 #include <string>

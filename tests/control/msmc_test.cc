@@ -118,7 +118,7 @@ TEST(Msmc, OversteerInARightTurnBrakesTheLeftRearAndSteersLeft) {
 // bottleneck, the upper layer drives the yaw-rate surface into its boundary layer |S2| < phi2 and
 // keeps it there while the J-turn holds; the sideslip stays inside its bound (S1 = 0).
 // (Mode `full` does not: its sideslip row is driven by U1 alone, which then steers against the
-// driver; CONTROL.md and the README's results.)
+// driver; docs/controller.md and the README's results.)
 TEST(Msmc, DrivesTheYawSurfaceIntoTheBoundaryLayerOnTheNominalModel) {
   Scenario s = Shipped("dlc_gravel");
   s.plant_factors.clear();

@@ -43,8 +43,9 @@ TEST(Simulator, UncontrolledJTurnOnSlipperyRoadSpinsAfterASmoothStart) {
   EXPECT_LT(r.trace[300].beta_rad, -0.1);
 }
 
-// MODEL.md: a 150 deg steering-wheel J-turn at 20 m/s on a dry road (the paper's validation
-// manoeuvre of Fig. 3) reaches about 0.55 rad of sideslip with Table 1's car.
+// docs/model.md, "What the paper's car does": a 150 deg steering-wheel J-turn at 20 m/s on a dry
+// road (the paper's validation manoeuvre of Fig. 3) reaches about 0.55 rad of sideslip with Table
+// 1's car.
 TEST(Simulator, DryRoadValidationJTurnReachesAboutThirtyDegreesOfSideslip) {
   Scenario s = Shipped("jturn_slippery");
   s.plant_factors.clear();
@@ -240,7 +241,7 @@ TEST(Simulator, TraceHasTheInterfaceColumnsAndRunsAreBitReproducible) {
 TEST(Simulator, UncontrolledDoubleLaneChangeOnGravelLeavesTheSideslipBound) {
   const SimulationResult r = Simulate(Shipped("dlc_gravel"), nullptr);
   EXPECT_EQ(r.status, RunStatus::kCompleted);
-  EXPECT_GT(r.metrics.peak_abs_beta_rad, 0.3);  // CONTROL.md / issue: "exceeds 0.3 rad"
+  EXPECT_GT(r.metrics.peak_abs_beta_rad, 0.3);
 }
 
 TEST(Simulator, IceEntryChangesFrictionAtThreeSeconds) {

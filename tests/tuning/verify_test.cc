@@ -126,7 +126,7 @@ TEST(VerifyBinary, BadInputIsExitCode2) {
       << out;
 }
 
-// CONTROL.md: gains of order 0.1 rad/s and 1 rad/s^2 already saturate the actuators. Against the
+// Gains of order 0.1 rad/s and 1 rad/s^2 already saturate the actuators. Against the
 // paper's corners (Dugoff vs the parabola, -15 % stiffness, mu - 0.1, tire lag, the AFS beyond its
 // nominal force) they are well below what the sliding conditions ask: both upper surfaces fail.
 TEST(Verify, GainsThatWorkInPracticeFailTheUpperConditionsOnThePaperCorners) {

@@ -80,7 +80,7 @@ TEST(ScenarioIoTest, DlcGravel) {
   EXPECT_EQ(s.duration_s, 9.0);
   ExpectPaperPlantFactors(s);
   ExpectCommonDefaults(s);
-  // The profile VALIDATION.md describes: peak at 1 + 2.5/4 s, zero pause, negated second sine.
+  // The profile docs/validation.md describes: peak at 1 + 2.5/4 s, zero pause, negated second sine.
   EXPECT_NEAR(s.steering.SteerSwDeg(1.625), 90.0, 1e-9);
   EXPECT_EQ(s.steering.SteerSwDeg(4.0), 0.0);
   EXPECT_NEAR(s.steering.SteerSwDeg(4.5 + 0.625), -90.0, 1e-9);
