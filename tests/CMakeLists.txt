@@ -45,3 +45,16 @@ if(YAWLAB_PYTHON_ENABLED)
     TIMEOUT 300
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;YAWLAB_BINARY=$<TARGET_FILE:yawlab>;YAWLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# Every document the sources and docs cite exists in the repository (tests/docs/check_references.py),
+# and the checker itself catches a broken link, a missing file and a missing section.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME doc_references
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py
+                   ${PROJECT_SOURCE_DIR})
+  add_test(NAME doc_references_self_test
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py
+                   --self-test)
+  set_tests_properties(doc_references doc_references_self_test PROPERTIES TIMEOUT 60)
+endif()
