@@ -25,6 +25,7 @@ SUFFIXES = (".h", ".cc", ".py", ".cmake", ".md", ".txt", ".in", ".json", ".sh")
 NAMES = {"Makefile", "CMakeLists.txt", "run"}
 # Markdown files the commands write into their output folders (not repository files).
 OUTPUT_NAMES = {"report.md", "comparison.md"}
+SELF = os.path.join("tests", "docs", "check_references.py")
 
 MD_LINK = re.compile(r"\[[^\]\n]*\]\(([^)\s]+)\)")
 DOCS_PATH = re.compile(r"(?<![\w./-])docs/[\w./-]*[\w]")
@@ -68,8 +69,8 @@ def check(root):
         return os.path.exists(os.path.join(root, rel)) or os.path.exists(os.path.join(base, rel))
 
     for path in source_files(root):
-        if os.path.abspath(path) == os.path.abspath(__file__):
-            continue  # its examples are broken on purpose
+        if os.path.relpath(path, root) == SELF:
+            continue  # this checker: its examples are broken on purpose
         try:
             with open(path, encoding="utf-8") as f:
                 text = f.read()
