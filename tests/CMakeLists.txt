@@ -56,12 +56,11 @@ if(Python3_Interpreter_FOUND)
   add_test(NAME doc_references_self_test
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_references.py
                    --self-test)
-  # The shipped data files against docs/schemas/ (tests/docs/schemas_test.cc generates them);
-  # skipped (77) without python3-jsonschema.
+  # The shipped data files against docs/schemas/ (tests/docs/schemas_test.cc generates them), by
+  # the script's own validator, and by python3-jsonschema as well where it is installed.
   add_test(NAME doc_schemas_validate
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/docs/validate_schemas.py
                    ${PROJECT_SOURCE_DIR})
   set_tests_properties(doc_references doc_references_self_test doc_schemas_validate
                        PROPERTIES TIMEOUT 60)
-  set_tests_properties(doc_schemas_validate PROPERTIES SKIP_RETURN_CODE 77)
 endif()

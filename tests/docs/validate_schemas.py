@@ -3,18 +3,94 @@
 tests/docs/schemas_test.cc from the loaders' field lists), and malformed files whose fault a
 schema can state (a typo, a wrong type, a missing key, a value out of range) fail it.
 
-Usage: validate_schemas.py ROOT   exit 0 pass, 1 fail, 77 skipped (no python3-jsonschema)
+The validation needs no package: a small validator below covers the JSON Schema keywords the
+schemas use. Where python3-jsonschema is installed, the schemas are also checked against the
+draft 2020-12 metaschema and both validators must agree on every file.
+
+Usage: validate_schemas.py ROOT   exit 0 pass, 1 fail
 """
 import glob
 import json
 import os
+import re
 import sys
 
 try:
     import jsonschema
 except ImportError:
-    print("skipped: the jsonschema module is not installed (Debian: python3-jsonschema)")
-    sys.exit(77)
+    jsonschema = None
+
+# The keywords the schemas may use (tests/docs/schemas_test.cc writes them).
+KEYWORDS = {"$schema", "$id", "title", "description", "type", "properties", "required",
+            "additionalProperties", "propertyNames", "enum", "const", "minimum", "maximum",
+            "exclusiveMinimum", "oneOf", "anyOf", "allOf", "not", "items", "minItems", "pattern"}
+TYPES = {"object": dict, "array": list, "string": str, "boolean": bool}
+
+
+def same(a, b):
+    """JSON equality: true and 1 differ, 1 and 1.0 do not."""
+    if isinstance(a, bool) or isinstance(b, bool):
+        return isinstance(a, bool) and isinstance(b, bool) and a == b
+    return a == b
+
+
+def errors(schema, value, where="(top)"):
+    """The reasons `value` does not satisfy `schema` (empty when it does)."""
+    unknown = set(schema) - KEYWORDS
+    if unknown:
+        return [f"{where}: the schema uses keywords this validator does not know: {unknown}"]
+    out = []
+    t = schema.get("type")
+    if t == "number" and (isinstance(value, bool) or not isinstance(value, (int, float))):
+        return [f"{where}: expected a number"]
+    if t == "integer" and (isinstance(value, bool) or not isinstance(value, int)):
+        return [f"{where}: expected an integer"]
+    if t in TYPES and not isinstance(value, TYPES[t]):
+        return [f"{where}: expected {t}"]
+    if "const" in schema and not same(value, schema["const"]):
+        out.append(f"{where}: expected {schema['const']!r}")
+    if "enum" in schema and not any(same(value, e) for e in schema["enum"]):
+        out.append(f"{where}: {value!r} is not one of {schema['enum']}")
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if "minimum" in schema and value < schema["minimum"]:
+            out.append(f"{where}: {value} < {schema['minimum']}")
+        if "maximum" in schema and value > schema["maximum"]:
+            out.append(f"{where}: {value} > {schema['maximum']}")
+        if "exclusiveMinimum" in schema and value <= schema["exclusiveMinimum"]:
+            out.append(f"{where}: {value} <= {schema['exclusiveMinimum']}")
+    if isinstance(value, str) and "pattern" in schema and not re.search(schema["pattern"], value):
+        out.append(f"{where}: {value!r} does not match {schema['pattern']}")
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        for key in schema.get("required", []):
+            if key not in value:
+                out.append(f"{where}: missing {key}")
+        for key, item in value.items():
+            if "propertyNames" in schema:
+                out += errors(schema["propertyNames"], key, f"{where}/{key} (name)")
+            if key in props:
+                out += errors(props[key], item, f"{where}/{key}")
+            elif schema.get("additionalProperties") is False:
+                out.append(f"{where}: unknown key {key}")
+            elif isinstance(schema.get("additionalProperties"), dict):
+                out += errors(schema["additionalProperties"], item, f"{where}/{key}")
+    if isinstance(value, list):
+        if len(value) < schema.get("minItems", 0):
+            out.append(f"{where}: fewer than {schema['minItems']} items")
+        if "items" in schema:
+            for i, item in enumerate(value):
+                out += errors(schema["items"], item, f"{where}/{i}")
+    for sub in schema.get("allOf", []):
+        out += errors(sub, value, where)
+    if "anyOf" in schema and not any(not errors(sub, value, where) for sub in schema["anyOf"]):
+        out.append(f"{where}: matches none of anyOf")
+    if "oneOf" in schema:
+        matches = sum(1 for sub in schema["oneOf"] if not errors(sub, value, where))
+        if matches != 1:
+            out.append(f"{where}: matches {matches} of oneOf, not exactly one")
+    if "not" in schema and not errors(schema["not"], value, where):
+        out.append(f"{where}: matches what 'not' excludes")
+    return out
 
 # kind -> the shipped files of that kind
 SHIPPED = {
@@ -55,18 +131,26 @@ def main(root):
     for kind, patterns in SHIPPED.items():
         with open(os.path.join(root, "docs", "schemas", kind + ".schema.json")) as f:
             schema = json.load(f)
-        jsonschema.Draft202012Validator.check_schema(schema)
-        validator = jsonschema.Draft202012Validator(schema)
+        validator = None
+        if jsonschema is not None:
+            jsonschema.Draft202012Validator.check_schema(schema)
+            validator = jsonschema.Draft202012Validator(schema)
+
+        def check(doc, path):
+            """Our validator's reasons; where jsonschema is installed it must agree."""
+            reasons = errors(schema, doc)
+            if validator is not None and validator.is_valid(doc) != (not reasons):
+                failures.append(f"{os.path.relpath(path, root)}: the validators disagree "
+                                f"(ours: {reasons[:1]})")
+            return reasons
         files = sorted(p for pattern in patterns for p in glob.glob(os.path.join(root, pattern)))
         if not files:
             failures.append(f"{kind}: no shipped files found")
         for path in files:
             with open(path) as f:
                 doc = json.load(f)
-            errors = sorted(validator.iter_errors(doc), key=lambda e: list(e.absolute_path))
-            for e in errors[:3]:
-                where = "/".join(str(p) for p in e.absolute_path) or "(top)"
-                failures.append(f"{os.path.relpath(path, root)}: {where}: {e.message[:200]}")
+            for reason in check(doc, path)[:3]:
+                failures.append(f"{os.path.relpath(path, root)}: {reason[:200]}")
             checked += 1
         for name in REJECTED.get(kind, []):
             path = os.path.join(root, "tests", "data", "malformed", name + ".json")
@@ -75,12 +159,13 @@ def main(root):
                     doc = json.load(f)
             except ValueError:
                 continue  # not JSON at all: nothing for a schema to say
-            if validator.is_valid(doc):
+            if not check(doc, path):
                 failures.append(f"{os.path.relpath(path, root)}: the {kind} schema accepts it")
             checked += 1
     for line in failures:
         print(line)
-    print(f"{checked} files checked against docs/schemas/, {len(failures)} problem(s)")
+    print(f"{checked} files checked against docs/schemas/"
+          f"{' (jsonschema agrees)' if jsonschema else ''}, {len(failures)} problem(s)")
     return 1 if failures else 0
 
 
