@@ -129,8 +129,8 @@ def self_test():
                 "model/a.h": "// see MODEL.md\n",
                 "model/b.cc": '// (docs/model.md, "Tires")\n// docs/nothing.md\n'})
     problems = check(bad)
-    expected = ["README.md:1: link to 'docs/missing.md'", "README.md:1: link to 'docs/model.md#no-such'",
-                "model/a.h:1: 'MODEL.md'", "model/b.cc:1: 'docs/model.md' has no section",
+    expected = ["README.md:1: link to 'docs/missing.md'",
+                "README.md:1: link to 'docs/model.md#no-such'", "model/a.h:1: 'MODEL.md'", "model/b.cc:1: 'docs/model.md' has no section",
                 "model/b.cc:2: 'docs/nothing.md'"]
     missed = [e for e in expected if not any(p.startswith(e) for p in problems)]
     if missed:
