@@ -1,5 +1,6 @@
-// The tuning cost (TUNING.md section 2): a weighted sum of normalised terms over a scenario set
-// and an uncertainty set (every scenario on every corner), plus the figures the constraints need.
+// The tuning cost (docs/tuning.md, "The cost"): a weighted sum of normalised terms over a scenario
+// set and an uncertainty set (every scenario on every corner), plus the figures the constraints
+// need.
 //
 //   term                  metric (control/metrics.h)                 scale (what counts as "1")
 //   yaw_rate_rms          yaw_rate_rms_error_radps                   0.02 rad/s
@@ -45,7 +46,8 @@ struct CostTerms {
   int spun_runs = 0;
   int diverged_runs = 0;
   int runs = 0;
-  std::vector<double> peak_beta_rad;  // per run, in the order scenario x corner
+  std::vector<double> peak_beta_rad;             // per run, in the order scenario x corner
+  std::vector<double> yaw_rate_rms_error_radps;  // per run, in the same order
 
   template <class V>
   void VisitTerms(V&& v) const {

@@ -12,6 +12,7 @@ add_library(yawlab_validation
   plot.cc
   report.cc
   signal.cc
+  smoothest_line.cc
   suite.cc
   suite_csv.cc
   suite_json.cc

@@ -76,6 +76,46 @@ TEST(TuneSpec, AnInfeasibleRequirementExitsOneWritesTheBestAndNamesIt) {
   EXPECT_FALSE(tuned["provenance"]["after"]["all_requirements_met"].get<bool>());
 }
 
+TEST(TuneSpec, TheYawRateRmsRequirementIsTheScenariosOwnMetric) {
+  // Without an uncertainty set the "nominal plant" is the scenario's own: the requirement's value
+  // at the start point must be what `yawlab simulate` of the start controller reports.
+  nlohmann::json j = TinySpec();
+  j["requirements"] = {{"yaw_rate_rms_radps_nominal_plant", {{"jturn_slippery", 1e-4}}}};
+  j["search"]["max_evaluations"] = 2;
+  const std::string spec = Write("rms_spec.json", j.dump(2));
+  const std::string out = testing::TempDir() + "/rms_tuned.json";
+  const test::YawlabRun r = RunYawlab("tune --spec '" + spec + "' --out '" + out + "' --quiet");
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;  // 1e-4 rad/s is out of reach
+  EXPECT_NE(r.out.find("FAILED yaw_rate_rms_radps_nominal_plant.jturn_slippery"), std::string::npos)
+      << r.out;
+  const nlohmann::json tuned = nlohmann::json::parse(Slurp(out));
+  const nlohmann::json& before = tuned["provenance"]["before"]["requirements"];
+  ASSERT_EQ(before.size(), 1u);
+  const std::string dir = testing::TempDir() + "/rms_simulate";
+  const test::YawlabRun sim = RunYawlab(
+      "simulate --scenario " + kData + "/scenarios/jturn_slippery.json --controller " +
+      std::string(YAWLAB_TEST_DIR) + "/data/controllers/tune_test_start.json --out '" + dir + "'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.out << sim.err;
+  const double rms =
+      nlohmann::json::parse(Slurp(dir + "/metrics.json"))["metrics"]["yaw_rate_rms_error_radps"];
+  EXPECT_GT(rms, 1e-4);
+  EXPECT_DOUBLE_EQ(before[0]["value"].get<double>(), rms);
+}
+
+TEST(TuneSpec, AnIso3888LimitBelowTheSearchedSpeedsIsMetWithoutRunning) {
+  // A margin of -100 km/h puts the limit below 0 km/h: every car meets it. It once reached the
+  // lane change as a negative entry speed and ended the tune with "nlopt forced stop".
+  nlohmann::json j = TinySpec();
+  j["evaluation"]["standard_tests"] = {{"iso3888", {{{"part", 2}, {"mu", 1.0}}}}};
+  j["requirements"] = {{"iso3888_margin_kmh", -100}};
+  j["search"]["max_evaluations"] = 2;
+  const std::string spec = Write("low_limit_spec.json", j.dump(2));
+  const std::string out = testing::TempDir() + "/low_limit_tuned.json";
+  const test::YawlabRun r = RunYawlab("tune --spec '" + spec + "' --out '" + out + "' --quiet");
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("met    iso3888_2_mu1_entry_speed"), std::string::npos) << r.out;
+}
+
 TEST(TuneSpec, SameBytesWithOneThreadAndWithTwo) {
   nlohmann::json j = TinySpec();
   j["search"]["max_evaluations"] = 5;
