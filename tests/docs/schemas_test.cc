@@ -390,6 +390,10 @@ Json DesignSpecSchema() {
               {"max_wheel_lock_s", Number(0.001, 100, "s")},
               {"peak_beta_rad", limits},
               {"peak_beta_rad_nominal_plant", limits},
+              {"yaw_rate_rms_radps_nominal_plant",
+               {{"type", "object"},
+                {"additionalProperties", Number(1e-6, 10, "rad/s")},
+                {"description", "scenario name: limit"}}},
               {"iso7401_yaw_gain_floor", Number(0, 10, "")},
               {"iso7401_yaw_gain_of", Enum({"uncontrolled", "neutral_steer"})}});
   Json search = Object({{"algorithm", String("GLOBAL or GLOBAL+LOCAL (NLopt names)")},
