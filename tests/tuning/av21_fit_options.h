@@ -1,13 +1,19 @@
 // The fit options of the AV-21 worked example (docs/fit.md), shared by its test
 // (tests/tuning/fit_av21_test.cc) and its benchmark (bench/fit_bench.cc, BM_FitAv21): the
-// command's --free, --segments and --max-step-s. The yaw inertia stays at the vehicle file's
-// 1000 kg*m^2: freed, it trades against the steering delay and the stiffnesses (150 with a delay,
-// 11600-20000 without; docs/fit.md).
+// command's --free, --segments, --max-step-s and --mu. The yaw inertia stays at the vehicle
+// file's 1000 kg*m^2 (docs/fit.md: the profile of the cost over Iz).
+//
+// --mu 1.5: the friction of racing slicks on dry asphalt (the fit's upper bound). Dugoff's
+// lateral force is linear only up to half of mu*F_z; at the default mu = 1 the inner rear tire
+// of this 790 kg car leaves that range at about 0.4 g of cornering with 0.5 g of braking, which
+// putnam_300_360s has, while the car's yaw response shows no such saturation (docs/fit.md).
 #pragma once
 
 #include "tuning/fit.h"
 
 namespace yawlab {
+
+inline constexpr double kAv21Friction = 1.5;
 
 inline FitOptions Av21FitOptions() {
   FitOptions o;
@@ -15,6 +21,7 @@ inline FitOptions Av21FitOptions() {
             "steering_delay_s"};
   o.segments = 1;
   o.max_step_s = 0.01;
+  o.friction_coefficient = kAv21Friction;
   o.progress = false;
   return o;
 }

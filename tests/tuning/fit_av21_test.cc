@@ -3,8 +3,8 @@
 // with separate front and rear axle stiffness and the yaw inertia, fitted by Ceres to the same
 // yaw rate (single shooting, the measured speed and road-wheel angle as inputs, the measured vy
 // and yaw rate as the initial state). Issue #10's acceptance: yawlab's yaw-rate NRMSE is no worse
-// than the peer's, its yaw inertia is plausible (500-2000 kg*m^2: here held at 1000, see below),
-// and each fit takes <= 5 s (not met: about 6 s, see the bound below).
+// than the peer's on each window, with a plausible yaw inertia (here held at 1000 kg*m^2: the data
+// do not determine it, docs/fit.md). The fit's speed is timed by bench/fit_bench.cc (BM_FitAv21).
 #include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
@@ -38,6 +38,8 @@ struct BicycleYawRate {
     };
     const size_t n = f->t_s.size();
     for (size_t k = 0; k < n; ++k) {
+      using std::isfinite;
+      if (!isfinite(r)) return false;  // a diverging trial step: rejected, not logged
       residuals[k] = r - T(r_meas[k]);
       if (k + 1 == n) break;
       const double dt = f->t_s[k + 1] - f->t_s[k];
@@ -91,10 +93,9 @@ PeerFit FitPeer(const FitTrace& f, const VehicleParamsd& p) {
   return {theta[0] * 1e5, theta[1] * 1e5, theta[2] * 1e3, std::sqrt(sse / n) / (hi - lo)};
 }
 
-// The fit frees the axles' stiffnesses and the steering delay and holds Iz at the vehicle file's
-// 1000 kg*m^2: the yaw rate alone fixes the stiffness-to-inertia ratio, not Iz (docs/fit.md).
-// Its speed is timed by bench/fit_bench.cc (BM_FitAv21), not here.
-TEST(Av21, YawlabFitBeatsTheLinearBicyclePeerOnOneWindowAndIsWithinTwelvePercentOnTheOther) {
+// The fit frees the axles' stiffnesses and the steering delay, with the friction of racing slicks
+// (Av21FitOptions) and Iz held at the vehicle file's 1000 kg*m^2.
+TEST(Av21, YawlabFitIsNoWorseThanTheLinearBicyclePeerOnEachWindow) {
   const VehicleParamsd start = LoadVehicle(kDataDir + "/vehicles/av21.json");
   for (const char* window : kWindows) {
     const FitTrace trace = LoadFitTrace(kDataDir + "/traces/av21/" + window + ".csv");
@@ -106,12 +107,10 @@ TEST(Av21, YawlabFitBeatsTheLinearBicyclePeerOnOneWindowAndIsWithinTwelvePercent
       if (c.channel == FitChannel::kYawRate) nrmse = c.after.nrmse;
     }
     std::printf(
-        "%s: yawlab NRMSE %.4f; peer NRMSE %.4f (Cf %.0f, Cr %.0f N/rad per axle, Iz %.0f)\n",
+        "%s: yawlab NRMSE %.5f; peer NRMSE %.5f (Cf %.0f, Cr %.0f N/rad per axle, Iz %.0f)\n",
         window, nrmse, peer.nrmse, peer.cf_axle, peer.cr_axle, peer.iz);
-    // Met on putnam_30_90s (1.05 % against 1.72 %); NOT met on putnam_300_360s (1.42 % against
-    // 1.29 %): there the bound is the measured shortfall, 10 %, so that it cannot grow unseen.
-    const bool first = std::string(window) == "putnam_30_90s";
-    EXPECT_LE(nrmse, (first ? 1.0 : 1.12) * peer.nrmse) << window;
+    // No tolerance: the same yaw-rate samples, the same measure.
+    EXPECT_LE(nrmse, peer.nrmse) << window;
     EXPECT_TRUE(r.gate_passed) << window << ": " << r.gate_failures.front();
     EXPECT_DOUBLE_EQ(r.vehicle.yaw_inertia_kgm2, start.yaw_inertia_kgm2) << window;
   }
