@@ -1,4 +1,4 @@
-// Speed of the model fit (tuning/fit.h): the acceptance fit of TUNING.md, in process. Cornering
+// Speed of the model fit (tuning/fit.h): the acceptance fit of docs/fit.md, in process. Cornering
 // stiffness, friction and yaw inertia from the shipped 8 s near-limit chirp
 // (data/traces/chirp_20mps_limit.csv, 801 rows at 10 ms, RK4 at 1 ms), starting from Table 1
 // (data/vehicles/paper_sedan.json). Must stay <= 2 s wall on two cores in a Release build. Run

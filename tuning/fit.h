@@ -1,116 +1,24 @@
-// Fitting the 8-DOF model to measured traces with Ceres (TUNING.md section 1), and model
-// validation against data (VALIDATION.md): `yawlab fit`.
+// `yawlab fit`: fits named vehicle fields (VehicleParams keys) and the road's friction to
+// measured traces with Ceres, running the one templated 8-DOF model (model/dynamics.h) on
+// ceres::Jet; with no free parameters it is the model validation. The method,
+// its numerical choices and its measured accuracy are in docs/fit.md.
 //
-// Method
-// - Unknowns: the free parameters theta (any numeric VehicleParams field by its key name, e.g.
-//   each axle's front_/rear_cornering_stiffness_N_per_rad, steering_delay_s,
-//   steering_lag_time_constant_s; an old single tire key, cornering_stiffness_N_per_rad, frees
-//   both axles as one parameter; and the road's uniform `friction_coefficient`), each optimised as
-//   a multiple of its start value (so every coordinate is O(1) for the solver and for the
-//   covariance's rank test; a field that starts at 0 uses 1 % of its range as the unit) inside
-//   Ceres parameter bounds: the field's FieldInfo range, [0.05, 1.5] for friction. Plus, per trace
-//   and segment, the segment's initial state z (below).
-// - Model: the ONE templated right-hand side Derivative<T> (model/dynamics.h) stepped by the ONE
-//   templated Rk4StepFromK1/Rk4Step (model/integrator.h), on double for simulations and on
-//   ceres::Jet for derivatives (DynamicAutoDiffCostFunction, one pass with a Jet of 16, 20, 24 or
-//   32 derivatives): no finite differences, no second model. The step is the trace's row spacing
-//   split into equal sub-steps of at most max_step_s (1 ms by default: the wheel spin is stiff),
-//   e.g. 10 sub-steps for a 10 ms log. After each step a wheel spin below zero is set to zero, as
-//   control/simulator.cc does. In prescribed-speed mode a coarser step (FitOptions::max_step_s)
-//   slows the wheel spin (its inertia x max(1, h * C_lambda * R_w^2 / (I_w * v_min))) so that its
-//   eigenvalue stays within 1/h: the slip each wheel settles at is the same, it settles in a few
-//   steps instead of a fraction of one (the log cannot see either).
-// - Steering actuator (the model's, VehicleParams::steering_delay_s and _lag_time_constant_s):
-//   the logged steering is the command; its delay reads it at t - delay (DelayedSteer,
-//   tuning/fit_inputs.h: linear between rows, so a free delay has a derivative), its lag is the
-//   model's state kSteerLag (an unknown of each segment start, like the others). A free lag that
-//   starts at 0 starts at 0.02 s (at 0 the lag is off and has no derivative) and is bounded below
-//   by two sub-steps.
-// - Exogenous inputs, from the trace (never fitted):
-//   steering: `delta_rw_rad` if the trace has it, else `steer_sw_deg` / steering_ratio (deg ->
-//     rad); linearly interpolated between rows at the RK4 stage times.
-//   speed, two modes (SpeedMode): with all four `brake_*_Nm` columns the brake torques are inputs
-//     (linearly interpolated between rows; drive torque 0: a coasting or braking car) and vx is a
-//     state, compared with `vx_mps` where present ("torque mode"). Without them the measured
-//     `vx_mps` is prescribed: the right-hand side's vx_dot is replaced by the slope of the measured
-//     speed over the row interval, so vx follows the measured speed, linearly interpolated between
-//     rows, exactly, and is not an unknown ("prescribed-speed mode", for logs without wheel
-//     torques). The longitudinal force that speed implies drives the wheels
-//     (PrescribedSpeedTorques, tuning/fit_inputs.h): through the driven axle
-//     (VehicleParams::driven_axle) when the tires must push, through the brakes of all four
-//     wheels (by static load) when they must hold back; so a throttle or braking log has its wheel
-//     slip and the lateral force it costs.
-//   friction: the `mu` column if present (held over each row interval), else the fixed
-//     FitOptions::friction_coefficient; if `friction_coefficient` is free, one uniform mu on all
-//     wheels of every trace, started at the mean of the mu columns or at the option.
-//   The ground pose (X, Y, psi) is not integrated (its derivatives are set to zero): on a uniform
-//   road it does not feed back into the dynamics.
-// - Residuals: simulated minus measured, divided by the channel's noise sigma, at every row where
-//   the measurement has a value (an empty cell is skipped): yaw rate `yaw_rate_radps` (the state
-//   r), lateral acceleration `ay_mps2` (the instantaneous body acceleration vy_dot + vx*r at the
-//   CG: VehicleOutputs::ay_mps2 at the row's state and inputs), and where the trace has them
-//   sideslip `beta_rad` (atan2(vy, vx)), roll `roll_rad`, wheel speeds `omega_*_radps`; in torque
-//   mode also `vx_mps` and `ax_mps2` (vx_dot - vy*r).
-// - Noise sigma per trace and channel: given (FitOptions::noise), or estimated from the data as
-//   1.4826 * median(|third differences|) / sqrt(20) (EstimateNoiseSigma): differencing three times
-//   is a high-pass that removes the smooth vehicle response of a 10 ms log (a 2 Hz, 0.4 rad/s yaw
-//   signal leaves ~2e-4 rad/s), white noise of sigma has third differences of standard deviation
-//   sqrt(20)*sigma, and the median makes the estimate robust to outliers. Floored at 1e-4 of the
-//   channel's range (noise-free synthetic data).
-// - Multiple shooting: each trace is split into N segments of equal row counts (FitOptions::
-//   segments; 0 = one per started 8 s, at least 10 rows each; N = 1 is single shooting). Each
-//   segment's initial state z is a parameter block: the 14 states that evolve (vy, r, phi, p, the
-//   four wheel spins, the four lagged lateral tire forces, the two filtered accelerations; plus vx
-//   in torque mode), each in units of a typical magnitude (0.1 m/s, 0.1 rad/s, 0.01 rad, 0.1
-//   rad/s, 10 rad/s, 1000 N, 1 m/s^2; vx 10 m/s). A segment's cost function integrates from z and
-//   returns its measurement residuals and, except for the last segment, the continuity residuals
-//   (x_end - z_next) / (tolerance * magnitude). The segments run in parallel on Ceres' threads.
-//   The first segment of each trace starts from a guess from its first row (measured vx, r, beta,
-//   roll, wheel speeds where present, else free rolling; lagged tire forces and filtered
-//   accelerations relaxed to the model's steady values) and has a weak prior (z - z_guess) with a
-//   sigma of one typical magnitude: it leaves every direction the data see to the data and pins
-//   those they do not (e.g. the split of the initial force between the two front tires), so that
-//   the covariance is about the parameters. Later segments start from a first double simulation
-//   of the whole trace with the start parameters, so every continuity gap starts at zero.
-// - Continuation on the continuity penalty: a first solve with tolerance 1e-3 (Levenberg-Marquardt
-//   takes long steps), then the final solve and the covariance with 1e-4, at which the result is
-//   the single-shooting one (measured: estimates within 0.03 sigma, sigmas within 1 %); with 1e-3
-//   alone the gaps absorb information (sigmas 30 % larger), a tight penalty from the start needs
-//   two to three times the iterations.
-// - Continuity residuals of segment k need z_{k+1}, which enters them linearly: the cost function
-//   (SegmentCost) wraps a DynamicAutoDiffCostFunction over (theta, z_k) and adds the -z_{k+1}
-//   term with its exact constant Jacobian, so the Jets carry n_theta + 14 derivatives, not + 28.
-// - Huber option: a Ceres LossFunction acts on a whole residual block (here a whole segment), so
-//   Huber's function is applied per residual inside the functor instead: e = r for |r| <= a,
-//   sign(r) * sqrt(2a|r| - a^2) beyond, so that sum(e^2) is the Huber cost with threshold a (in
-//   sigma units, default 1.345: 95 % efficiency under Gaussian noise).
-// - Solver: Levenberg-Marquardt, DENSE_QR, Ceres' default tolerances, at most 50 iterations per
-//   solve, residual blocks on all cores; the projected line search that Ceres runs under bounds
-//   uses quadratic interpolation (the default cubic one costs a Jacobian per trial point).
-// - Uncertainty: ceres::Covariance (DENSE_SVD) at the solution, the parameters' block reported as
-//   standard deviations and a correlation matrix. The residuals are in units of the noise sigma;
-//   where any sigma was estimated the covariance is also multiplied by the post-fit residual level:
-//   the reduced chi-square (sum of squared measurement residuals / (measurements - n_theta -
-//   traces * 14)), or with the Huber loss the square of 1.4826 * MAD of the residuals (the
-//   inliers' level), which guards against a mis-estimated sigma. If the Jacobian is rank-deficient
-//   (Covariance::Compute fails: sigma_min / sigma_max < 1e-7), the eigenvectors of J^T J below
-//   that threshold name the parameters in the null space (e.g. friction in a log that never takes
-//   the tires to the limit: Dugoff's force is then independent of mu, an exactly zero column);
-//   they get no standard deviation and a warning, the others come from the pseudo-inverse.
-//   Warnings also flag a parameter at a bound (its covariance ignores the bound) or with a
-//   relative standard deviation above 10 % (poorly determined).
-// - Fit quality before (start parameters, guessed initial state) and after (fitted parameters,
-//   fitted first initial state), from a free simulation of each whole trace (single shooting: the
-//   honest validation): per channel RMS of simulated - measured, NRMSE = RMS / (max - min of the
-//   measured channel), R^2 = 1 - SSE / SST. With no free parameters nothing is solved and this is
-//   the model validation.
-//
-// Assumptions: the trace's values are in the units of its column names (INTERFACES.md); the road
-// is uniform (one mu for all wheels at a time); torque mode: no drive torque (coasting or
-// braking); prescribed-speed mode: the drive or brake torque is what the speed implies; the
-// measurement noise is white and independent
-// between channels and rows; the first row's guess is within about one typical magnitude of the
-// true state (a straight run is ideal); the inputs are linear in time between rows.
+// Contract:
+// - Inputs: FitTrace columns in the units of their names (LoadFitTrace converts
+//   a --map unit). The steering column is the actuator's command; in prescribed-speed mode the
+//   measured vx is an input and the drive or brake torque is what it implies (through
+//   VehicleParams::driven_axle, or all four brakes); in torque mode the brake torques are inputs
+//   and there is no drive torque.
+// - Residuals: simulated minus measured over the noise sigma (given or estimated), at every row
+//   with a measurement, over single or multiple shooting; the first initial state is fitted
+//   under a weak prior around a guess from the first row.
+// - Output: estimates with standard deviations from ceres::Covariance (scaled by the reduced
+//   chi-square where a sigma was estimated), per-channel quality before and after from a free
+//   simulation of each whole trace, and the quality gate's verdict (tuning/fit_quality.h).
+// - Bad input throws InputError naming the file, column, key or line.
+// Assumptions: a uniform road (one mu for all wheels at a time), white noise independent
+// between channels and rows, inputs linear in time between rows, a first row within about one
+// typical magnitude of the guess.
 #pragma once
 
 #include <array>
@@ -349,7 +257,7 @@ std::string FitCurvesCsv(const FitCurves& curves);
 // Synthetic traces made by yawlab itself (data/traces/): the simulator on `scenario` (its plant is
 // the truth) with `controller` (nullptr: uncontrolled; a test's brake profile for torque-mode
 // traces), rows every scenario.log_dt_s, only t_s and `columns` (trace column names,
-// INTERFACES.md), with white Gaussian noise of the given sigma added per column (Box-Muller on a
+// FitColumnNames()), with white Gaussian noise of the given sigma added per column (Box-Muller on a
 // seeded mt19937_64, drawn row by row in `columns` order, so the file is the same on any platform).
 struct SyntheticTraceSpec {
   Scenario scenario;

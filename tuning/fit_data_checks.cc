@@ -215,7 +215,7 @@ DataCheckResult CheckTraceKinematics(const FitTrace& f, const VehicleParamsd& p)
   if (best.empty()) {
     out.message =
         "the kinematics do not add up and no unit or sign mistake explains it: " + evidence +
-        "; check the columns' meaning and units (INTERFACES: SI, SAE signs)";
+        "; check the columns' meaning and units (SI units, SAE signs)";
     out.problems.push_back("inconsistent kinematics");
     return out;
   }

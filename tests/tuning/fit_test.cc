@@ -243,7 +243,7 @@ TEST(FitShippedTraces, MatchTheGeneratorAndStayUnderOneMegabyte) {
   }
 }
 
-// The acceptance fit (TUNING.md): cornering stiffness, friction and yaw inertia from the shipped
+// The acceptance fit (docs/fit.md): cornering stiffness, friction and yaw inertia from the shipped
 // near-limit chirp, starting from Table 1. Measured: 36028 +- 65 N/rad (truth 36000), 0.80021 +-
 // 0.00071 (0.8), 2750.5 +- 3.2 kg*m^2 (2750).
 TEST(Fit, RecoversStiffnessFrictionAndYawInertiaFromTheNearLimitChirp) {
