@@ -71,12 +71,11 @@ TEST(SmoothestLine, TheBodyAlongItHitsNoConeAndItAsksForFarLessCurvatureThanTheC
   }
 }
 
+// A 1.6 m wide body, 2 m ahead of and behind its CG, kept 0.1 m from the boundaries.
+LineBody SmallBody() { return {2.0, 2.0, 0.8, 0.1}; }
+
 TEST(SmoothestLine, TheSolverMeetsItsConstraintsAndHoldsTheEndsStraight) {
-  LineBody body;
-  body.front_m = 2.0;
-  body.rear_m = 2.0;
-  body.half_width_m = 0.8;
-  body.clearance_m = 0.1;
+  const LineBody body = SmallBody();
   // Two gates 3 m apart sideways, 15 m apart along the course.
   const std::vector<Gate> gates = {{0.0, 10.0, -1.1, 1.1}, {25.0, 35.0, -4.1, -1.9}};
   const SmoothestLine line = SolveSmoothestLine(gates, body);
@@ -90,10 +89,7 @@ TEST(SmoothestLine, TheSolverMeetsItsConstraintsAndHoldsTheEndsStraight) {
 }
 
 TEST(SmoothestLine, AGateNarrowerThanTheBodyIsAnError) {
-  LineBody body;
-  body.front_m = body.rear_m = 2.0;
-  body.half_width_m = 0.8;
-  body.clearance_m = 0.1;
+  const LineBody body = SmallBody();
   EXPECT_THROW(SolveSmoothestLine({{0.0, 10.0, -0.85, 0.85}}, body), std::invalid_argument);
   EXPECT_THROW(SolveSmoothestLine({}, body), std::invalid_argument);
 }
