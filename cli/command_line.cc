@@ -6,6 +6,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "model/io/errors.h"
+#include "tuning/mpi_launcher.h"
 #include "tuning/parallel_map.h"  // RankFailure (no MPI symbol: the class is inline)
 
 namespace yawlab::cli {
@@ -50,7 +51,7 @@ bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbOp
 }
 
 bool NeedsVerbsModule(const std::vector<std::string>& command_line) {
-  if (LaunchedByMpiLauncher()) return true;
+  if (LaunchedByMpi()) return true;
   if (command_line.empty() || IsUsageOrVersion(command_line[0])) return false;
   return !FindLightVerb(command_line[0], nullptr, nullptr);
 }
@@ -101,14 +102,6 @@ int RunCommandLine(const std::vector<std::string>& command_line, FindVerbFunctio
     std::cerr << outcome.message << "\n";
   }
   return outcome.exit_code;
-}
-
-bool LaunchedByMpiLauncher() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
-    const char* value = std::getenv(v);
-    if (value != nullptr && *value != '\0') return true;
-  }
-  return false;
 }
 
 }  // namespace yawlab::cli

@@ -71,9 +71,6 @@ VerbOutcome RunVerb(const std::string& verb, const std::vector<std::string>& arg
 using FindVerbFunction = bool (*)(const std::string&, VerbFunction*, const VerbOptions**);
 int RunCommandLine(const std::vector<std::string>& args, FindVerbFunction find);
 
-// True when the process was started by an MPI launcher (mpirun, srun: the variables
-// tuning/parallel_map.cc's MpiSession checks).
-bool LaunchedByMpiLauncher();
 // True when `yawlab ARGS...` needs the verbs module: a verb other than the light ones, or any
 // command line under an MPI launcher (the module holds the MPI session).
 bool NeedsVerbsModule(const std::vector<std::string>& args);

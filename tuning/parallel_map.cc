@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "model/io/errors.h"
+#include "tuning/mpi_launcher.h"
 
 #ifdef YAWLAB_HAVE_MPI
 // The C API only: the deprecated C++ bindings would come along otherwise.
@@ -31,16 +32,6 @@ enum Outcome : std::uint8_t { kResult = 0, kInputError = 1, kOtherError = 2 };
 
 #ifdef YAWLAB_HAVE_MPI
 bool g_initialized = false;
-
-// Whether an MPI launcher started this process (mpirun, mpiexec, srun with PMI or PMIx). A plain
-// `yawlab` does not initialise MPI at all: it is one rank, exactly as the build without MPI.
-bool LaunchedByMpi() {
-  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"}) {
-    const char* value = std::getenv(v);
-    if (value != nullptr && *value != '\0') return true;
-  }
-  return false;
-}
 
 void Check(int code, const char* call) {
   if (code == MPI_SUCCESS) return;
