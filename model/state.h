@@ -1,9 +1,10 @@
-// The 18-value state of the 8-DOF vehicle model and the inputs of its right-hand side.
+// The 19-value state of the 8-DOF vehicle model and the inputs of its right-hand side.
 //
 // [decision] (docs/model.md, "State") The state carries, besides the 8 mechanical degrees of
 // freedom (vx, vy, r, roll phi with its rate p, four wheel spins), the ground pose (X, Y, psi) for
-// paths and cones, the four lagged lateral tire forces of eq. 19, and the accelerations ax, ay used
-// for load transfer, filtered with a first-order lag. The filter breaks the algebraic loop of eq.
+// paths and cones, the four lagged lateral tire forces of eq. 19, the accelerations ax, ay used
+// for load transfer, filtered with a first-order lag, and the road-wheel angle behind the steering
+// actuator's lag. The filter breaks the algebraic loop of eq.
 // 18 (loads depend on accelerations that depend on loads), so the right-hand side stays a pure
 // function xdot = f(x, u, params), usable with double and with ceres::Jet alike.
 #pragma once

@@ -363,26 +363,47 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
     }
   }
   const size_t n_corners = std::max<size_t>(1, spec_.uncertainty.corners.size());
-  const auto scenario_peak = [&](const std::string& name, double* peak, size_t* index) {
-    *peak = 0.0;
+  // The corner without factors or friction offset: corners replace the scenario's plant factors,
+  // so it is the nominal plant (none such: n_corners, every corner).
+  size_t shipped = n_corners;
+  for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
+    const UncertaintyCorner& k = spec_.uncertainty.corners[c];
+    bool plain = k.friction_offset == 0.0;
+    for (const auto& [field, factor] : k.plant_factors) plain = plain && factor == 1.0;
+    if (plain) {
+      shipped = c;
+      break;
+    }
+  }
+  // The largest per-run figure (scenario-major, corners inner) of scenario `name` on `corner`, or
+  // on every corner when corner == n_corners.
+  const auto scenario_max = [&](const std::string& name, const std::vector<double>& per_run,
+                                size_t corner) {
+    double value = 0.0;
     for (size_t s = 0; s < spec_.scenarios.size(); ++s) {
       if (spec_.scenarios[s].name != name) continue;
-      *index = s;
       for (size_t c = 0; c < n_corners; ++c) {
         const size_t i = s * n_corners + c;
-        if (i < f->cost.peak_beta_rad.size()) *peak = std::max(*peak, f->cost.peak_beta_rad[i]);
+        if (i < per_run.size() && (corner == n_corners || c == corner)) {
+          value = std::max(value, per_run[i]);
+        }
       }
     }
+    return value;
+  };
+  const auto scenario_index = [&](const std::string& name) {
+    size_t index = 0;
+    for (size_t s = 0; s < spec_.scenarios.size(); ++s) {
+      if (spec_.scenarios[s].name == name) index = s;
+    }
+    return index;
   };
   for (const std::string& name : q.no_spin) {
     RequirementResult r;
     r.name = "no_spin." + name;
     r.unit = "deg";
-    double peak = 0.0;
-    size_t index = 0;
-    scenario_peak(name, &peak, &index);
-    r.value = peak * kRadToDeg;
-    r.limit = spec_.scenarios[index].spin_beta_deg;
+    r.value = scenario_max(name, f->cost.peak_beta_rad, n_corners) * kRadToDeg;
+    r.limit = spec_.scenarios[scenario_index(name)].spin_beta_deg;
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = "max peak |beta| over " + std::to_string(n_corners) + " corner(s)";
     if (r.value >= r.limit) r.constraint = std::max(r.constraint, 1e-9);  // reaching it spins
@@ -403,42 +424,12 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
     RequirementResult r;
     r.name = "peak_beta_rad." + name;
     r.unit = "rad";
-    double peak = 0.0;
-    size_t index = 0;
-    scenario_peak(name, &peak, &index);
-    r.value = peak;
+    r.value = scenario_max(name, f->cost.peak_beta_rad, n_corners);
     r.limit = limit;
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = "max over " + std::to_string(n_corners) + " corner(s)";
     add(r, false);
   }
-  // The corner without factors or friction offset: corners replace the scenario's plant factors,
-  // so it is the nominal plant (none such: every corner).
-  size_t shipped = n_corners;
-  for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
-    const UncertaintyCorner& k = spec_.uncertainty.corners[c];
-    bool plain = k.friction_offset == 0.0;
-    for (const auto& [field, factor] : k.plant_factors) plain = plain && factor == 1.0;
-    if (plain) {
-      shipped = c;
-      break;
-    }
-  }
-  // A per-run figure of scenario `name` on the nominal plant (the largest over the corners when
-  // there is no plain corner).
-  const auto nominal_plant = [&](const std::string& name, const std::vector<double>& per_run) {
-    double value = 0.0;
-    for (size_t s = 0; s < spec_.scenarios.size(); ++s) {
-      if (spec_.scenarios[s].name != name) continue;
-      for (size_t c = 0; c < n_corners; ++c) {
-        const size_t i = s * n_corners + c;
-        if (i < per_run.size() && (shipped == n_corners || c == shipped)) {
-          value = std::max(value, per_run[i]);
-        }
-      }
-    }
-    return value;
-  };
   const std::string nominal_detail =
       shipped < n_corners ? "the nominal plant (the corner without factors or offset)"
                           : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
@@ -457,7 +448,7 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
       RequirementResult r;
       r.name = l.prefix + name;
       r.unit = l.unit;
-      r.value = nominal_plant(name, l.per_run);
+      r.value = scenario_max(name, l.per_run, shipped);
       r.limit = limit;
       r.constraint = (r.value - r.limit) / r.limit;
       r.detail = nominal_detail;
