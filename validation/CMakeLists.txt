@@ -6,6 +6,7 @@ add_library(yawlab_validation
   fmvss126.cc
   iso3888.cc
   iso7401.cc
+  lq_preview_driver.cc
   montecarlo.cc
   montecarlo_output.cc
   montecarlo_stats.cc

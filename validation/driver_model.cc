@@ -32,6 +32,22 @@ double SpeedHolder::TorqueNm(double vx_mps, double dt_s) {
   return torque;
 }
 
+void SteerAndSpeed::Reset(const Scenario& scenario) {
+  speed_.Reset(scenario.vehicle, scenario.initial_speed_mps);
+  steer_sw_deg_ = 0.0;
+}
+
+DriverCommand SteerAndSpeed::Command(double target_sw_deg, const Stated& x, double dt_s) {
+  const double blend = steer_lag_s_ > 0.0 ? 1.0 - std::exp(-dt_s / steer_lag_s_) : 1.0;
+  steer_sw_deg_ += blend * (target_sw_deg - steer_sw_deg_);
+  DriverCommand command;
+  command.steer_sw_deg = steer_sw_deg_;
+  const bool coasting = !hold_speed_ || x[kX] >= coast_from_x_m_;
+  const double torque = speed_.TorqueNm(x[kVx], dt_s);
+  command.drive_torque_Nm = coasting ? 0.0 : torque;
+  return command;
+}
+
 void ProfileDriver::Reset(const Scenario& scenario) {
   profile_ = scenario.steering;
   speed_.Reset(scenario.vehicle, scenario.initial_speed_mps);
@@ -127,13 +143,14 @@ double Path::CurvatureAt(double station_m) const {
 }
 
 PreviewDriver::PreviewDriver(Path path, const PreviewDriverConfig& config)
-    : path_(std::move(path)), config_(config), speed_(config.speed) {}
+    : path_(std::move(path)),
+      config_(config),
+      output_(config.steer_lag_s, config.hold_speed, config.coast_from_x_m, config.speed) {}
 
 void PreviewDriver::Reset(const Scenario& scenario) {
   wheelbase_m_ = scenario.vehicle.wheelbase_m();
   steering_ratio_ = scenario.vehicle.steering_ratio;
-  speed_.Reset(scenario.vehicle, scenario.initial_speed_mps);
-  steer_sw_deg_ = 0.0;
+  output_.Reset(scenario);
   last_t_s_ = 0.0;
   hint_ = -1;
   cg_offset_m_ = 0.0;
@@ -162,15 +179,7 @@ DriverCommand PreviewDriver::Command(double t_s, const Stated& x) {
       config_.yaw_rate_gain_s * (vx * curvature_per_m - x[kR]);
   const double target_deg = std::clamp(delta_rad * steering_ratio_ * kRadToDeg,
                                        -config_.max_steer_sw_deg, config_.max_steer_sw_deg);
-  const double blend = config_.steer_lag_s > 0.0 ? 1.0 - std::exp(-dt / config_.steer_lag_s) : 1.0;
-  steer_sw_deg_ += blend * (target_deg - steer_sw_deg_);
-
-  DriverCommand command;
-  command.steer_sw_deg = steer_sw_deg_;
-  const bool coasting = !config_.hold_speed || x[kX] >= config_.coast_from_x_m;
-  const double torque = speed_.TorqueNm(vx, dt);
-  command.drive_torque_Nm = coasting ? 0.0 : torque;
-  return command;
+  return output_.Command(target_deg, x, dt);
 }
 
 }  // namespace yawlab

@@ -74,6 +74,31 @@ class SpeedHolder {
   double integral_m_ = 0.0;
 };
 
+// What the path drivers share, between their steering target and the car: the steering wheel
+// follows the target through a first-order lag (steer_lag_s, exact over each step: the driver's
+// neuromuscular delay), and the drive torque is the speed holder's (holding the scenario's initial
+// speed), or zero when not holding speed or once the CG's ground X reaches coast_from_x_m.
+class SteerAndSpeed {
+ public:
+  SteerAndSpeed(double steer_lag_s, bool hold_speed, double coast_from_x_m,
+                const SpeedHolderConfig& speed)
+      : steer_lag_s_(steer_lag_s),
+        hold_speed_(hold_speed),
+        coast_from_x_m_(coast_from_x_m),
+        speed_(speed) {}
+  void Reset(const Scenario& scenario);
+  // The command for `target_sw_deg` in state x, `dt_s` after the previous one.
+  DriverCommand Command(double target_sw_deg, const Stated& x, double dt_s);
+  double steer_sw_deg() const { return steer_sw_deg_; }  // the lagged steering wheel
+
+ private:
+  double steer_lag_s_;
+  bool hold_speed_;
+  double coast_from_x_m_;
+  SpeedHolder speed_;
+  double steer_sw_deg_ = 0.0;
+};
+
 // The scenario's steering profile (open loop) with the speed held at the scenario's initial speed.
 class ProfileDriver final : public Driver {
  public:
@@ -151,10 +176,9 @@ class PreviewDriver final : public Driver {
  private:
   Path path_;
   PreviewDriverConfig config_;
-  SpeedHolder speed_;
+  SteerAndSpeed output_;
   double wheelbase_m_ = 2.42;
   double steering_ratio_ = 20.0;
-  double steer_sw_deg_ = 0.0;
   double last_t_s_ = 0.0;
   int hint_ = -1;
   double cg_offset_m_ = 0.0;
