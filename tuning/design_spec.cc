@@ -87,12 +87,14 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
   std::string base_file = data_dir + "/scenarios/standard/base_80kmh_mu1.json";
   if (ev.Has("standard_tests")) {
     JsonObjectReader st = ev.Object("standard_tests");
-    const std::vector<std::string> known = {"base_scenario", "fmvss126", "iso3888", "iso7401"};
+    const std::vector<std::string> known = {"base_scenario", "fmvss126", "iso3888",
+                                            "iso3888_driver", "iso7401"};
     for (const std::string& key : st.Keys()) {
       if (std::find(known.begin(), known.end(), key) == known.end()) {
-        st.Fail(key, "unknown standard test '" + key +
-                         "' (known: fmvss126, iso3888, iso7401; and base_scenario)" +
-                         Suggest(key, known));
+        st.Fail(key,
+                "unknown standard test '" + key +
+                    "' (known: fmvss126, iso3888, iso7401; and base_scenario, iso3888_driver)" +
+                    Suggest(key, known));
       }
     }
     if (st.Has("base_scenario")) base_file = Resolve(path, st.String("base_scenario"));
@@ -111,6 +113,10 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
         c.Finish();
         spec.iso3888.push_back(k);
       }
+    }
+    if (st.Has("iso3888_driver")) {
+      const std::string driver = st.String("iso3888_driver", {"preview", "lq_preview"});
+      ParseLaneChangeDriver(driver, &spec.iso3888_driver);
     }
     if (st.Has("iso7401")) {
       st.Object("iso7401").Finish();

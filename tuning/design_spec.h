@@ -18,6 +18,8 @@
 //                             optional max_amplitude_deg, default 300 as in the standard: a
 //                             smaller one ends the series there, for quick tests only),
 //                           iso3888: [{part: 1 | 2, mu: friction}, ...] (highest entry speed),
+//                           iso3888_driver: "preview" (default) | "lq_preview" (who drives
+//                             them: validation/iso3888.h, LaneChangeDriver),
 //                           iso7401: {} (step steer at 4 m/s^2, the uncontrolled car's angle)}}
 //                        a name in standard_tests other than these is an error naming it
 //   cost_weights         {yaw_rate_rms, sideslip_violation, brake_effort, afs_effort, chattering,
@@ -62,6 +64,7 @@
 #include "tuning/cost.h"
 #include "tuning/tune.h"
 #include "tuning/uncertainty.h"
+#include "validation/iso3888.h"
 
 namespace yawlab {
 
@@ -108,6 +111,7 @@ struct DesignSpec {
   bool fmvss126 = false;
   double fmvss126_max_amplitude_deg = 300.0;
   std::vector<Iso3888Case> iso3888;
+  LaneChangeDriver iso3888_driver = LaneChangeDriver::kPreview;
   bool iso7401 = false;
   CostWeights weights;
   DesignRequirements requirements;

@@ -112,6 +112,7 @@ StandardsEvaluator::StandardsEvaluator(const DesignSpec& spec, int jobs)
       jobs_(std::max(1, jobs)),
       cost_(spec.scenarios, spec.uncertainty, spec.weights, 1) {
   fmvss_.max_amplitude_deg = spec.fmvss126_max_amplitude_deg;
+  lane_.UseDriver(spec.iso3888_driver);
 }
 
 size_t StandardsEvaluator::RequirementCount() const {
@@ -571,6 +572,7 @@ void StandardsEvaluator::AddProvenance(nlohmann::json* provenance) const {
          {"mu", spec_.iso3888[k].mu},
          {"uncontrolled_highest_passed_kmh", std::isfinite(u) ? nlohmann::json(u) : nullptr}});
   }
+  if (!spec_.iso3888.empty()) tests["iso3888_driver"] = LaneChangeDriverName(spec_.iso3888_driver);
   if (spec_.iso7401) {
     tests["iso7401"] = {{"uncontrolled_yaw_gain_per_s", uncontrolled_.iso7401_gain},
                         {"uncontrolled_amplitude_deg", uncontrolled_.iso7401_amplitude_deg}};

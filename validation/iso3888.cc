@@ -289,6 +289,25 @@ ConeCheck CheckCones(const Track& track, const std::vector<TraceRow>& trace,
   return check;
 }
 
+const char* LaneChangeDriverName(LaneChangeDriver driver) {
+  return driver == LaneChangeDriver::kLqPreview ? "lq_preview" : "preview";
+}
+
+bool ParseLaneChangeDriver(const std::string& name, LaneChangeDriver* driver) {
+  for (LaneChangeDriver d : {LaneChangeDriver::kPreview, LaneChangeDriver::kLqPreview}) {
+    if (name == LaneChangeDriverName(d)) {
+      *driver = d;
+      return true;
+    }
+  }
+  return false;
+}
+
+void LaneChangeConfig::UseDriver(LaneChangeDriver d) {
+  driver_kind = d;
+  line.smoothest = d == LaneChangeDriver::kLqPreview;
+}
+
 Scenario LaneChangeScenario(const Scenario& base, const Track& track, double speed_kmh,
                             const LaneChangeConfig& config) {
   Scenario s = base;
@@ -312,16 +331,25 @@ LaneChangeRun RunLaneChange(const Scenario& base, const ControllerSpec& spec, Is
   const BodyGeometry body = DefaultBody(plant);
   const Track track = MakeIso3888Track(part, body.width_m, config.run_up_m, config.convention);
   const Scenario s = LaneChangeScenario(base, track, speed_kmh, config);
-  PreviewDriverConfig driver_config = config.driver;
-  driver_config.hold_speed = true;
-  if (part == Iso3888Part::kObstacleAvoidance) driver_config.coast_from_x_m = track.start_x_m;
-  PreviewDriver driver(config.line.smoothest
-                           ? SmoothestDriverPath(track, plant, body, config.line, config.exit_m)
-                           : track.DriverPath(config.line, config.exit_m),
-                       driver_config);
+  Path path = config.line.smoothest
+                  ? SmoothestDriverPath(track, plant, body, config.line, config.exit_m)
+                  : track.DriverPath(config.line, config.exit_m);
+  const double coast_from_x_m = part == Iso3888Part::kObstacleAvoidance ? track.start_x_m : 1e30;
+  std::unique_ptr<Driver> driver;
+  if (config.driver_kind == LaneChangeDriver::kLqPreview) {
+    LqPreviewDriverConfig driver_config = config.lq_driver;
+    driver_config.hold_speed = true;
+    driver_config.coast_from_x_m = coast_from_x_m;
+    driver = std::make_unique<LqPreviewDriver>(std::move(path), driver_config);
+  } else {
+    PreviewDriverConfig driver_config = config.driver;
+    driver_config.hold_speed = true;
+    driver_config.coast_from_x_m = coast_from_x_m;
+    driver = std::make_unique<PreviewDriver>(std::move(path), driver_config);
+  }
   SimulationOptions options;
   options.actuator_limits = spec.limits;
-  options.driver = &driver;
+  options.driver = driver.get();
   const std::unique_ptr<Controller> controller = MakeController(spec);
   SimulationResult r = Simulate(s, controller.get(), options);
 

@@ -162,6 +162,28 @@ std::string Fmvss126Section(const ReportContext& ctx) {
   return md;
 }
 
+// The lane-change driver, in words, with its settings.
+std::string DriverText(const LaneChangeConfig& lc) {
+  if (lc.driver_kind == LaneChangeDriver::kLqPreview) {
+    const LqPreviewDriverConfig& q = lc.lq_driver;
+    return "linear-quadratic preview tracker on the car's linear single-track model (sample " +
+           FixedOrDash(q.sample_time_s, 2) + " s, preview " + FixedOrDash(q.preview_time_s, 2) +
+           " s, steering weight " + FixedOrDash(q.steer_weight_per_rad2, 2) +
+           " per rad^2 of road wheel against 1 per m^2 of lateral error, heading time " +
+           FixedOrDash(q.heading_time_s, 2) + " s, steering lag " + FixedOrDash(q.steer_lag_s, 2) +
+           " s), following the smoothest line that keeps the body " +
+           FixedOrDash(lc.line.clearance_m, 2) + " m inside every gate";
+  }
+  const PreviewDriverConfig& dc = lc.driver;
+  return "single-point preview (preview time " + FixedOrDash(dc.preview_time_s, 2) +
+         " s, at least " + FixedOrDash(dc.min_preview_m, 1) + " m), path-curvature feed-forward " +
+         FixedOrDash(dc.feedforward_time_s, 2) +
+         " s ahead, course damping k_h = " + FixedOrDash(dc.heading_gain, 2) +
+         ", inner yaw-rate loop k_r = " + FixedOrDash(dc.yaw_rate_gain_s, 2) + " s, steering lag " +
+         FixedOrDash(dc.steer_lag_s, 2) +
+         " s, following the lane centres joined by half-cosine blends across the free sections";
+}
+
 // 3. ISO 3888-1 and -2: the body, the driver, the tracks, the speed searches.
 std::string Iso3888Section(const ReportContext& ctx) {
   const SuiteResult& result = ctx.result;
@@ -172,7 +194,6 @@ std::string Iso3888Section(const ReportContext& ctx) {
   const size_t n_mu = options.lane_change_mu.size();
   std::string md;
   const LaneChangeConfig& lc = options.lane_change;
-  const PreviewDriverConfig& dc = lc.driver;
   md += "## 3. ISO 3888-1 double lane change and ISO 3888-2 obstacle avoidance\n\n";
   md += "Body (our assumption; Table 1 gives only the track): width W = track + 0.30 m = " +
         FixedOrDash(body.width_m, 2) + " m, overhangs " + FixedOrDash(body.front_overhang_m, 2) +
@@ -182,16 +203,8 @@ std::string Iso3888Section(const ReportContext& ctx) {
         FixedOrDash(plant.wheelbase_m() + body.front_overhang_m + body.rear_overhang_m, 2) +
         " m). A cone is hit when a body corner, within a gated section, is beyond that section's "
         "boundary in that cone's share of it (cones every <= 3 m). ISO 3888-1: speed held "
-        "throughout; ISO 3888-2: speed held up to the entry, then coasting. Driver: single-point "
-        "preview (preview time " +
-        FixedOrDash(dc.preview_time_s, 2) + " s, at least " + FixedOrDash(dc.min_preview_m, 1) +
-        " m), path-curvature feed-forward " + FixedOrDash(dc.feedforward_time_s, 2) +
-        " s ahead, course damping k_h = " + FixedOrDash(dc.heading_gain, 2) +
-        ", inner yaw-rate loop k_r = " + FixedOrDash(dc.yaw_rate_gain_s, 2) + " s, steering lag " +
-        FixedOrDash(dc.steer_lag_s, 2) +
-        " s, following the lane centres joined by "
-        "half-cosine blends across the free sections; it starts " +
-        FixedOrDash(lc.run_up_m, 0) +
+        "throughout; ISO 3888-2: speed held up to the entry, then coasting. Driver: " +
+        DriverText(lc) + "; it starts " + FixedOrDash(lc.run_up_m, 0) +
         " m before section 1. A run passes when no cone is hit, the rear of the body passes the "
         "track end and the car has not spun (|beta| > 15 deg) before it; stopping or spinning "
         "after the end does not count (ISO 3888-2 coasts). Highest entry speed passed: every " +

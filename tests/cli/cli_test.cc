@@ -116,6 +116,10 @@ TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
   EXPECT_EQ(RunYawlab("tune --help", dir).exit_code, 0);
   EXPECT_EQ(RunYawlab("--version", dir).exit_code, 0);
   EXPECT_EQ(RunYawlab("simulate --controller data/controllers/nope.json", dir).exit_code, 2);
+  const YawlabRun driver = RunYawlab("suite --driver robot --no-plots", dir);
+  EXPECT_EQ(driver.exit_code, 2);
+  EXPECT_NE(driver.err.find("--driver needs preview or lq_preview, got 'robot'"), std::string::npos)
+      << driver.err;
 }
 
 // The command loads MPI, Ceres and NLopt only with the verbs module, for the verbs that need them

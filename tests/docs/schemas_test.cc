@@ -365,6 +365,7 @@ Json DesignSpecSchema() {
        {"iso3888", ArrayOf(Object({{"part", {{"enum", {1, 2}}}}, {"mu", Number(0.05, 1.5, "")}},
                                   {"part", "mu"}),
                            1)},
+       {"iso3888_driver", {{"enum", {"preview", "lq_preview"}}}},
        {"iso7401", Object(Json::object())}});
   Json evaluation = Object({{"scenarios", ArrayOf(String("scenario file"))},
                             {"uncertainty", String("uncertainty file")},

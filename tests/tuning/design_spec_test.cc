@@ -83,6 +83,15 @@ TEST(DesignSpec, TheIso3888MarginIsOneNumberOrOnePerPart) {
   EXPECT_DOUBLE_EQ(s.requirements.Iso3888MarginKmh(2), -1.0);
 }
 
+TEST(DesignSpec, TheLaneChangeDriverIsThePreviewDriverUnlessNamed) {
+  nlohmann::json j = TinySpec();
+  EXPECT_EQ(LoadDesignSpec(Write("driver_default", j), kData).iso3888_driver,
+            LaneChangeDriver::kPreview);
+  j["evaluation"]["standard_tests"]["iso3888_driver"] = "lq_preview";
+  EXPECT_EQ(LoadDesignSpec(Write("driver_lq", j), kData).iso3888_driver,
+            LaneChangeDriver::kLqPreview);
+}
+
 TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
   EXPECT_EQ(LoadError("good", TinySpec()), "");
   struct Case {
@@ -100,6 +109,8 @@ TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
        "variables[0].min"},
       {"unknown_test", R"({"evaluation": {"standard_tests": {"fmvss127": {}}}})",
        "evaluation.standard_tests.fmvss127"},
+      {"bad_driver", R"({"evaluation": {"standard_tests": {"iso3888_driver": "robot"}}})",
+       "evaluation.standard_tests.iso3888_driver"},
       {"unknown_key", R"({"requirements": {"fmvss126_compliance": true}})",
        "requirements.fmvss126_compliance"},
       {"unknown_top", R"({"serach": {}})", "serach"},

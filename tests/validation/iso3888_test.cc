@@ -319,5 +319,30 @@ TEST(Iso3888Run, SlowRunsPassFastRunsFailAndTheProceduresDiffer) {
   EXPECT_GT(fast.cones.cones_hit, 0);
 }
 
+// With the LQ preview driver on the smoothest line ISO 3888-2 tests the car, not the line: the
+// line asks at most 0.031 1/m, 8.6 m/s^2 at 60 km/h, within mu = 1.0, yet the uncontrolled
+// (oversteering) sedan that passes at 50 km/h spins at 60 (measured: 50 km/h passes with 5.6 m/s^2
+// and 4.4 deg of sideslip; 60 km/h reaches 29 deg).
+TEST(Iso3888Run, WithTheLqDriverTheObstacleAvoidanceLimitIsTheCarsStability) {
+  const Scenario base = Base();
+  const ControllerSpec none = LoadControllerSpec("none");
+  LaneChangeConfig c;
+  c.UseDriver(LaneChangeDriver::kLqPreview);
+  EXPECT_TRUE(c.line.smoothest);
+  const LaneChangeRun pass =
+      RunLaneChange(base, none, Iso3888Part::kObstacleAvoidance, 50.0, c, false);
+  EXPECT_TRUE(pass.passed) << pass.cones.cones_hit << " cones";
+  EXPECT_GT(pass.peak_abs_ay_mps2, 5.0);
+  EXPECT_LT(pass.exit_speed_kmh, pass.measured_entry_speed_kmh - 0.5);  // it coasts
+  const LaneChangeRun spin =
+      RunLaneChange(base, none, Iso3888Part::kObstacleAvoidance, 60.0, c, false);
+  EXPECT_FALSE(spin.passed);
+  EXPECT_GT(spin.peak_abs_beta_deg, 15.0);
+  LaneChangeDriver parsed = LaneChangeDriver::kPreview;
+  EXPECT_TRUE(ParseLaneChangeDriver("lq_preview", &parsed));
+  EXPECT_EQ(parsed, LaneChangeDriver::kLqPreview);
+  EXPECT_FALSE(ParseLaneChangeDriver("lq-preview", &parsed));
+}
+
 }  // namespace
 }  // namespace yawlab
