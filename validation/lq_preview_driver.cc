@@ -73,16 +73,23 @@ LqPreviewGains DesignLqPreview(const VehicleParamsd& vehicle, double speed_mps,
                 std::pow(speed_mps * config.heading_time_s, 2) * course * course.transpose();
   const double r = config.steer_weight_per_rad2;
 
-  // The discrete Riccati equation, by fixed-point iteration from P = Q.
-  Mat p = q;
+  // The discrete Riccati equation P = A'PA - A'PB (R + B'PB)^-1 B'PA + Q, by the structured
+  // doubling algorithm (quadratic convergence, also where the open-loop car is unstable, beyond
+  // an oversteering car's critical speed): A_k+1 = A_k (I + G_k H_k)^-1 A_k,
+  // G_k+1 = G_k + A_k (I + G_k H_k)^-1 G_k A_k', H_k+1 = H_k + A_k' H_k (I + G_k H_k)^-1 A_k,
+  // from A_0 = A, G_0 = B R^-1 B', H_0 = Q; H_k tends to P.
+  Mat ak = a, gk = b * b.transpose() / r, p = q;
   bool converged = false;
-  for (int iteration = 0; iteration < 100000 && !converged; ++iteration) {
-    const Vec pb = p * b;
-    const double s = r + b.dot(pb);
-    const Mat next = a.transpose() * p * a - (a.transpose() * pb) * (pb.transpose() * a) / s + q;
-    const double change = (next - p).norm();
-    p = next;
-    converged = change <= 1e-13 * std::max(1.0, p.norm());
+  for (int iteration = 0; iteration < 100 && !converged; ++iteration) {
+    const Eigen::PartialPivLU<Mat> lu(Mat::Identity() + gk * p);
+    const Mat w = lu.solve(ak);  // (I + G H)^-1 A
+    const Mat v = lu.solve(gk);  // (I + G H)^-1 G
+    const Mat next_p = p + ak.transpose() * p * w;
+    gk = gk + ak * v * ak.transpose();
+    ak = ak * w;
+    const double change = (next_p - p).norm();
+    p = 0.5 * (next_p + next_p.transpose());
+    converged = change <= 1e-12 * std::max(1.0, p.norm());
   }
   if (!converged || !p.allFinite()) {
     throw std::runtime_error("the LQ preview driver's Riccati equation did not converge at " +

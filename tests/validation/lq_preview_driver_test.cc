@@ -41,10 +41,15 @@ SimulationResult DriveAlong(const Path& path, const char* controller, double spe
 }
 
 // The preview gains steer into a bend ahead (a right-hand curvature, positive, asks for positive
-// steer: the gains are negative) and fade along the preview: the far path matters less.
+// steer: the gains are negative) and fade along the preview: the far path matters less. 45 m/s
+// is beyond the oversteering car model's critical speed (about 33 m/s), where it is unstable
+// without a driver: the design still converges, with a lateral gain near that at 35 m/s.
 TEST(LqPreviewDriver, ThePreviewGainsSteerIntoTheBendAndFade) {
   const VehicleParamsd car;
-  for (double speed : {10.0, 20.0, 35.0}) {
+  const double lateral_at_35 = DesignLqPreview(car, 35.0, LqPreviewDriverConfig()).feedback[2];
+  EXPECT_NEAR(DesignLqPreview(car, 45.0, LqPreviewDriverConfig()).feedback[2], lateral_at_35,
+              0.1 * lateral_at_35);
+  for (double speed : {10.0, 20.0, 35.0, 45.0}) {
     LqPreviewDriverConfig config;
     config.preview_time_s = 6.0;
     const LqPreviewGains g = DesignLqPreview(car, speed, config);
