@@ -24,7 +24,7 @@ const char kFitHelp[] =
     "                  [--out FILE] [--report DIR] [--map LOG=OURS,...] [--loss huber|none]\n"
     "                  [--segments N] [--noise CHANNEL=SIGMA,...] [--mu MU]\n"
     "                  [--speed-mode auto|prescribed|torques] [--min-r2 R2] [--max-step-s H]\n"
-    "                  [--no-data-checks]\n"
+    "                  [--no-data-checks] [--no-brakes]\n"
     "                  [--verbose]\n"
     "Fits the named vehicle parameters (and friction_coefficient, the road's) to measured\n"
     "traces by running the 8-DOF model on them (Ceres, automatic derivatives, multiple\n"
@@ -57,6 +57,9 @@ const char kFitHelp[] =
     "                    prescribed-speed mode the wheel spin is slowed to stay stable at it\n"
     "  --min-r2 R2       quality gate: every fitted channel's R^2 at least this (default 0.8)\n"
     "  --no-data-checks  skip the unit and sign checks of the traces' kinematics\n"
+    "  --no-brakes       prescribed speed: where the speed falls the wheels roll along instead of\n"
+    "                    braking (the deceleration is the speed's alone; for a log whose speed's\n"
+    "                    slope is not the car's braking, docs/fit.md); default: all four brake\n"
     "  --verbose         Ceres' iteration log (progress goes to stderr for any solve > 1 s)\n"
     "Ctrl-C ends the solve at the next iteration and writes the best iterate (marked "
     "interrupted).\n"
@@ -145,7 +148,7 @@ void WriteReport(const std::string& dir, const FitResult& result) {
 
 const VerbOptions kFitOptions = {{"trace", "vehicle", "free", "out", "report", "map", "loss",
                                   "segments", "noise", "mu", "speed-mode", "min-r2", "max-step-s"},
-                                 {"verbose", "no-data-checks"}};
+                                 {"verbose", "no-data-checks", "no-brakes"}};
 
 int Fit(const std::vector<std::string>& argv) {
   const Args args(argv, kFitOptions.valued, kFitOptions.flags);
@@ -183,6 +186,7 @@ int Fit(const std::vector<std::string>& argv) {
     throw UsageError("--speed-mode: expected auto, prescribed or torques, got '" + mode + "'");
   }
   options.verbose = args.Flag("verbose");
+  options.prescribed_brakes = !args.Flag("no-brakes");
   if (args.Has("max-step-s")) {
     options.max_step_s = ParseNumber("max-step-s", args.Get("max-step-s", ""));
     if (!(options.max_step_s >= 1e-4 && options.max_step_s <= 0.05)) {

@@ -118,7 +118,8 @@ bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p_in, const 
   // Prescribed speed: the drive and brake torques the measured speed implies (fit_inputs.h).
   const auto set_torques = [&](const State<T>& s) {
     if (!tr.torques) {
-      PrescribedSpeedTorques(s, tr.steer_lag ? s[kSteerLag] : u.delta_rw_rad, dvx, p, &u);
+      PrescribedSpeedTorques(s, tr.steer_lag ? s[kSteerLag] : u.delta_rw_rad, dvx, p, tr.brakes,
+                             &u);
     }
   };
   const auto rhs = [&](const T& t, const State<T>& s, State<T>* d) {

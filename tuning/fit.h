@@ -136,6 +136,10 @@ struct FitOptions {
   double max_step_s = 0.001;             // RK4 sub-step bound
   double friction_coefficient = 1.0;     // mu where a trace has no mu column; start if free
   SpeedMode speed_mode = SpeedMode::kAuto;
+  // Prescribed speed: a deceleration the tires must give brakes every wheel by its static load
+  // (true), or every wheel rolls along and the deceleration is the measured speed's alone (false:
+  // for a log whose speed's slope is not the car's deceleration, docs/fit.md).
+  bool prescribed_brakes = true;
   int max_iterations = 50;
   // The quality gate (tuning/fit_quality.h).
   double min_r2 = 0.8;                      // every fitted channel's R^2 at least this

@@ -34,11 +34,13 @@ T DelayedSteer(const std::vector<double>& t, const std::vector<double>& steer, d
 // x (-F_s*sin(delta)) is taken off; the rest is the tires' longitudinal force. Each wheel also
 // spins up with the car (I_w*omega_dot = T - R_w*F_t, omega_dot = vx_dot/R_w). Accelerating (the
 // tires' force >= 0), the driven wheels (VehicleParams::driven_axle) share it, the others roll
-// along; decelerating, every wheel brakes, in proportion to its static load. Sets u's drive and
-// brake torques; `delta_front` is the front road-wheel angle (after the actuator).
+// along; decelerating, every wheel brakes, in proportion to its static load, or with `brakes`
+// false (FitOptions::prescribed_brakes) every wheel rolls along (no tire force: the deceleration
+// is the measured speed's alone). Sets u's drive and brake torques; `delta_front` is the front
+// road-wheel angle (after the actuator).
 template <class T>
 void PrescribedSpeedTorques(const State<T>& x, const T& delta_front, double dvx_dt,
-                            const VehicleParams<T>& p, Input<T>* u) {
+                            const VehicleParams<T>& p, bool brakes, Input<T>* u) {
   using std::abs;
   const T& vx = x[kVx];
   const T aero =
@@ -68,7 +70,7 @@ void PrescribedSpeedTorques(const State<T>& x, const T& delta_front, double dvx_
     const T l = p.cg_to_front_axle_m + p.cg_to_rear_axle_m;
     for (int i = 0; i < kNumWheels; ++i) {
       const T share = (IsFront(i) ? p.cg_to_rear_axle_m : p.cg_to_front_axle_m) / (T(2.0) * l);
-      const T brake = -(spin_torque + rw * tire_force * share);
+      const T brake = -(spin_torque + (brakes ? rw * tire_force * share : T(0.0)));
       u->drive_torque_Nm[i] = T(0.0);
       u->brake_torque_Nm[i] = brake > T(0.0) ? brake : T(0.0);
     }

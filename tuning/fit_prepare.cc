@@ -186,6 +186,7 @@ PreparedTrace PrepareTrace(const FitTrace& f, int index, const FitOptions& optio
   tr.steer_delay = active("steering_delay_s", start.steering_delay_s);
   tr.steer_lag = active("steering_lag_time_constant_s", start.steering_lag_time_constant_s);
   tr.slots = FreeStates(tr.torques, tr.steer_lag);
+  tr.brakes = options.prescribed_brakes;
   if (!tr.torques) {
     // The wheel spin's eigenvalue C_lambda*R_w^2/(I_w*v) at the slowest row: at most 1/h
     // (RK4 is stable to 2.8/h), by slowing the spin if need be. At the default 1 ms sub-step the

@@ -96,6 +96,7 @@ struct PreparedTrace {
   std::vector<StateSlot> slots;
   bool steer_delay = false;  // the steering actuator's delay is free or non-zero
   bool steer_lag = false;    // ... and its lag
+  bool brakes = true;        // prescribed speed: FitOptions::prescribed_brakes
   // Prescribed speed: the wheels' spin inertia is multiplied by this (>= 1) so that the stiff spin
   // dynamics stay stable at the RK4 sub-step (PrepareTrace); the torques the speed implies use the
   // same inertia, so the slip each wheel settles at is unchanged.

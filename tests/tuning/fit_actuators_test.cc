@@ -13,6 +13,7 @@
 #include "model/units.h"
 #include "tests/tuning/fit_truth_scenario.h"
 #include "tuning/fit.h"
+#include "tuning/fit_inputs.h"
 
 namespace yawlab {
 namespace {
@@ -139,6 +140,25 @@ TEST(SteeringActuator, TheFitRecoversTheDelayAndTheLag) {
   EXPECT_NEAR(Estimate(r, "steering_delay_s"), 0.04, 0.1 * 0.04);
   EXPECT_NEAR(Estimate(r, "steering_lag_time_constant_s"), 0.06, 0.1 * 0.06);
   EXPECT_TRUE(r.gate_passed) << (r.gate_failures.empty() ? "" : r.gate_failures.front());
+}
+
+// Prescribed speed, decelerating at 4 m/s^2 with the front wheels steered: by default every wheel
+// brakes (the front ones by their static load, more than the spin-down alone); with
+// prescribed_brakes false (--no-brakes) each wheel only gets the torque that spins it down with the
+// car, so the tires carry no longitudinal force, and nothing drives.
+TEST(PrescribedSpeed, WithoutBrakesTheWheelsRollAlongWhereTheSpeedFalls) {
+  const VehicleParamsd p = PaperSedan();
+  State<double> x = InitialState(p, 20.0);
+  const double dvx = -4.0, delta = 0.05;
+  const double spin_down = -p.wheel_inertia_kgm2 * dvx / p.wheel_radius_m;  // per wheel, > 0
+  Input<double> braked, rolling;
+  PrescribedSpeedTorques(x, delta, dvx, p, true, &braked);
+  PrescribedSpeedTorques(x, delta, dvx, p, false, &rolling);
+  for (int i = 0; i < kNumWheels; ++i) {
+    EXPECT_GT(braked.brake_torque_Nm[i], spin_down + 100.0) << i;
+    EXPECT_DOUBLE_EQ(rolling.brake_torque_Nm[i], spin_down) << i;
+    EXPECT_EQ(rolling.drive_torque_Nm[i], 0.0) << i;
+  }
 }
 
 }  // namespace
