@@ -61,8 +61,9 @@ test: build
 # takes 6.5 instead of 8.5 minutes on two cores. Without MPI: Open MPI's own allocations and
 # uninstrumented buffers are not ours to judge (the threads-only path is the one every command
 # takes with one rank; the MPI tests skip).
-# Not run under the sanitizers (they run in `make test`): the five longest Ceres fits, 6-20 times
-# slower instrumented (117, 89, 61, 47 and 41 s of the 777 s the sanitized tests took). They
+# Not run under the sanitizers (they run in `make test`): the longest Ceres fits, 6-20 times
+# slower instrumented (117, 89, 61, 47 and 41 s of the 777 s the sanitized tests took for the
+# five before Av21.*OnThirtySecondPieces, which Av21\..* also skips). They
 # iterate the same cost functions, trace loading and report code that the other fit tests
 # (Fit.*, FitQualityGate.*, FitCli.*, FitChecks.*) run instrumented, so the sanitizers lose no
 # code path; what these five add is numerical convergence, which instrumentation does not change.
