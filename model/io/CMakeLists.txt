@@ -3,6 +3,7 @@
 add_library(yawlab_model_io
   atomic_file.cc
   csv.cc
+  csv_cells.cc
   json_reader.cc
   read_file.cc
   vehicle_io.cc

@@ -1,7 +1,6 @@
 #include "model/io/csv.h"
 
 #include <cerrno>
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -187,27 +186,6 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 
 CsvTable ReadCsv(const std::string& path, const std::string& time_column) {
   return ParseCsvText(ReadInputFile(path), path, time_column);
-}
-
-void AppendCsvNumber(double value, std::string* out) {
-  if (std::isnan(value)) return;
-  char buffer[32];  // "%.9g" needs at most 16: -1.23456789e-308
-  const std::to_chars_result r =
-      std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 9);
-  out->append(buffer, static_cast<size_t>(r.ptr - buffer));
-}
-
-std::string FormatCsvNumber(double value) {
-  std::string out;
-  AppendCsvNumber(value, &out);
-  return out;
-}
-
-std::string CsvText(std::string s) {
-  for (char& c : s) {
-    if (c == ',' || c == '\n') c = ';';
-  }
-  return s;
 }
 
 }  // namespace yawlab

@@ -1,4 +1,5 @@
-// Strict reading of numeric CSV tables (traces, steering tables, measured logs).
+// Strict reading of numeric CSV tables (traces, steering tables, measured logs), and the cells the
+// writers write (model/io/csv_cells.cc).
 //
 // A table is a header row of column names (units in the names, `t_s`, `steer_sw_deg`) followed by
 // rows of numbers, every row with exactly as many fields as the header. An empty cell means "no

@@ -139,8 +139,8 @@ TEST(FormatCsvNumberTest, NineSignificantDigitsAndEmptyForNaN) {
   EXPECT_TRUE(std::isnan(table.rows[1][1]));
 }
 
-// The bytes of printf "%.9g" for every finite double (std::to_chars writes them): a spread of
-// magnitudes, signs, zeros, subnormals, the extremes and infinities.
+// The bytes of printf "%.9g" for every finite double: a spread of magnitudes, signs, zeros,
+// subnormals, the extremes and infinities, and the near-ties of nine-digit rounding.
 TEST(FormatCsvNumberTest, TheBytesOfPrintf) {
   using L = std::numeric_limits<double>;
   std::vector<double> values = {
@@ -155,6 +155,17 @@ TEST(FormatCsvNumberTest, TheBytesOfPrintf) {
     values.push_back(std::ldexp(static_cast<double>(bits >> 11) * 0x1p-53, -30 + i % 60) *
                      (i % 2 ? -1.0 : 1.0));
     values.push_back(std::round(static_cast<double>(bits % 2000000) - 1000000.0) / 1000.0);
+    // The cases AppendCsvNumber's short path must hand to std::to_chars (model/io/csv_cells.cc):
+    // ten-digit decimals ending in 5 (a rounding tie at nine digits) and their neighbours, and
+    // values just below a power of ten (nine nines, rounding up to the next exponent).
+    const double tie = static_cast<double>(1000000000 + bits % 9000000000 / 10 * 10 + 5) *
+                       std::pow(10.0, static_cast<int>(bits >> 58) - 40);
+    const double power = std::pow(10.0, static_cast<int>(bits % 61) - 30);
+    for (const double v : {tie, power, power * 0.99999999949, power * 0.9999999995}) {
+      values.push_back(v);
+      values.push_back(std::nextafter(v, 0.0));
+      values.push_back(std::nextafter(v, L::infinity()));
+    }
   }
   for (const double v : values) {
     char expected[40];
