@@ -86,8 +86,10 @@ std::string SummaryText(const SimulationResult& result, const Scenario& scenario
 void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
                      const Scenario& scenario) {
   EnsureDirectory(dir);
-  WriteFileAtomic(dir + "/trace.csv", TraceCsv(result));
-  WriteFileAtomic(dir + "/metrics.json", MetricsJson(result, scenario).dump(2) + "\n");
+  // Rewritten in milliseconds from the inputs: atomic, not fsync'ed (docs/file-formats.md).
+  WriteFileAtomic(dir + "/trace.csv", TraceCsv(result), Durability::kSurvivesProcessCrash);
+  WriteFileAtomic(dir + "/metrics.json", MetricsJson(result, scenario).dump(2) + "\n",
+                  Durability::kSurvivesProcessCrash);
 }
 
 std::string FixedOrDash(double v, int digits) {

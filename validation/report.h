@@ -22,7 +22,8 @@ std::string FixedOrDash(double v, int digits);
 // breaks turned into spaces.
 std::string MarkdownCell(const std::string& text);
 
-// Writes DIR/trace.csv and DIR/metrics.json, each atomically; creates DIR.
+// Writes DIR/trace.csv and DIR/metrics.json, each atomically (without fsync: they survive a
+// crash of the process, not of the OS; model/io/atomic_file.h); creates DIR.
 void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
                      const Scenario& scenario);
 

@@ -34,7 +34,7 @@ void SyncDirectory(const std::string& dir) {
 
 }  // namespace
 
-void WriteFileAtomic(const std::string& path, const std::string& content) {
+void WriteFileAtomic(const std::string& path, const std::string& content, Durability durability) {
   if (path.empty()) throw std::runtime_error("cannot write a file with an empty path");
   // Unique per process and per call, so concurrent writers never share a temporary file.
   static std::atomic<unsigned long> counter{0};
@@ -63,10 +63,11 @@ void WriteFileAtomic(const std::string& path, const std::string& content) {
     data += written;
     left -= static_cast<size_t>(written);
   }
-  if (::fsync(fd) != 0) fail(errno, fd);
+  const bool sync = durability == Durability::kSurvivesOsCrash;
+  if (sync && ::fsync(fd) != 0) fail(errno, fd);
   if (::close(fd) != 0) fail(errno, -1);
   if (::rename(temp.c_str(), path.c_str()) != 0) fail(errno, -1);
-  SyncDirectory(DirectoryOf(path));
+  if (sync) SyncDirectory(DirectoryOf(path));
 }
 
 void EnsureDirectory(const std::string& dir) {

@@ -6,11 +6,24 @@
 
 namespace yawlab {
 
+// What a write must survive (docs/file-formats.md, "Output files"). Either way no reader ever sees
+// half a file, and a process that dies (a crash, Ctrl-C, kill) leaves the old file or the new one.
+enum class Durability {
+  // ... and so does a crash of the operating system or a power cut: the file and its directory are
+  // fsync'ed (a few ms on a disk). For results that cost long to compute (tune, fit, ...).
+  kSurvivesOsCrash,
+  // No fsync: after an OS crash the new file may be empty or missing. For outputs rewritten in
+  // milliseconds from their inputs (`yawlab simulate`'s trace.csv and metrics.json).
+  kSurvivesProcessCrash,
+};
+
 // Writes `content` to `path` atomically: into a temporary file next to it (`path.tmp.<pid>.<n>`),
-// flushed and fsync'ed, then renamed over `path` (and the directory fsync'ed, best effort). On any
-// failure (missing or unwritable directory, full disk, `path` is a directory) the temporary file is
-// removed, `path` is left as it was, and std::runtime_error names the path and the system's reason.
-void WriteFileAtomic(const std::string& path, const std::string& content);
+// then renamed over `path`; with kSurvivesOsCrash the file is fsync'ed before the rename and the
+// directory after it (best effort). On any failure (missing or unwritable directory, full disk,
+// `path` is a directory) the temporary file is removed, `path` is left as it was, and
+// std::runtime_error names the path and the system's reason.
+void WriteFileAtomic(const std::string& path, const std::string& content,
+                     Durability durability = Durability::kSurvivesOsCrash);
 
 // Creates directory `dir` and its missing parents (mkdir -p). Succeeds if it already exists;
 // throws std::runtime_error naming the path and the reason otherwise (e.g. a component is a file).

@@ -66,16 +66,22 @@ class AtomicFileTest : public ::testing::Test {
   std::string dir_;
 };
 
+// Both durabilities (with and without the fsyncs) write the same way.
+constexpr Durability kDurabilities[] = {Durability::kSurvivesOsCrash,
+                                        Durability::kSurvivesProcessCrash};
+
 TEST_F(AtomicFileTest, WritesAndReplacesLeavingNoTemporaryFile) {
-  const std::string path = dir_ + "/metrics.json";
-  WriteFileAtomic(path, "first");
-  EXPECT_EQ(ReadAll(path), "first");
-  const std::string big(1 << 20, 'x');
-  WriteFileAtomic(path, big);
-  EXPECT_EQ(ReadAll(path), big);
-  WriteFileAtomic(path, "");
-  EXPECT_EQ(ReadAll(path), "");
-  EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"metrics.json"});
+  for (const Durability durability : kDurabilities) {
+    const std::string path = dir_ + "/metrics.json";
+    WriteFileAtomic(path, "first", durability);
+    EXPECT_EQ(ReadAll(path), "first");
+    const std::string big(1 << 20, 'x');
+    WriteFileAtomic(path, big, durability);
+    EXPECT_EQ(ReadAll(path), big);
+    WriteFileAtomic(path, "", durability);
+    EXPECT_EQ(ReadAll(path), "");
+    EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"metrics.json"});
+  }
 }
 
 TEST_F(AtomicFileTest, MissingDirectoryNamesThePath) {
@@ -114,22 +120,24 @@ TEST_F(AtomicFileTest, DirectoryThatTakesNoFiles) {
 // A write that fails half way (here: the file-size limit, as a full disk would) leaves the old
 // file untouched and no temporary file behind.
 TEST_F(AtomicFileTest, FailedWriteKeepsTheOldFile) {
-  const std::string path = dir_ + "/trace.csv";
-  WriteFileAtomic(path, "old content\n");
-  rlimit saved;
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
-  auto* const saved_handler = std::signal(SIGXFSZ, SIG_IGN);
-  rlimit small = saved;
-  small.rlim_cur = 4096;
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
-  const std::string message =
-      RuntimeErrorOf([&] { WriteFileAtomic(path, std::string(100000, 'y')); });
-  ::setrlimit(RLIMIT_FSIZE, &saved);
-  std::signal(SIGXFSZ, saved_handler);
-  EXPECT_TRUE(Contains(message, "'" + path + "'"));
-  EXPECT_TRUE(Contains(message, "File too large"));
-  EXPECT_EQ(ReadAll(path), "old content\n");
-  EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"trace.csv"});
+  for (const Durability durability : kDurabilities) {
+    const std::string path = dir_ + "/trace.csv";
+    WriteFileAtomic(path, "old content\n", durability);
+    rlimit saved;
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+    auto* const saved_handler = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit small = saved;
+    small.rlim_cur = 4096;
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    const std::string message =
+        RuntimeErrorOf([&] { WriteFileAtomic(path, std::string(100000, 'y'), durability); });
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, saved_handler);
+    EXPECT_TRUE(Contains(message, "'" + path + "'"));
+    EXPECT_TRUE(Contains(message, "File too large"));
+    EXPECT_EQ(ReadAll(path), "old content\n");
+    EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"trace.csv"});
+  }
 }
 
 TEST_F(AtomicFileTest, EnsureDirectoryCreatesParentsAndIsIdempotent) {
