@@ -49,6 +49,18 @@ add_executable(yawlab main.cc)
 # recorded, so they are not loaded.
 target_link_libraries(yawlab PRIVATE yawlab_commands_light ${CMAKE_DL_LIBS})
 target_link_options(yawlab PRIVATE -Wl,--as-needed)
+# The C++ runtime linked in: loading and relocating libstdc++.so and libgcc_s.so was ~2 ms of the
+# whole `yawlab simulate` (docs/model.md, "Speed"). The command exports none of its
+# symbols, so the verbs module, when loaded, uses the shared libstdc++ its libraries need and
+# everything C++ stays on its side of yawlab_verbs_main(argc, argv). Not with the sanitizers,
+# whose runtimes expect the shared C++ runtime.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT YAWLAB_SANITIZE)
+  target_link_options(yawlab PRIVATE -static-libstdc++ -static-libgcc)
+endif()
+# No build-tree RUNPATH: the libraries it names (MPI's folder, and an empty entry, the current
+# folder) are those of libraries --as-needed dropped, and the loader would search them for libc
+# and libm first. The verbs module has its own.
+set_target_properties(yawlab PROPERTIES SKIP_BUILD_RPATH ON)
 file(RELATIVE_PATH module_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_MODULEDIR}")
 target_compile_definitions(yawlab PRIVATE YAWLAB_VERBS_MODULE="$<TARGET_FILE_NAME:yawlab_verbs>"
                                           YAWLAB_VERBS_MODULE_FROM_BINARY="${module_from_binary}")
