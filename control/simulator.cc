@@ -63,6 +63,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   controller->Reset(scenario.vehicle);
 
   const VehicleParamsd plant = scenario.Plant();
+  const DerivativeConstants<double> constants(plant);
   const double dt = scenario.dt_s;
   const long n_steps = std::lround(scenario.duration_s / dt);
   const long control_every = StepsPer(scenario.controller_dt_s, dt);
@@ -119,7 +120,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   };
   const auto rhs = [&](double t_stage, const Stated& s, Stated* d) {
     u.delta_rw_rad = command_at(t_stage, afs_applied);
-    Derivative(s, u, plant, d);
+    Derivative(s, u, plant, constants, d);
   };
 
   // Sensor noise: one seeded generator per run, drawn in a fixed order, so runs are reproducible.
@@ -156,7 +157,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     if (delay > 0.0) afs_history.Push(t, actuators.applied().afs_rad);
     u.delta_rw_rad = delay > 0.0 ? command_at(t, 0.0) : delta_driver + actuators.applied().afs_rad;
     u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
-    Derivative(x, u, plant, &k1, &out);
+    Derivative(x, u, plant, constants, &k1, &out);
 
     const double vx = x[kVx], vy = x[kVy];
     const double beta = std::atan2(vy, vx);
@@ -207,7 +208,8 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       if (new_delta != u.delta_rw_rad || actuators.applied().brake_torque_Nm != u.brake_torque_Nm) {
         u.delta_rw_rad = new_delta;
         u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
-        Derivative(x, u, plant, &k1, &out);
+        // The same state: k1's rates of X, Y and psi stand.
+        Derivative(x, u, plant, constants, &k1, &out, /*position_rates=*/false);
       }
     }
 

@@ -92,11 +92,48 @@ inline void SinCosSmall(const T& x, T* sin_x, T* cos_x) {
   }
 }
 
-// xdot = f(x, u, params). When `outputs` is not null it also receives the per-wheel forces and the
-// instantaneous accelerations at this state.
+// What the right-hand side needs of the parameters alone (products, quotients, the axles' tires):
+// computed once per run by a caller that evaluates it thousands of times (the simulator), else per
+// call. The same expressions either way, so the same values to the last bit.
 template <class T>
-void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p, State<T>* xdot,
-                VehicleOutputs<T>* outputs = nullptr) {
+struct DerivativeConstants {
+  explicit DerivativeConstants(const VehicleParams<T>& p)
+      : ms_hs(p.sprung_mass_kg * p.roll_arm_m),
+        ms_hs_g(ms_hs * p.gravity_mps2),
+        half_track(T(0.5) * p.track_width_m),
+        m_over_2l(p.mass_kg / (T(2.0) * (p.cg_to_front_axle_m + p.cg_to_rear_axle_m))),
+        front_static(m_over_2l * p.gravity_mps2 * p.cg_to_rear_axle_m),
+        rear_static(m_over_2l * p.gravity_mps2 * p.cg_to_front_axle_m),
+        tire_front(AxleTire(p, true)),
+        tire_rear(AxleTire(p, false)),
+        inv_relaxation_length(T(1.0) / p.relaxation_length_m),
+        inv_wheel_inertia(T(1.0) / p.wheel_inertia_kgm2),
+        aero(T(0.5) * p.air_density_kg_per_m3 * p.drag_coefficient * p.frontal_area_m2),
+        inv_det(T(1.0) / (p.mass_kg * p.roll_inertia_kgm2 - ms_hs * ms_hs)),
+        inv_filter_tau(T(1.0) / p.accel_filter_time_constant_s) {}
+
+  T ms_hs;         // sprung mass * roll arm
+  T ms_hs_g;       // ... * g
+  T half_track;    // T/2
+  T m_over_2l;     // m / (2 l)
+  T front_static;  // static load of a front wheel
+  T rear_static;   // ... of a rear wheel
+  DugoffParams<T> tire_front, tire_rear;
+  T inv_relaxation_length, inv_wheel_inertia;
+  T aero;            // 0.5 rho_a C_d A_f
+  T inv_det;         // 1 / det of the lateral-roll mass matrix of eqs. 2 and 4
+  T inv_filter_tau;  // 1 / accel_filter_time_constant_s
+};
+
+// xdot = f(x, u, params), the parameters' constants `c` computed beforehand (from the same `p`).
+// When `outputs` is not null it also receives the per-wheel forces and the instantaneous
+// accelerations at this state. With `position_rates` false the rates of X, Y and psi are not
+// written: a caller re-evaluating the same state with other inputs keeps them (they depend on the
+// state alone).
+template <class T>
+void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
+                const DerivativeConstants<T>& c, State<T>* xdot,
+                VehicleOutputs<T>* outputs = nullptr, bool position_rates = true) {
   using std::abs;
   using std::cos;
   using std::sin;
@@ -108,22 +145,19 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   const T& roll_rate = x[kP];
 
   const T m = p.mass_kg;
-  const T ms_hs = p.sprung_mass_kg * p.roll_arm_m;
-  const T g = p.gravity_mps2;
+  const T& ms_hs = c.ms_hs;
   const T a = p.cg_to_front_axle_m;
   const T b = p.cg_to_rear_axle_m;
-  const T l = a + b;
-  const T half_track = T(0.5) * p.track_width_m;
+  const T& half_track = c.half_track;
   const T v_min = p.min_speed_mps;
   T sin_phi, cos_phi;
   SinCosSmall(phi, &sin_phi, &cos_phi);
 
   // Normal loads (eq. 18, rear sign corrected), from the filtered accelerations.
-  const T lateral_transfer = (m * x[kAyF] * p.cg_height_m - ms_hs * g * sin_phi) / p.track_width_m;
-  const T m_over_2l = m / (T(2.0) * l);
-  const T longitudinal_transfer = m_over_2l * x[kAxF] * p.cg_height_m;
-  const T front_static = m_over_2l * g * b;
-  const T rear_static = m_over_2l * g * a;
+  const T lateral_transfer = (m * x[kAyF] * p.cg_height_m - c.ms_hs_g * sin_phi) / p.track_width_m;
+  const T longitudinal_transfer = c.m_over_2l * x[kAxF] * p.cg_height_m;
+  const T& front_static = c.front_static;
+  const T& rear_static = c.rear_static;
   const T front_share = p.front_roll_stiffness_ratio;
   T load[kNumWheels] = {
       front_static - longitudinal_transfer + front_share * lateral_transfer,
@@ -142,10 +176,10 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   SinCosSmall(delta_front, &sin_front, &cos_front);
   SinCosSmall(delta_rear, &sin_rear, &cos_rear);
 
-  const DugoffParams<T> tire_front = AxleTire(p, true);
-  const DugoffParams<T> tire_rear = AxleTire(p, false);
-  const T inv_relaxation_length = T(1.0) / p.relaxation_length_m;
-  const T inv_wheel_inertia = T(1.0) / p.wheel_inertia_kgm2;
+  const DugoffParams<T>& tire_front = c.tire_front;
+  const DugoffParams<T>& tire_rear = c.tire_rear;
+  const T& inv_relaxation_length = c.inv_relaxation_length;
+  const T& inv_wheel_inertia = c.inv_wheel_inertia;
   T sum_fx = T(0.0), sum_fy = T(0.0);
   T fy_front = T(0.0), fy_rear = T(0.0), fx_left = T(0.0), fx_right = T(0.0);
   for (int i = 0; i < kNumWheels; ++i) {
@@ -198,32 +232,31 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
     }
   }
 
-  const T aero_N =
-      T(0.5) * p.air_density_kg_per_m3 * p.drag_coefficient * p.frontal_area_m2 * vx * abs(vx);
+  const T aero_N = c.aero * vx * abs(vx);
   const T ax = (sum_fx - aero_N) / m;  // = vx_dot - vy*r
   const T mz_x = half_track * (fx_left - fx_right);
 
   // Coupled lateral and roll equations (2) and (4).
   const T rhs_lateral = -m * vx * r + sum_fy;
-  const T rhs_roll = -ms_hs * vx * r + ms_hs * g * sin_phi - p.roll_stiffness_Nm_per_rad * phi -
+  const T rhs_roll = -ms_hs * vx * r + c.ms_hs_g * sin_phi - p.roll_stiffness_Nm_per_rad * phi -
                      p.roll_damping_Nms_per_rad * roll_rate;
-  const T inv_det = T(1.0) / (m * p.roll_inertia_kgm2 - ms_hs * ms_hs);
-  const T vy_dot = (p.roll_inertia_kgm2 * rhs_lateral - ms_hs * rhs_roll) * inv_det;
-  const T p_dot = (m * rhs_roll - ms_hs * rhs_lateral) * inv_det;
+  const T vy_dot = (p.roll_inertia_kgm2 * rhs_lateral - ms_hs * rhs_roll) * c.inv_det;
+  const T p_dot = (m * rhs_roll - ms_hs * rhs_lateral) * c.inv_det;
   const T ay = vy_dot + vx * r;
 
-  const T sin_psi = sin(x[kPsi]), cos_psi = cos(x[kPsi]);
-  (*xdot)[kX] = vx * cos_psi - vy * sin_psi;
-  (*xdot)[kY] = vx * sin_psi + vy * cos_psi;
-  (*xdot)[kPsi] = r;
+  if (position_rates) {
+    const T sin_psi = sin(x[kPsi]), cos_psi = cos(x[kPsi]);
+    (*xdot)[kX] = vx * cos_psi - vy * sin_psi;
+    (*xdot)[kY] = vx * sin_psi + vy * cos_psi;
+    (*xdot)[kPsi] = r;
+  }
   (*xdot)[kVx] = vy * r + ax;
   (*xdot)[kVy] = vy_dot;
   (*xdot)[kR] = (a * fy_front - b * fy_rear + mz_x) / p.yaw_inertia_kgm2;
   (*xdot)[kPhi] = roll_rate;
   (*xdot)[kP] = p_dot;
-  const T inv_filter_tau = T(1.0) / p.accel_filter_time_constant_s;
-  (*xdot)[kAxF] = (ax - x[kAxF]) * inv_filter_tau;
-  (*xdot)[kAyF] = (ay - x[kAyF]) * inv_filter_tau;
+  (*xdot)[kAxF] = (ax - x[kAxF]) * c.inv_filter_tau;
+  (*xdot)[kAyF] = (ay - x[kAyF]) * c.inv_filter_tau;
   (*xdot)[kSteerLag] =
       steer_lag ? (u.delta_rw_rad - x[kSteerLag]) / p.steering_lag_time_constant_s : T(0.0);
 
@@ -232,6 +265,13 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
     outputs->ay_mps2 = ay;
     outputs->yaw_moment_from_x_forces_Nm = mz_x;
   }
+}
+
+// xdot = f(x, u, params), the parameters' constants computed for this call.
+template <class T>
+void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p, State<T>* xdot,
+                VehicleOutputs<T>* outputs = nullptr) {
+  Derivative(x, u, p, DerivativeConstants<T>(p), xdot, outputs);
 }
 
 // Straight running at speed_mps: wheels rolling freely (omega = vx/Rw), everything else 0.

@@ -190,6 +190,32 @@ Stated RandomState(std::mt19937* rng, const VehicleParamsd& p) {
   return x;
 }
 
+// The simulator's call (constants computed once, position rates kept on a re-evaluation) gives the
+// very bits of the plain call, at random states and inputs.
+TEST(Dynamics, PrecomputedConstantsAndKeptPositionRatesGiveTheSameBits) {
+  const VehicleParamsd p;
+  const DerivativeConstants<double> constants(p);
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 100; ++trial) {
+    const Stated x = RandomState(&rng, p);
+    Inputd u = UniformInput(0.2 + 0.8 * (trial % 10) / 10.0, 0.05 * std::sin(trial));
+    u.brake_torque_Nm[trial % 4] = 300.0;
+    Stated plain, once, kept;
+    VehicleOutputs<double> plain_out, once_out, kept_out;
+    Derivative(x, u, p, &plain, &plain_out);
+    Derivative(x, u, p, constants, &once, &once_out);
+    kept.fill(-1.0);
+    Derivative(x, u, p, constants, &kept, &kept_out, /*position_rates=*/false);
+    for (int i = 0; i < kStateSize; ++i) {
+      ASSERT_EQ(once[i], plain[i]) << kStateNames[i];
+      const bool position = i == kX || i == kY || i == kPsi;
+      ASSERT_EQ(kept[i], position ? -1.0 : plain[i]) << kStateNames[i];
+    }
+    EXPECT_EQ(once_out.ax_mps2, plain_out.ax_mps2);
+    EXPECT_EQ(kept_out.ay_mps2, plain_out.ay_mps2);
+  }
+}
+
 // The derivative of the right-hand side by ceres::Jet (the fitter's path) against central
 // differences, at 300 random states, for every state component and for the steering input.
 TEST(Dynamics, JetDerivativesMatchCentralDifferences) {
