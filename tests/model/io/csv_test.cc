@@ -155,16 +155,16 @@ TEST(FormatCsvNumberTest, TheBytesOfPrintf) {
     values.push_back(std::ldexp(static_cast<double>(bits >> 11) * 0x1p-53, -30 + i % 60) *
                      (i % 2 ? -1.0 : 1.0));
     values.push_back(std::round(static_cast<double>(bits % 2000000) - 1000000.0) / 1000.0);
-    // The cases AppendCsvNumber's short path must hand to std::to_chars (model/io/csv_cells.cc):
-    // ten-digit decimals ending in 5 (a rounding tie at nine digits) and their neighbours, and
+    // The hard cases of AppendCsvNumber's short path (model/io/csv_cells.cc), each with its
+    // neighbours: ten-digit decimals ending in 5 (a tie at nine digits, for std::to_chars) and
     // values just below a power of ten (nine nines, rounding up to the next exponent).
     const double tie = static_cast<double>(1000000000 + bits % 9000000000 / 10 * 10 + 5) *
                        std::pow(10.0, static_cast<int>(bits >> 58) - 40);
     const double power = std::pow(10.0, static_cast<int>(bits % 61) - 30);
-    for (const double v : {tie, power, power * 0.99999999949, power * 0.9999999995}) {
-      values.push_back(v);
-      values.push_back(std::nextafter(v, 0.0));
-      values.push_back(std::nextafter(v, L::infinity()));
+    for (const double near : {tie, power, power * 0.99999999949, power * 0.9999999995}) {
+      values.push_back(near);
+      values.push_back(std::nextafter(near, 0.0));
+      values.push_back(std::nextafter(near, L::infinity()));
     }
   }
   for (const double v : values) {
