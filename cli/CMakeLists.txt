@@ -56,6 +56,10 @@ target_link_options(yawlab PRIVATE -Wl,--as-needed)
 # whose runtimes expect the shared C++ runtime.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT YAWLAB_SANITIZE)
   target_link_options(yawlab PRIVATE -static-libstdc++ -static-libgcc)
+  # ... and not position-independent: as a PIE, each start relocated the runtime's vtables and
+  # tables (3 500 relocations, every page of them copied on write), 0.7 ms of it. The libraries
+  # and the verbs module keep their addresses randomised; the command's own code does not.
+  target_link_options(yawlab PRIVATE -no-pie)
 endif()
 # No build-tree RUNPATH: the libraries it names (MPI's folder, and an empty entry, the current
 # folder) are those of libraries --as-needed dropped, and the loader would search them for libc
