@@ -43,6 +43,9 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 std::string FormatCsvNumber(double value);
 // Appends FormatCsvNumber(value) to *out.
 void AppendCsvNumber(double value, std::string* out);
+// Writes FormatCsvNumber(value) at `out`, which has room for kMaxCsvNumberChars; returns its end.
+inline constexpr int kMaxCsvNumberChars = 24;
+char* WriteCsvNumber(double value, char* out);
 
 // Free text for a CSV cell: commas and line breaks become ';' (the readers split on every comma).
 std::string CsvText(std::string s);

@@ -36,7 +36,7 @@ bool Scale(double magnitude, int k, double* scaled) {
   return true;
 }
 
-// Writes "%.9g" of the finite, non-zero `value` to `buffer` (at least 24 chars); the length, or 0
+// Writes "%.9g" of the finite, non-zero `value` to `buffer` (at least 16 chars); the length, or 0
 // when the short path cannot decide the rounding (the caller then uses std::to_chars).
 size_t FormatShort(double value, char* buffer) {
   const double magnitude = std::fabs(value);
@@ -107,21 +107,23 @@ size_t FormatShort(double value, char* buffer) {
 
 }  // namespace
 
-void AppendCsvNumber(double value, std::string* out) {
-  if (std::isnan(value)) return;
-  char buffer[32];  // "%.9g" needs at most 16: -1.23456789e-308
-  size_t length = 0;
+char* WriteCsvNumber(double value, char* out) {
+  if (std::isnan(value)) return out;
   if (value == 0.0) {
-    out->append(std::signbit(value) ? "-0" : "0");
-    return;
+    if (std::signbit(value)) *out++ = '-';
+    *out++ = '0';
+    return out;
   }
-  if (std::isfinite(value)) length = FormatShort(value, buffer);
-  if (length == 0) {
-    const std::to_chars_result r =
-        std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, kDigits);
-    length = static_cast<size_t>(r.ptr - buffer);
-  }
-  out->append(buffer, length);
+  const size_t length = std::isfinite(value) ? FormatShort(value, out) : 0;
+  if (length > 0) return out + length;
+  // "%.9g" needs at most 16 chars: -1.23456789e-308.
+  return std::to_chars(out, out + kMaxCsvNumberChars, value, std::chars_format::general, kDigits)
+      .ptr;
+}
+
+void AppendCsvNumber(double value, std::string* out) {
+  char buffer[kMaxCsvNumberChars];
+  out->append(buffer, static_cast<size_t>(WriteCsvNumber(value, buffer) - buffer));
 }
 
 std::string FormatCsvNumber(double value) {
