@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 namespace yawlab {
 namespace {
@@ -34,40 +35,72 @@ void SyncDirectory(const std::string& dir) {
 
 }  // namespace
 
-void WriteFileAtomic(const std::string& path, const std::string& content, Durability durability) {
-  if (path.empty()) throw std::runtime_error("cannot write a file with an empty path");
+AtomicFileWriter::AtomicFileWriter(std::string path, Durability durability)
+    : path_(std::move(path)), durability_(durability) {
+  if (path_.empty()) throw std::runtime_error("cannot write a file with an empty path");
   // Unique per process and per call, so concurrent writers never share a temporary file.
   static std::atomic<unsigned long> counter{0};
-  const std::string temp =
-      path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  temp_ = path_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+  // An unnamed file in the target's folder where the file system has them: a process killed
+  // before the commit leaves nothing behind. Else (or on any error: the named open reports it)
+  // the named temporary file.
+  fd_ = ::open(DirectoryOf(path_).c_str(), O_TMPFILE | O_WRONLY | O_CLOEXEC, 0666);
+  if (fd_ >= 0) return;
+  fd_ = ::open(temp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd_ < 0) Throw("cannot write", path_, errno);
+  temp_exists_ = true;
+}
 
-  const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) Throw("cannot write", path, errno);
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  if (temp_exists_) ::unlink(temp_.c_str());
+}
 
-  // From here on every failure removes the temporary file before throwing.
-  auto fail = [&](int error, int open_fd) {
-    if (open_fd >= 0) ::close(open_fd);
-    ::unlink(temp.c_str());
-    Throw("cannot write", path, error);
-  };
+void AtomicFileWriter::Fail(int error) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (temp_exists_) ::unlink(temp_.c_str());
+  temp_exists_ = false;
+  Throw("cannot write", path_, error);
+}
 
-  const char* data = content.data();
-  size_t left = content.size();
-  while (left > 0) {
-    const ssize_t written = ::write(fd, data, left);
+void AtomicFileWriter::Write(const char* data, size_t size) {
+  if (fd_ < 0) throw std::logic_error("AtomicFileWriter::Write after Commit or a failure");
+  while (size > 0) {
+    const ssize_t written = ::write(fd_, data, size);
     if (written < 0) {
       if (errno == EINTR) continue;
-      fail(errno, fd);
+      Fail(errno);
     }
-    if (written == 0) fail(ENOSPC, fd);
+    if (written == 0) Fail(ENOSPC);
     data += written;
-    left -= static_cast<size_t>(written);
+    size -= static_cast<size_t>(written);
   }
-  const bool sync = durability == Durability::kSurvivesOsCrash;
-  if (sync && ::fsync(fd) != 0) fail(errno, fd);
-  if (::close(fd) != 0) fail(errno, -1);
-  if (::rename(temp.c_str(), path.c_str()) != 0) fail(errno, -1);
-  if (sync) SyncDirectory(DirectoryOf(path));
+}
+
+void AtomicFileWriter::Commit() {
+  if (fd_ < 0) throw std::logic_error("AtomicFileWriter::Commit twice or after a failure");
+  const bool sync = durability_ == Durability::kSurvivesOsCrash;
+  if (sync && ::fsync(fd_) != 0) Fail(errno);
+  if (!temp_exists_) {  // the unnamed file gets the temporary name (rename cannot take an fd)
+    const std::string self = "/proc/self/fd/" + std::to_string(fd_);
+    if (::linkat(AT_FDCWD, self.c_str(), AT_FDCWD, temp_.c_str(), AT_SYMLINK_FOLLOW) != 0) {
+      Fail(errno);
+    }
+    temp_exists_ = true;
+  }
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) Fail(errno);
+  if (::rename(temp_.c_str(), path_.c_str()) != 0) Fail(errno);
+  temp_exists_ = false;
+  if (sync) SyncDirectory(DirectoryOf(path_));
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content, Durability durability) {
+  AtomicFileWriter file(path, durability);
+  file.Write(content.data(), content.size());
+  file.Commit();
 }
 
 void EnsureDirectory(const std::string& dir) {

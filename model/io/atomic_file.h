@@ -2,6 +2,7 @@
 // old file or the complete new one, never half a file).
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace yawlab {
@@ -24,6 +25,31 @@ enum class Durability {
 // std::runtime_error names the path and the system's reason.
 void WriteFileAtomic(const std::string& path, const std::string& content,
                      Durability durability = Durability::kSurvivesOsCrash);
+
+// The same, for content written in pieces (without holding the whole file in memory): the
+// constructor creates the temporary file (unnamed, O_TMPFILE, where the file system allows: then
+// a process killed before the commit leaves nothing behind), Write appends to it, Commit names it
+// `path.tmp.<pid>.<n>` and renames it over `path`. A writer destroyed before its Commit (an
+// exception on the way) removes the temporary file and leaves `path` as it was. Every failure
+// throws as WriteFileAtomic does.
+class AtomicFileWriter {
+ public:
+  explicit AtomicFileWriter(std::string path, Durability durability = Durability::kSurvivesOsCrash);
+  ~AtomicFileWriter();
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+
+  void Write(const char* data, size_t size);
+  void Commit();
+
+ private:
+  [[noreturn]] void Fail(int error);  // removes the temporary file and throws
+
+  std::string path_, temp_;
+  Durability durability_;
+  int fd_ = -1;               // the temporary file, open until Commit
+  bool temp_exists_ = false;  // ... and not yet renamed or removed
+};
 
 // Creates directory `dir` and its missing parents (mkdir -p). Succeeds if it already exists;
 // throws std::runtime_error naming the path and the reason otherwise (e.g. a component is a file).

@@ -84,6 +84,29 @@ TEST_F(AtomicFileTest, WritesAndReplacesLeavingNoTemporaryFile) {
   }
 }
 
+// Written in pieces: the pieces in order once committed; before the commit, and when the writer
+// goes away uncommitted (an exception on the way), the old file and no temporary file.
+TEST_F(AtomicFileTest, AWriterInPiecesReplacesTheFileOnlyAtItsCommit) {
+  const std::string path = dir_ + "/trace.csv";
+  WriteFileAtomic(path, "old\n");
+  {
+    AtomicFileWriter abandoned(path, Durability::kSurvivesProcessCrash);
+    abandoned.Write("new", 3);
+    EXPECT_EQ(ReadAll(path), "old\n");
+  }
+  EXPECT_EQ(ReadAll(path), "old\n");
+  EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"trace.csv"});
+  for (const Durability durability : kDurabilities) {
+    AtomicFileWriter file(path, durability);
+    file.Write("a,b\n", 4);
+    file.Write("1,2\n", 4);
+    EXPECT_EQ(ReadAll(path), "old\n");
+    file.Commit();
+    EXPECT_EQ(ReadAll(path), "a,b\n1,2\n");
+    EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"trace.csv"});
+  }
+}
+
 TEST_F(AtomicFileTest, MissingDirectoryNamesThePath) {
   const std::string path = dir_ + "/no/such/dir/trace.csv";
   const std::string message = RuntimeErrorOf([&] { WriteFileAtomic(path, "x"); });
