@@ -156,8 +156,8 @@ BENCHMARK(BM_MsmcDefaultControllerSteps)->Unit(benchmark::kMillisecond);
 // run_ms), the verb in-process (cli::RunVerb, output written, its printing discarded:
 // in_process_ms) and the whole process (posix_spawn of the command, waited for: the benchmark's
 // time). process_over_run and process_over_in_process are ratios of the sums, measured in the
-// same loop. The output goes to a folder under /tmp (Arg 0) or under /dev/shm (Arg 1, memory: the
-// writes' fsync cost nothing).
+// same loop. The output goes to a folder under /tmp (Arg 0, the disk's file system) or under
+// /dev/shm (Arg 1, memory). docs/model.md, "Speed", has the figures and where the time goes.
 class NullBuffer : public std::streambuf {
  protected:
   int overflow(int c) override { return c; }

@@ -4,6 +4,7 @@
 #include "cli/args.h"
 #include "cli/commands.h"
 #include "cli/simulation_run.h"
+#include "model/io/atomic_file.h"
 #include "validation/plot.h"
 #include "validation/report.h"
 
@@ -32,14 +33,20 @@ int Simulate(const std::vector<std::string>& argv) {
     return 0;
   }
   const std::string vehicle = args.Get("vehicle", "");
-  const SimulationRun run = RunSimulationFiles(
+  SimulationRun run = LoadSimulationFiles(
       args.Get("scenario", DataDir() + "/scenarios/jturn_slippery.json"),
       args.Get("controller", "none"), args.Has("vehicle") ? std::optional(vehicle) : std::nullopt);
   const Scenario& scenario = run.scenario;
   const ControllerSpec& spec = run.controller;
   const SimulationResult& result = run.result;
   const std::string out_dir = args.Get("out", "results/" + scenario.name);
-  WriteRunOutputs(out_dir, result, scenario);
+  // The trace goes to trace.csv as it is recorded (validation/report.h TraceCsvWriter); the file
+  // appears with the commit, after the run, and metrics.json after it.
+  EnsureDirectory(out_dir);
+  TraceCsvWriter trace(out_dir + "/trace.csv");
+  RunLoadedSimulation(&run, &trace);
+  trace.Commit();
+  WriteMetricsFile(out_dir, result, scenario);
   std::cout << SummaryText(result, scenario);
   std::cout << "wrote " << out_dir << "/trace.csv, " << out_dir << "/metrics.json\n";
   if (args.Flag("plot")) {

@@ -25,4 +25,11 @@ SimulationRun RunSimulationFiles(const std::string& scenario_file,
                                  const std::string& controller_file,
                                  const std::optional<std::string>& vehicle_file);
 
+// The same in two steps: the files read (result still empty), then the run. With a trace sink the
+// trace rows go to it (SimulationOptions::trace_sink) and run->result.trace stays empty.
+SimulationRun LoadSimulationFiles(const std::string& scenario_file,
+                                  const std::string& controller_file,
+                                  const std::optional<std::string>& vehicle_file);
+void RunLoadedSimulation(SimulationRun* run, TraceSink* trace_sink = nullptr);
+
 }  // namespace yawlab::cli

@@ -75,7 +75,9 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   SimulationResult result;
   result.scenario_name = scenario.name;
   result.controller_name = controller->Name();
-  if (options.record_trace) result.trace.reserve(static_cast<size_t>(n_steps / log_every + 2));
+  if (options.record_trace && options.trace_sink == nullptr) {
+    result.trace.reserve(static_cast<size_t>(n_steps / log_every + 2));
+  }
 
   ReferenceModel reference(scenario.vehicle, options.reference_time_constant_s);
   ActuatorModel actuators(options.actuator_limits);
@@ -257,7 +259,11 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       row.y_m = x[kY];
       row.psi_rad = x[kPsi];
       row.diagnostics = diagnostics;
-      result.trace.push_back(row);
+      if (options.trace_sink != nullptr) {
+        options.trace_sink->Add(row);
+      } else {
+        result.trace.push_back(row);
+      }
     }
 
     MetricsSample sample{

@@ -59,9 +59,19 @@ class Driver {
   virtual DriverCommand Command(double t_s, const Stated& x) = 0;
 };
 
+// Takes a run's trace rows as they are recorded, instead of SimulationResult::trace
+// (SimulationOptions::trace_sink): `yawlab simulate` writes trace.csv so, without holding the
+// trace.
+class TraceSink {
+ public:
+  virtual ~TraceSink() = default;
+  virtual void Add(const TraceRow& row) = 0;
+};
+
 struct SimulationOptions {
   bool record_trace = true;
-  Driver* driver = nullptr;  // nullptr: the scenario's steering profile and drive torque
+  TraceSink* trace_sink = nullptr;  // with record_trace: the rows go here, result.trace stays empty
+  Driver* driver = nullptr;         // nullptr: the scenario's steering profile and drive torque
   ActuatorLimits actuator_limits;
   double reference_time_constant_s = 0.05;  // the scoring reference (docs/validation.md, "Metrics")
 };

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <vector>
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
@@ -13,28 +14,66 @@ namespace {
 nlohmann::json NumberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
+
+// The trace's header line, and the number of its columns.
+std::string TraceCsvHeader(size_t* columns) {
+  std::string header;
+  *columns = 0;
+  TraceRow().VisitColumns([&](const char* name, double) {
+    if ((*columns)++ > 0) header += ',';
+    header += name;
+  });
+  return header + '\n';
+}
+
+// Appends the CSV line of `row` to *out, formatted in *line (room for every column's cell).
+void AppendTraceCsvLine(const TraceRow& row, std::vector<char>* line, std::string* out) {
+  char* end = line->data();
+  row.VisitColumns([&](const char*, double value) {
+    end = WriteCsvNumber(value, end);
+    *end++ = ',';
+  });
+  end[-1] = '\n';  // the last comma
+  out->append(line->data(), static_cast<size_t>(end - line->data()));
+}
+
+std::vector<char> TraceCsvLineBuffer(size_t columns) {
+  return std::vector<char>(columns * (kMaxCsvNumberChars + 1));
+}
+
 }  // namespace
 
 std::string TraceCsv(const SimulationResult& result) {
   std::string out;
   if (result.trace.empty()) return out;
   size_t columns = 0;
-  result.trace.front().VisitColumns([&](const char* name, double) {
-    if (columns++ > 0) out += ',';
-    out += name;
-  });
-  out += '\n';
+  out = TraceCsvHeader(&columns);
   out.reserve(out.size() + result.trace.size() * columns * 12);  // about a cell's size
-  for (const TraceRow& row : result.trace) {
-    bool first = true;
-    row.VisitColumns([&](const char*, double value) {
-      if (!first) out += ',';
-      AppendCsvNumber(value, &out);
-      first = false;
-    });
-    out += '\n';
-  }
+  std::vector<char> line = TraceCsvLineBuffer(columns);
+  for (const TraceRow& row : result.trace) AppendTraceCsvLine(row, &line, &out);
   return out;
+}
+
+TraceCsvWriter::TraceCsvWriter(const std::string& path)
+    : file_(path, Durability::kSurvivesProcessCrash) {
+  chunk_.reserve(kChunk + 4096);
+}
+
+void TraceCsvWriter::Add(const TraceRow& row) {
+  if (line_.empty()) {  // the first row: the header first (none for an empty trace)
+    size_t columns = 0;
+    chunk_ = TraceCsvHeader(&columns);
+    line_ = TraceCsvLineBuffer(columns);
+  }
+  AppendTraceCsvLine(row, &line_, &chunk_);
+  if (chunk_.size() < kChunk) return;
+  file_.Write(chunk_.data(), chunk_.size());
+  chunk_.clear();
+}
+
+void TraceCsvWriter::Commit() {
+  file_.Write(chunk_.data(), chunk_.size());
+  file_.Commit();
 }
 
 nlohmann::json MetricsJson(const SimulationResult& result, const Scenario& scenario) {
@@ -83,13 +122,19 @@ std::string SummaryText(const SimulationResult& result, const Scenario& scenario
   return buf;
 }
 
+void WriteMetricsFile(const std::string& dir, const SimulationResult& result,
+                      const Scenario& scenario) {
+  WriteFileAtomic(dir + "/metrics.json", MetricsJson(result, scenario).dump(2) + "\n",
+                  Durability::kSurvivesProcessCrash);
+}
+
 void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
                      const Scenario& scenario) {
   EnsureDirectory(dir);
-  // Rewritten in milliseconds from the inputs: atomic, not fsync'ed (docs/file-formats.md).
-  WriteFileAtomic(dir + "/trace.csv", TraceCsv(result), Durability::kSurvivesProcessCrash);
-  WriteFileAtomic(dir + "/metrics.json", MetricsJson(result, scenario).dump(2) + "\n",
-                  Durability::kSurvivesProcessCrash);
+  TraceCsvWriter trace(dir + "/trace.csv");
+  for (const TraceRow& row : result.trace) trace.Add(row);
+  trace.Commit();
+  WriteMetricsFile(dir, result, scenario);
 }
 
 std::string FixedOrDash(double v, int digits) {
