@@ -97,6 +97,7 @@ TEST_F(AtomicFileTest, AWriterInPiecesReplacesTheFileOnlyAtItsCommit) {
   EXPECT_EQ(ReadAll(path), "old\n");
   EXPECT_EQ(ListDirectory(dir_), std::vector<std::string>{"trace.csv"});
   for (const Durability durability : kDurabilities) {
+    WriteFileAtomic(path, "old\n");
     AtomicFileWriter file(path, durability);
     file.Write("a,b\n", 4);
     file.Write("1,2\n", 4);
