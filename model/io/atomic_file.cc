@@ -92,7 +92,18 @@ void AtomicFileWriter::Commit() {
   const int fd = fd_;
   fd_ = -1;
   if (::close(fd) != 0) Fail(errno);
-  if (::rename(temp_.c_str(), path_.c_str()) != 0) Fail(errno);
+  // Without the fsyncs, a regular file is replaced by exchanging the two names (as atomic as a
+  // rename) and removing the old file, now under the temporary name. A rename over a file makes
+  // ext4 start writing the new one out at once (auto_da_alloc: it spares programs that do not
+  // fsync an empty file after an OS crash), 0.5 to 3 ms here; this write is not meant to survive
+  // an OS crash. Anything else (no file yet, a folder, a link, no RENAME_EXCHANGE): rename.
+  struct stat target;
+  if (!sync && ::lstat(path_.c_str(), &target) == 0 && S_ISREG(target.st_mode) &&
+      ::renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, path_.c_str(), RENAME_EXCHANGE) == 0) {
+    ::unlink(temp_.c_str());
+  } else if (::rename(temp_.c_str(), path_.c_str()) != 0) {
+    Fail(errno);
+  }
   temp_exists_ = false;
   if (sync) SyncDirectory(DirectoryOf(path_));
 }

@@ -13,8 +13,9 @@ enum class Durability {
   // ... and so does a crash of the operating system or a power cut: the file and its directory are
   // fsync'ed (a few ms on a disk). For results that cost long to compute (tune, fit, ...).
   kSurvivesOsCrash,
-  // No fsync: after an OS crash the new file may be empty or missing. For outputs rewritten in
-  // milliseconds from their inputs (`yawlab simulate`'s trace.csv and metrics.json).
+  // No fsync (and a file replaced by exchanging names, which ext4 does not flush as it does a
+  // rename over a file): after an OS crash the new file may be empty or missing. For outputs
+  // rewritten in milliseconds from their inputs (`yawlab simulate`'s trace.csv and metrics.json).
   kSurvivesProcessCrash,
 };
 
