@@ -1,4 +1,5 @@
-// Strict reading of numeric CSV tables (traces, steering tables, measured logs).
+// Strict reading of numeric CSV tables (traces, steering tables, measured logs), and the cells the
+// writers write (model/io/csv_cells.cc).
 //
 // A table is a header row of column names (units in the names, `t_s`, `steer_sw_deg`) followed by
 // rows of numbers, every row with exactly as many fields as the header. An empty cell means "no
@@ -42,6 +43,9 @@ CsvTable ParseCsvText(const std::string& text, const std::string& file,
 std::string FormatCsvNumber(double value);
 // Appends FormatCsvNumber(value) to *out.
 void AppendCsvNumber(double value, std::string* out);
+// Writes FormatCsvNumber(value) at `out`, which has room for kMaxCsvNumberChars; returns its end.
+inline constexpr int kMaxCsvNumberChars = 24;
+char* WriteCsvNumber(double value, char* out);
 
 // Free text for a CSV cell: commas and line breaks become ';' (the readers split on every comma).
 std::string CsvText(std::string s);
