@@ -35,9 +35,12 @@ double SpeedHolder::TorqueNm(double vx_mps, double dt_s) {
 void SteerAndSpeed::Reset(const Scenario& scenario) {
   speed_.Reset(scenario.vehicle, scenario.initial_speed_mps);
   steer_sw_deg_ = 0.0;
+  last_t_s_ = 0.0;
 }
 
-DriverCommand SteerAndSpeed::Command(double target_sw_deg, const Stated& x, double dt_s) {
+DriverCommand SteerAndSpeed::Command(double target_sw_deg, double t_s, const Stated& x) {
+  const double dt_s = std::max(0.0, t_s - last_t_s_);
+  last_t_s_ = t_s;
   const double blend = steer_lag_s_ > 0.0 ? 1.0 - std::exp(-dt_s / steer_lag_s_) : 1.0;
   steer_sw_deg_ += blend * (target_sw_deg - steer_sw_deg_);
   DriverCommand command;
@@ -151,14 +154,11 @@ void PreviewDriver::Reset(const Scenario& scenario) {
   wheelbase_m_ = scenario.vehicle.wheelbase_m();
   steering_ratio_ = scenario.vehicle.steering_ratio;
   output_.Reset(scenario);
-  last_t_s_ = 0.0;
   hint_ = -1;
   cg_offset_m_ = 0.0;
 }
 
 DriverCommand PreviewDriver::Command(double t_s, const Stated& x) {
-  const double dt = std::max(0.0, t_s - last_t_s_);
-  last_t_s_ = t_s;
   const double vx = x[kVx];
   const double course = x[kPsi] + std::atan2(x[kVy], vx);
   const double preview_m = std::max(config_.min_preview_m, vx * config_.preview_time_s);
@@ -179,7 +179,7 @@ DriverCommand PreviewDriver::Command(double t_s, const Stated& x) {
       config_.yaw_rate_gain_s * (vx * curvature_per_m - x[kR]);
   const double target_deg = std::clamp(delta_rad * steering_ratio_ * kRadToDeg,
                                        -config_.max_steer_sw_deg, config_.max_steer_sw_deg);
-  return output_.Command(target_deg, x, dt);
+  return output_.Command(target_deg, t_s, x);
 }
 
 }  // namespace yawlab

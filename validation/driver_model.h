@@ -87,8 +87,9 @@ class SteerAndSpeed {
         coast_from_x_m_(coast_from_x_m),
         speed_(speed) {}
   void Reset(const Scenario& scenario);
-  // The command for `target_sw_deg` in state x, `dt_s` after the previous one.
-  DriverCommand Command(double target_sw_deg, const Stated& x, double dt_s);
+  // The command for `target_sw_deg` in state x at time t_s (the lag and the speed holder advance
+  // by the time since the previous call).
+  DriverCommand Command(double target_sw_deg, double t_s, const Stated& x);
   double steer_sw_deg() const { return steer_sw_deg_; }  // the lagged steering wheel
 
  private:
@@ -97,6 +98,7 @@ class SteerAndSpeed {
   double coast_from_x_m_;
   SpeedHolder speed_;
   double steer_sw_deg_ = 0.0;
+  double last_t_s_ = 0.0;
 };
 
 // The scenario's steering profile (open loop) with the speed held at the scenario's initial speed.
@@ -179,7 +181,6 @@ class PreviewDriver final : public Driver {
   SteerAndSpeed output_;
   double wheelbase_m_ = 2.42;
   double steering_ratio_ = 20.0;
-  double last_t_s_ = 0.0;
   int hint_ = -1;
   double cg_offset_m_ = 0.0;
 };

@@ -121,15 +121,12 @@ void LqPreviewDriver::Reset(const Scenario& scenario) {
   output_.Reset(scenario);
   gains_ = DesignLqPreview(vehicle_, std::max(scenario.initial_speed_mps, 1.0), config_);
   target_sw_deg_ = 0.0;
-  last_t_s_ = 0.0;
   next_sample_t_s_ = 0.0;
   hint_ = -1;
   cg_offset_m_ = 0.0;
 }
 
 DriverCommand LqPreviewDriver::Command(double t_s, const Stated& x) {
-  const double dt = std::max(0.0, t_s - last_t_s_);
-  last_t_s_ = t_s;
   const double vx = x[kVx];
   const double ratio = vehicle_.steering_ratio;
   if (t_s >= next_sample_t_s_ - 1e-12) {
@@ -153,7 +150,7 @@ DriverCommand LqPreviewDriver::Command(double t_s, const Stated& x) {
     target_sw_deg_ =
         std::clamp(u * ratio * kRadToDeg, -config_.max_steer_sw_deg, config_.max_steer_sw_deg);
   }
-  return output_.Command(target_sw_deg_, x, dt);
+  return output_.Command(target_sw_deg_, t_s, x);
 }
 
 }  // namespace yawlab

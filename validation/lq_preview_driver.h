@@ -69,7 +69,6 @@ class LqPreviewDriver final : public Driver {
   VehicleParamsd vehicle_;
   LqPreviewGains gains_;
   double target_sw_deg_ = 0.0;
-  double last_t_s_ = 0.0;
   double next_sample_t_s_ = 0.0;
   int hint_ = -1;
   double cg_offset_m_ = 0.0;
