@@ -1,5 +1,6 @@
 #include "validation/comparison.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <set>
@@ -70,20 +71,26 @@ ComparisonResult RunComparison(const std::vector<Scenario>& scenarios,
 }
 
 std::string ComparisonTable(const ComparisonResult& result) {
+  // The name columns are as wide as their longest entry, at least 16 and 15 characters.
+  int sw = 16, cw = 15;
+  for (const ComparisonRun& r : result.runs) {
+    sw = std::max(sw, static_cast<int>(r.scenario.size()));
+    cw = std::max(cw, static_cast<int>(r.controller.size()));
+  }
+  const char* format = "%-*s %-*s %-9s %-8s %9s %10s %8s %10s %8s %7s\n";
   std::string out;
-  char line[256];
-  std::snprintf(line, sizeof line, "%-16s %-15s %-9s %-8s %9s %10s %8s %10s %8s %7s\n", "scenario",
-                "controller", "status", "verdict", "peak|b|", "r RMS err", "peak ay", "brake N*m*s",
-                "AFS r*s", "dv m/s");
+  char line[512];
+  std::snprintf(line, sizeof line, format, sw, "scenario", cw, "controller", "status", "verdict",
+                "peak|b|", "r RMS err", "peak ay", "brake N*m*s", "AFS r*s", "dv m/s");
   out += line;
-  std::snprintf(line, sizeof line, "%-16s %-15s %-9s %-8s %9s %10s %8s %10s %8s %7s\n", "", "", "",
-                "", "rad", "rad/s", "m/s^2", "", "", "");
+  std::snprintf(line, sizeof line, format, sw, "", cw, "", "", "", "rad", "rad/s", "m/s^2", "", "",
+                "");
   out += line;
   for (const ComparisonRun& r : result.runs) {
     const Metrics& m = r.metrics;
     std::snprintf(
-        line, sizeof line, "%-16s %-15s %-9s %-8s %9s %10s %8s %10s %8s %7s\n", r.scenario.c_str(),
-        r.controller.c_str(), RunStatusName(r.status), Verdict(r).c_str(),
+        line, sizeof line, format, sw, r.scenario.substr(0, 200).c_str(), cw,
+        r.controller.substr(0, 200).c_str(), RunStatusName(r.status), Verdict(r).c_str(),
         FixedOrDash(m.peak_abs_beta_rad, 4).c_str(),
         FixedOrDash(m.yaw_rate_rms_error_radps, 4).c_str(),
         FixedOrDash(m.peak_abs_ay_mps2, 2).c_str(), FixedOrDash(m.brake_effort_Nms, 0).c_str(),
