@@ -76,10 +76,11 @@ test-sanitize: deps
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
 
-# The paper's J-turn on the slippery road: uncontrolled, MAC, the paper's MSMC and the default MSMC.
+# The paper's J-turn on the slippery road: uncontrolled, MAC, the paper's MSMC, the MSMC tuned on
+# the paper's scenarios and the default MSMC (tuned to the standards).
 demo: build
 	./$(BUILD)/cli/yawlab compare --scenario data/scenarios/jturn_slippery.json \
-	  --controllers none,data/controllers/mac_default.json,data/controllers/msmc_paper.json,data/controllers/msmc_default.json \
+	  --controllers none,data/controllers/mac_default.json,data/controllers/msmc_paper.json,data/controllers/msmc_paper_tuned.json,data/controllers/msmc_default.json \
 	  --out results/demo
 
 # The interpreter CMake chose for the Python module (the one with numpy).

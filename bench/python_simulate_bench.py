@@ -5,13 +5,13 @@
         [--rounds 10] [--runs 3] [--bench build/bench/yawlab_bench] [--max-ratio 1.2]
 
 `make bench` runs it after the Google Benchmark programs. The closed-loop jturn_slippery with
-msmc_default, measured three ways:
+msmc_paper_tuned, measured three ways:
 
   python     yawlab.simulate(scenario=..., controller=...): the files read, the run, the trace
              converted to numpy arrays and metrics.json's content to a dict
   cpp        Google Benchmark (the --bench binary, same build, --benchmark_format=json):
-             BM_ClosedLoopJTurnSlipperyMsmcDefault (files read once, the run alone: the
-             in-process run) and BM_SimulateFilesJTurnSlipperyMsmcDefault (the files read
+             BM_ClosedLoopJTurnSlipperyMsmcPaperTuned (files read once, the run alone: the
+             in-process run) and BM_SimulateFilesJTurnSlipperyMsmcPaperTuned (the files read
              every run, as `yawlab simulate` and yawlab.simulate do)
   cpp part   the module's C++ part alone (_core.run_simulation_only), timed from Python,
              interleaved with the python calls: what the conversion to Python costs
@@ -21,7 +21,7 @@ Python calls of each kind, so that a change in the machine's load hits both side
 are wall and CPU time (Google Benchmark's cpu_time; time.thread_time() of the calling thread,
 which runs the C++ with the GIL released). The limit is checked on CPU time, what a run costs
 (on a shared machine the wall time of both sides grows with the other load): the median over
-the rounds of python / BM_ClosedLoopJTurnSlipperyMsmcDefault, each the round's medians. Prints
+the rounds of python / BM_ClosedLoopJTurnSlipperyMsmcPaperTuned, each the round's medians. Prints
 the medians of all samples and the ratios; exits 1 when that ratio exceeds --max-ratio.
 """
 import argparse
@@ -35,8 +35,8 @@ import time
 import yawlab
 from yawlab import _core
 
-CLOSED_LOOP = "BM_ClosedLoopJTurnSlipperyMsmcDefault"
-FROM_FILES = "BM_SimulateFilesJTurnSlipperyMsmcDefault"
+CLOSED_LOOP = "BM_ClosedLoopJTurnSlipperyMsmcPaperTuned"
+FROM_FILES = "BM_SimulateFilesJTurnSlipperyMsmcPaperTuned"
 
 
 def cpp_round(binary, repetitions):
@@ -81,7 +81,7 @@ def main():
     args = parser.parse_args()
     data = yawlab.data_dir()
     scenario = os.path.join(data, "scenarios", "jturn_slippery.json")
-    controller = os.path.join(data, "controllers", "msmc_default.json")
+    controller = os.path.join(data, "controllers", "msmc_paper_tuned.json")
 
     def python_call():
         return yawlab.simulate(scenario=scenario, controller=controller)
@@ -112,7 +112,7 @@ def main():
             ("_core.run_simulation_only (its C++ part)", median_pair(samples["part"]))]
     python = rows[0][1]
 
-    print(f"closed-loop jturn_slippery with msmc_default: medians over {args.rounds} rounds of "
+    print(f"closed-loop jturn_slippery with msmc_paper_tuned: medians over {args.rounds} rounds of "
           f"{args.runs} C++ repetitions and {args.runs * 3} Python calls")
     print(f"  {'':62} {'wall':>8} {'CPU':>8}")
     for name, (wall, cpu) in rows:

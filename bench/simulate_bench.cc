@@ -87,10 +87,11 @@ void BM_OpenLoopJTurnSlippery(benchmark::State& state) {
 }
 BENCHMARK(BM_OpenLoopJTurnSlippery)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
-// The same run closed loop with the shipped default MSMC (observer, slip controller) at 1 ms.
-void BM_ClosedLoopJTurnSlipperyMsmcDefault(benchmark::State& state) {
+// The same run closed loop with msmc_paper_tuned (AFS, brakes, observer, slip controller), 1 ms.
+void BM_ClosedLoopJTurnSlipperyMsmcPaperTuned(benchmark::State& state) {
   const Scenario& s = JTurnSlippery();
-  const ControllerSpec spec = LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_default.json");
+  const ControllerSpec spec =
+      LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json");
   SimulationOptions o;
   o.record_trace = true;
   o.actuator_limits = spec.limits;
@@ -100,26 +101,27 @@ void BM_ClosedLoopJTurnSlipperyMsmcDefault(benchmark::State& state) {
     benchmark::DoNotOptimize(r.metrics.peak_abs_beta_rad);
   }
 }
-BENCHMARK(BM_ClosedLoopJTurnSlipperyMsmcDefault)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ClosedLoopJTurnSlipperyMsmcPaperTuned)->Unit(benchmark::kMillisecond);
 
 // The same closed-loop run from its files, as `yawlab simulate` and yawlab.simulate run it
 // (cli/simulation_run.h: scenario, vehicle and controller files read every time), without writing
 // anything. bench/python_simulate_bench.py compares yawlab.simulate with this and the one above.
-void BM_SimulateFilesJTurnSlipperyMsmcDefault(benchmark::State& state) {
+void BM_SimulateFilesJTurnSlipperyMsmcPaperTuned(benchmark::State& state) {
   for (auto _ : state) {
     const cli::SimulationRun run =
         cli::RunSimulationFiles(YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json",
-                                YAWLAB_DATA_DIR "/controllers/msmc_default.json", std::nullopt);
+                                YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json", std::nullopt);
     benchmark::DoNotOptimize(run.result.metrics.peak_abs_beta_rad);
   }
 }
-BENCHMARK(BM_SimulateFilesJTurnSlipperyMsmcDefault)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SimulateFilesJTurnSlipperyMsmcPaperTuned)->Unit(benchmark::kMillisecond);
 
-// The controller alone: 8000 samples of the default MSMC on the measurements of the closed-loop
+// The controller alone: 8000 samples of msmc_paper_tuned on the measurements of the closed-loop
 // run (recorded once), so its share of the closed-loop time can be stated.
-void BM_MsmcDefaultControllerSteps(benchmark::State& state) {
+void BM_MsmcPaperTunedControllerSteps(benchmark::State& state) {
   const Scenario& s = JTurnSlippery();
-  const ControllerSpec spec = LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_default.json");
+  const ControllerSpec spec =
+      LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json");
   // Record the measurements the controller saw.
   class Recorder final : public Controller {
    public:
@@ -149,9 +151,9 @@ void BM_MsmcDefaultControllerSteps(benchmark::State& state) {
     }
   }
 }
-BENCHMARK(BM_MsmcDefaultControllerSteps)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MsmcPaperTunedControllerSteps)->Unit(benchmark::kMillisecond);
 
-// `yawlab simulate` of jturn_slippery closed loop (the default MSMC), trace.csv and metrics.json
+// `yawlab simulate` of jturn_slippery closed loop (msmc_paper_tuned), trace.csv and metrics.json
 // written, three ways in each iteration: the run alone in-process (files read, nothing written:
 // run_ms), the verb in-process (cli::RunVerb, output written, its printing discarded:
 // in_process_ms) and the whole process (posix_spawn of the command, waited for: the benchmark's
@@ -190,7 +192,7 @@ void BM_SimulateProcessVsInProcess(benchmark::State& state) {
     return;
   }
   const std::string scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json";
-  const std::string controller = YAWLAB_DATA_DIR "/controllers/msmc_default.json";
+  const std::string controller = YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json";
   const std::vector<std::string> verb_args = {"--scenario", scenario, "--controller",
                                               controller,   "--out",  dir + "/in_process"};
   std::vector<std::string> process_args = {YAWLAB_BINARY, "simulate",      "--scenario",

@@ -1,5 +1,5 @@
 // Speed of one tuning evaluation: the three paper scenarios on the eight corners of
-// data/uncertainty/paper_corners.json (24 closed-loop runs of the default MSMC), on one thread and
+// data/uncertainty/paper_corners.json (24 closed-loop runs of msmc_paper_tuned), on one thread and
 // on two. 1000 of these are a `yawlab tune` run.
 #include <benchmark/benchmark.h>
 
@@ -19,7 +19,8 @@ void BM_TuneEvaluationPaperScenariosEightCorners(benchmark::State& state) {
   const CostFunction cost(scenarios,
                           LoadUncertaintySet(YAWLAB_DATA_DIR "/uncertainty/paper_corners.json"),
                           CostWeights(), static_cast<int>(state.range(0)));
-  const ControllerSpec spec = LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_default.json");
+  const ControllerSpec spec =
+      LoadControllerSpec(YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json");
   for (auto _ : state) {
     const CostTerms c = cost.Evaluate(spec);
     benchmark::DoNotOptimize(c.total);

@@ -15,8 +15,8 @@ const char kCompareHelp[] =
     "Runs every controller on every scenario and writes, under DIR (default results/compare):\n"
     "<scenario>/<controller>/{trace.csv,metrics.json}, <scenario>/*.png (all controllers\n"
     "overlaid), comparison.md, comparison.csv and report.md.\n"
-    "Defaults: the paper's three scenarios; none, mac_default, msmc_paper, msmc_default,\n"
-    "msmc_afs_only, msmc_dyc_only from DATA/controllers.\n"
+    "Defaults: the paper's three scenarios; none, mac_default, msmc_paper, msmc_paper_tuned,\n"
+    "msmc_afs_only, msmc_dyc_only (its ablations) and msmc_default from DATA/controllers.\n"
     "--vehicle FILE replaces every scenario's nominal vehicle (plant factors still apply).\n";
 }  // namespace
 
@@ -34,8 +34,8 @@ int Compare(const std::vector<std::string>& argv) {
                                         "/scenarios/jturn_slippery.json," + data +
                                         "/scenarios/jturn_ice_entry.json";
   std::string default_controllers = "none";
-  for (const char* c :
-       {"mac_default", "msmc_paper", "msmc_default", "msmc_afs_only", "msmc_dyc_only"}) {
+  for (const char* c : {"mac_default", "msmc_paper", "msmc_paper_tuned", "msmc_afs_only",
+                        "msmc_dyc_only", "msmc_default"}) {
     default_controllers += "," + data + "/controllers/" + c + ".json";
   }
   std::vector<Scenario> scenarios;

@@ -13,11 +13,12 @@ namespace yawlab::cli {
 namespace {
 const char kSuiteHelp[] =
     "usage: yawlab suite [--controller FILE|none] [--out DIR] [--base FILE] [--jobs N]\n"
-    "                    [--vehicle FILE] [--driver preview|lq_preview] [--no-plots]\n"
+    "                    [--vehicle FILE] [--driver lq_preview|preview] [--no-plots]\n"
     "Runs, for the controller and for the uncontrolled car (none): the paper's three scenarios\n"
     "(as `yawlab compare`), FMVSS 126 sine with dwell (slowly increasing steer for A, then the\n"
     "amplitude series both ways), ISO 3888-1 and ISO 3888-2 (highest entry speed passed on\n"
-    "mu = 1.0 and 0.6, preview driver), ISO 7401 step steer and the ISO 4138 understeer gradient.\n"
+    "mu = 1.0 and 0.6, LQ preview driver), ISO 7401 step steer and the ISO 4138 understeer "
+    "gradient.\n"
     "Writes DIR/report.md (every table, the PNG plots linked, the command that reproduces it)\n"
     "with the CSV tables and traces under DIR/{paper,fmvss126,iso3888,iso7401}.\n"
     "Defaults: --controller DATA/controllers/msmc_default.json, --out results/suite,\n"
@@ -25,8 +26,8 @@ const char kSuiteHelp[] =
     "tests), --jobs = the number of hardware threads. The output is the same whatever --jobs.\n"
     "--vehicle FILE replaces the nominal vehicle of every scenario and standard test (their\n"
     "plant factors still apply).\n"
-    "--driver: who drives ISO 3888: preview (the default: the single-point preview driver on the\n"
-    "lane-centre line) or lq_preview (the LQ preview tracker on the smoothest line).\n"
+    "--driver: who drives ISO 3888: lq_preview (the default: the LQ preview tracker on the\n"
+    "smoothest line) or preview (the single-point preview driver on the lane-centre line).\n"
     "Exit status: 0 when the report is written (whatever the verdicts), 1 if a run diverged,\n"
     "2 on bad usage or input.\n";
 }  // namespace
@@ -49,7 +50,7 @@ int Suite(const std::vector<std::string>& argv) {
   options.base_scenario = args.Get("base", "");
   options.vehicle_file = args.Get("vehicle", "");
   options.plots = !args.Flag("no-plots");
-  const std::string driver = args.Get("driver", "preview");
+  const std::string driver = args.Get("driver", "lq_preview");
   LaneChangeDriver driver_kind;
   if (!ParseLaneChangeDriver(driver, &driver_kind)) {
     throw UsageError("--driver needs preview or lq_preview, got '" + driver + "'");
@@ -75,7 +76,7 @@ int Suite(const std::vector<std::string>& argv) {
       "./build/cli/yawlab suite --controller " + options.controller + " --out " + options.out_dir;
   if (!options.base_scenario.empty()) options.command_line += " --base " + options.base_scenario;
   if (!options.vehicle_file.empty()) options.command_line += " --vehicle " + options.vehicle_file;
-  if (driver_kind != LaneChangeDriver::kPreview) options.command_line += " --driver " + driver;
+  if (driver_kind != LaneChangeDriver::kLqPreview) options.command_line += " --driver " + driver;
   if (!options.plots) options.command_line += " --no-plots";
 
   const SuiteResult result = RunSuite(options);

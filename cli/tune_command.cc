@@ -31,7 +31,7 @@ const char kTuneHelp[] =
     "The file is rewritten atomically at every improvement: Ctrl-C or the time budget leave the\n"
     "best point so far. --require-verified adds the sliding-condition bounds K >= K_min of\n"
     "`yawlab verify` (sampled states, no trajectories) as constraints.\n"
-    "Defaults: controller DATA/controllers/msmc_default.json, the paper's three scenarios,\n"
+    "Defaults: controller DATA/controllers/msmc_paper_tuned.json, the paper's three scenarios,\n"
     "uncertainty DATA/uncertainty/paper_corners.json, GN_ISRES+LN_BOBYQA, 1000 evaluations,\n"
     "seed 1, jobs = all cores; weights yaw_rate_rms=1, sideslip_violation=1, brake_effort=0.05,\n"
     "afs_effort=0.05, chattering=0.05, speed_loss=0.05 (tuning/cost.h: each term normalised).\n"
@@ -177,7 +177,7 @@ int Tune(const std::vector<std::string>& argv) {
   if (args.Has("spec")) return TuneSpec(args, options, jobs, data);
 
   const ControllerSpec start =
-      LoadControllerSpec(args.Get("controller", data + "/controllers/msmc_default.json"));
+      LoadControllerSpec(args.Get("controller", data + "/controllers/msmc_paper_tuned.json"));
   std::vector<Scenario> scenarios;
   for (const std::string& f :
        SplitList(args.Get("scenarios", data + "/scenarios/dlc_gravel.json," + data +

@@ -18,7 +18,7 @@
 //                             optional max_amplitude_deg, default 300 as in the standard: a
 //                             smaller one ends the series there, for quick tests only),
 //                           iso3888: [{part: 1 | 2, mu: friction}, ...] (highest entry speed),
-//                           iso3888_driver: "preview" (default) | "lq_preview" (who drives
+//                           iso3888_driver: "lq_preview" (default) | "preview" (who drives
 //                             them: validation/iso3888.h, LaneChangeDriver),
 //                           iso7401: {} (step steer at 4 m/s^2, the uncontrolled car's angle)}}
 //                        a name in standard_tests other than these is an error naming it
@@ -111,7 +111,7 @@ struct DesignSpec {
   bool fmvss126 = false;
   double fmvss126_max_amplitude_deg = 300.0;
   std::vector<Iso3888Case> iso3888;
-  LaneChangeDriver iso3888_driver = LaneChangeDriver::kPreview;
+  LaneChangeDriver iso3888_driver = LaneChangeDriver::kLqPreview;
   bool iso7401 = false;
   CostWeights weights;
   DesignRequirements requirements;

@@ -143,8 +143,8 @@ struct ConeCheck {
 ConeCheck CheckCones(const Track& track, const std::vector<TraceRow>& trace,
                      const VehicleParamsd& vehicle, const BodyGeometry& body);
 
-// Who drives the lane changes: the single-point preview driver along the lane-centre line (the
-// default), or the LQ preview tracker (validation/lq_preview_driver.h) along the smoothest line.
+// Who drives the lane changes: the LQ preview tracker (validation/lq_preview_driver.h) along the
+// smoothest line (the default), or the single-point preview driver along the lane-centre line.
 enum class LaneChangeDriver { kPreview, kLqPreview };
 const char* LaneChangeDriverName(LaneChangeDriver driver);  // "preview", "lq_preview"
 // The driver of that name; false for an unknown one.
@@ -154,15 +154,16 @@ struct LaneChangeConfig {
   double run_up_m = 30.0;
   double exit_m = 60.0;  // path beyond the track; the run ends when the car is half-way into it
   LaneOffsetConvention convention = LaneOffsetConvention::kRightBoundaries;
-  LaneChangeDriver driver_kind = LaneChangeDriver::kPreview;
+  LaneChangeDriver driver_kind = LaneChangeDriver::kLqPreview;
   PreviewDriverConfig driver;
   LqPreviewDriverConfig lq_driver;
-  DriverLine line;
+  DriverLine line;  // set for the driver by UseDriver (the constructor: the default driver's)
   double log_dt_s = 0.005;
   double min_speed_kmh = 40.0;
   double max_speed_kmh = 140.0;
   double coarse_step_kmh = 5.0;  // the grid of the speed search
   double resolution_kmh = 1.0;   // its refinement above the highest passing grid speed
+  LaneChangeConfig() { UseDriver(driver_kind); }
   // Sets driver_kind and the line that driver follows (line.smoothest for the LQ tracker).
   void UseDriver(LaneChangeDriver driver);
 };

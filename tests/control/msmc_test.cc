@@ -233,10 +233,37 @@ TEST(PhasePlane, TheVehicleBoundaryPassesThroughTheRearAxlesPeakSlipAngle) {
   EXPECT_NEAR(1.0 / dry.beta_dot_coefficient_s, 0.88, 0.01);
 }
 
-// Issue acceptance 1 and 2, with the shipped default and the observer's beta.
-TEST(MsmcDefault, KeepsTheJTurnOnTheSlipperyRoadWithinTheAcceptanceFigures) {
+// The default (the standards tune) on the shipped paper scenarios, whose plant is the paper's
+// perturbed one, with its friction estimated: the standards problem's sideslip limits (0.08 and
+// 0.075 rad), and no spin when the road turns to ice mid-turn (15 deg). Measured 0.053, 0.060 and
+// 0.253 rad; the uncontrolled car spins in all three.
+TEST(MsmcDefault, KeepsThePaperScenariosSideslipLimitsWithoutReadingTheRoadsFriction) {
   const ControllerSpec spec =
       LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json");
+  ASSERT_EQ(spec.msmc.friction.source, FrictionSource::kEstimated);
+  ASSERT_FALSE(spec.msmc.use_true_beta);
+  SimulationOptions o;
+  o.actuator_limits = spec.limits;
+  const struct {
+    const char* scenario;
+    double limit_rad;
+  } cases[] = {
+      {"jturn_slippery", 0.08}, {"dlc_gravel", 0.075}, {"jturn_ice_entry", 15 * kDegToRad}};
+  for (const auto& c : cases) {
+    const auto ctl = MakeController(spec);
+    const SimulationResult r = Simulate(Shipped(c.scenario), ctl.get(), o);
+    EXPECT_EQ(r.status, RunStatus::kCompleted) << c.scenario;
+    EXPECT_FALSE(r.metrics.spun) << c.scenario;
+    EXPECT_LT(r.metrics.peak_abs_beta_rad, c.limit_rad) << c.scenario;
+    const auto none = MakeController(LoadControllerSpec("none"));
+    EXPECT_TRUE(Simulate(Shipped(c.scenario), none.get(), o).metrics.spun) << c.scenario;
+  }
+}
+
+// The first issue's acceptance 1 and 2, with the paper-tuned MSMC and the observer's beta.
+TEST(MsmcPaperTuned, KeepsTheJTurnOnTheSlipperyRoadWithinTheAcceptanceFigures) {
+  const ControllerSpec spec =
+      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_paper_tuned.json");
   ASSERT_FALSE(spec.msmc.use_true_beta);
   SimulationOptions o;
   o.actuator_limits = spec.limits;

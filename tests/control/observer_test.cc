@@ -22,7 +22,7 @@ EstimationError ObserverError(const std::string& scenario, const SensorModel& se
   Scenario s = LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/" + scenario + ".json");
   s.sensors = sensors;
   const ControllerSpec spec =
-      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json");
+      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_paper_tuned.json");
   SimulationOptions o;
   o.actuator_limits = spec.limits;
   const auto controller = MakeController(spec);

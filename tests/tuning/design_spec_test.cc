@@ -83,13 +83,13 @@ TEST(DesignSpec, TheIso3888MarginIsOneNumberOrOnePerPart) {
   EXPECT_DOUBLE_EQ(s.requirements.Iso3888MarginKmh(2), -1.0);
 }
 
-TEST(DesignSpec, TheLaneChangeDriverIsThePreviewDriverUnlessNamed) {
+TEST(DesignSpec, TheLaneChangeDriverIsTheLqPreviewDriverUnlessNamed) {
   nlohmann::json j = TinySpec();
   EXPECT_EQ(LoadDesignSpec(Write("driver_default", j), kData).iso3888_driver,
-            LaneChangeDriver::kPreview);
-  j["evaluation"]["standard_tests"]["iso3888_driver"] = "lq_preview";
-  EXPECT_EQ(LoadDesignSpec(Write("driver_lq", j), kData).iso3888_driver,
             LaneChangeDriver::kLqPreview);
+  j["evaluation"]["standard_tests"]["iso3888_driver"] = "preview";
+  EXPECT_EQ(LoadDesignSpec(Write("driver_preview", j), kData).iso3888_driver,
+            LaneChangeDriver::kPreview);
 }
 
 TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {

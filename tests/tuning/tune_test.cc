@@ -26,7 +26,7 @@ CostFunction SmallProblem(int jobs) {
 }
 
 ControllerSpec BadStart() {
-  ControllerSpec spec = LoadControllerSpec(Data("controllers/msmc_default.json"));
+  ControllerSpec spec = LoadControllerSpec(Data("controllers/msmc_paper_tuned.json"));
   spec.msmc.k2_radps2 = 0.3;  // far too weak a yaw-rate loop
   spec.msmc.phi2_radps = 0.2;
   return spec;

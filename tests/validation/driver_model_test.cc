@@ -109,7 +109,7 @@ TEST(PreviewDriver, FollowsAStraightPathFromAnOffset) {
 // R = 100 m at 60 km/h (ay = 2.8 m/s^2), steady offset over the last 5 s of 20 s. With the
 // Ackermann-only feed-forward the uncontrolled paper car, which oversteers (U = -1.3 deg/g),
 // settles inside the circle by about L_p^2 / 2 times the curvature it gets in excess: bound
-// 0.35 m (measured 0.31 m). The default MSMC makes the car steer like its neutral reference:
+// 0.35 m (measured 0.31 m). The paper-tuned MSMC makes the car steer like its neutral reference:
 // bound 0.05 m. Given the car's own gradient in the feed-forward, the uncontrolled car stays
 // within 0.05 m too.
 TEST(PreviewDriver, FollowsAConstantRadiusPathWithASmallSteadyOffset) {
@@ -120,7 +120,7 @@ TEST(PreviewDriver, FollowsAConstantRadiusPathWithASmallSteadyOffset) {
   };
   const double u_none = -1.31 / (180.0 / kPi) / 9.81;  // ISO 4138 of the uncontrolled car
   for (const Case& k :
-       {Case{"none", 0.0, 0.35}, Case{"msmc_default", 0.0, 0.05}, Case{"none", u_none, 0.05}}) {
+       {Case{"none", 0.0, 0.35}, Case{"msmc_paper_tuned", 0.0, 0.05}, Case{"none", u_none, 0.05}}) {
     Scenario s = Base();
     s.initial_speed_mps = 60.0 / 3.6;
     s.duration_s = 20.0;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "model/io/scenario_io.h"
@@ -205,17 +206,18 @@ TEST(Iso3888Pass, StoppingAfterTheTrackEndPassesStoppingBeforeItFails) {
   EXPECT_FALSE(LaneChangePassed(RunStatus::kCompleted, hit, false));
 }
 
-// The uncontrolled car spins at 80 km/h in the double lane change, inside the track: the spin is
-// timed before the end, whatever it hit.
+// Driven by the preview driver on the lane-centre line, the uncontrolled car spins at 80 km/h in
+// the double lane change, inside the track: the spin is timed before the end, whatever it hit.
 TEST(Iso3888Pass, ASpinInsideTheTrackIsASpinBeforeTheEnd) {
-  const LaneChangeRun r =
-      RunLaneChange(Base(), LoadControllerSpec("none"), Iso3888Part::kDoubleLaneChange, 80.0,
-                    LaneChangeConfig(), false);
+  LaneChangeConfig preview;
+  preview.UseDriver(LaneChangeDriver::kPreview);
+  EXPECT_FALSE(preview.line.smoothest);
+  const LaneChangeRun r = RunLaneChange(Base(), LoadControllerSpec("none"),
+                                        Iso3888Part::kDoubleLaneChange, 80.0, preview, false);
   EXPECT_TRUE(r.spun_before_end);
   EXPECT_FALSE(r.passed);
-  const LaneChangeRun slow =
-      RunLaneChange(Base(), LoadControllerSpec("none"), Iso3888Part::kDoubleLaneChange, 40.0,
-                    LaneChangeConfig(), false);
+  const LaneChangeRun slow = RunLaneChange(Base(), LoadControllerSpec("none"),
+                                           Iso3888Part::kDoubleLaneChange, 40.0, preview, false);
   EXPECT_FALSE(slow.spun_before_end);
   EXPECT_TRUE(slow.passed);
 }
@@ -326,8 +328,8 @@ TEST(Iso3888Run, SlowRunsPassFastRunsFailAndTheProceduresDiffer) {
 TEST(Iso3888Run, WithTheLqDriverTheObstacleAvoidanceLimitIsTheCarsStability) {
   const Scenario base = Base();
   const ControllerSpec none = LoadControllerSpec("none");
-  LaneChangeConfig c;
-  c.UseDriver(LaneChangeDriver::kLqPreview);
+  const LaneChangeConfig c;  // the default driver
+  EXPECT_EQ(c.driver_kind, LaneChangeDriver::kLqPreview);
   EXPECT_TRUE(c.line.smoothest);
   const LaneChangeRun pass =
       RunLaneChange(base, none, Iso3888Part::kObstacleAvoidance, 50.0, c, false);
@@ -342,6 +344,39 @@ TEST(Iso3888Run, WithTheLqDriverTheObstacleAvoidanceLimitIsTheCarsStability) {
   EXPECT_TRUE(ParseLaneChangeDriver("lq_preview", &parsed));
   EXPECT_EQ(parsed, LaneChangeDriver::kLqPreview);
   EXPECT_FALSE(ParseLaneChangeDriver("lq-preview", &parsed));
+}
+
+// The AFS and the driver close a loop of their own. msmc_standards set to track the car's own
+// linear response keeps the driver steering after ISO 3888-1 at 80 km/h on mu 1.0, a speed every
+// car passes: beyond x = 160 m, on the straight exit, the AFS swings at its 40 deg/s rate limit and
+// the driver by about +-100 deg (measured steering-wheel RMS 74 deg; the bare car 0.9 deg). With
+// an AFS ten times faster there is no cycle (1.1 deg): the rate limit's phase lag makes it.
+TEST(Iso3888Run, ARateLimitedAfsCyclesWithTheLqDriverAfterTheCourse) {
+  const Scenario base = Base();
+  const LaneChangeConfig c;
+  const auto steering_rms_after_the_course = [&](const ControllerSpec& spec) {
+    const LaneChangeRun r =
+        RunLaneChange(base, spec, Iso3888Part::kDoubleLaneChange, 80.0, c, true);
+    EXPECT_TRUE(r.passed) << spec.name;
+    double sum = 0.0;
+    int n = 0;
+    for (const TraceRow& row : r.trace) {
+      if (row.x_m <= 160.0) continue;
+      sum += row.steer_sw_deg * row.steer_sw_deg;
+      ++n;
+    }
+    EXPECT_GT(n, 100) << spec.name;
+    return std::sqrt(sum / std::max(n, 1));
+  };
+  ControllerSpec own_reference =
+      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_standards.json");
+  own_reference.msmc.reference_bicycle_dynamics = true;
+  own_reference.msmc.reference_roll_steer = true;
+  EXPECT_GT(steering_rms_after_the_course(own_reference), 30.0);
+  EXPECT_LT(steering_rms_after_the_course(LoadControllerSpec("none")), 5.0);
+  ControllerSpec fast_afs = own_reference;
+  fast_afs.limits.afs_rate_max_radps *= 10.0;
+  EXPECT_LT(steering_rms_after_the_course(fast_afs), 5.0);
 }
 
 }  // namespace

@@ -139,7 +139,7 @@ TEST(Iso7401Run, StepSteerOfTheSimulatedCarReachesItsTargetAy) {
   const Scenario base =
       LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/standard/base_80kmh_mu1.json");
   const ControllerSpec spec =
-      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json");
+      LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_paper_tuned.json");
   Iso7401Config c;
   const Iso7401Result r = RunStepSteerAtTargetAy(base, spec, 20.0, c, false);
   ASSERT_EQ(r.status, RunStatus::kCompleted);

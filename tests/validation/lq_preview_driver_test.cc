@@ -87,9 +87,9 @@ TEST(LqPreviewDriver, SettlesOnAStraightPathFromAnOffset) {
 
 // A right-hand arc of R = 150 m through 20 deg, between straights, at 60 km/h (ay = 1.9 m/s^2):
 // the driver previews the bend and holds the uncontrolled car (an oversteering car, which its model
-// knows through the roll steer) within 0.05 m of it throughout. With the default MSMC, which halves
-// the car's yaw-rate gain (its neutral-steer reference), the driver's model of the bare car is off
-// and the offset grows (measured 0.058 m): bound 0.1 m.
+// knows through the roll steer) within 0.05 m of it throughout. With the paper-tuned MSMC, which
+// halves the car's yaw-rate gain (its neutral-steer reference), the driver's model of the bare car
+// is off and the offset grows (measured 0.058 m): bound 0.1 m.
 TEST(LqPreviewDriver, FollowsABendWithinFiveCentimetres) {
   constexpr double kRadius = 150.0, kArc = 20.0 * 3.14159265358979323846 / 180.0;
   std::vector<double> x, y;
@@ -107,7 +107,7 @@ TEST(LqPreviewDriver, FollowsABendWithinFiveCentimetres) {
     y.push_back(y_end + d * std::sin(kArc));
   }
   const Path path(x, y);
-  for (const char* name : {"none", "msmc_default"}) {
+  for (const char* name : {"none", "msmc_paper_tuned"}) {
     double offset_m = 0.0;
     const SimulationResult r = DriveAlong(path, name, 60.0 / 3.6, 9.0, &offset_m);
     ASSERT_EQ(r.status, RunStatus::kCompleted) << name;
@@ -124,8 +124,8 @@ TEST(LqPreviewDriver, FollowsABendWithinFiveCentimetres) {
 // R = 100 m at 60 km/h (ay = 2.8 m/s^2), the whole circle after a 30 m lead-in (the driver works
 // in path coordinates, whatever the path's direction): over the last 5 s of 20 s the uncontrolled
 // car's CG stays within 0.03 m of the circle (the preview driver, with its Ackermann-only
-// feed-forward, settles 0.31 m inside it). With the default MSMC the driver's model is off as in
-// the bend, and the tracker has no integral action: measured 0.081 m, bound 0.1 m.
+// feed-forward, settles 0.31 m inside it). With the paper-tuned MSMC the driver's model is off as
+// in the bend, and the tracker has no integral action: measured 0.081 m, bound 0.1 m.
 TEST(LqPreviewDriver, HoldsAConstantRadiusWithinThreeCentimetres) {
   constexpr double kRadius = 100.0;
   std::vector<double> x, y;
@@ -138,7 +138,7 @@ TEST(LqPreviewDriver, HoldsAConstantRadiusWithinThreeCentimetres) {
     y.push_back(kRadius * (1.0 - std::cos(th)));
   }
   const Path path(x, y);
-  for (const char* name : {"none", "msmc_default"}) {
+  for (const char* name : {"none", "msmc_paper_tuned"}) {
     double offset_m = 0.0;
     const SimulationResult r = DriveAlong(path, name, 60.0 / 3.6, 20.0, &offset_m);
     ASSERT_EQ(r.status, RunStatus::kCompleted) << name;
