@@ -22,6 +22,7 @@
 #include "model/io/json_reader.h"
 #include "model/units.h"
 #include "tuning/fit_inputs.h"
+#include "tuning/fit_integrate.h"
 #include "tuning/fit_internal.h"
 #include "tuning/fit_problem.h"
 #include "tuning/fit_quality.h"
@@ -39,137 +40,6 @@ constexpr double kPoorRelativeStd = 0.10;       // warn above this relative stan
 constexpr double kNullSpaceWeight = 0.01;       // a parameter "in the null space" above this
 // Covariance (DENSE_SVD): rank-deficient when sigma_min / sigma_max < sqrt(this).
 constexpr double kMinReciprocalConditionNumber = 1e-14;
-
-template <class T>
-T ChannelValue(int channel, const State<T>& x, const VehicleOutputs<T>& out) {
-  using std::atan2;
-  switch (ChannelAt(channel)) {
-    case FitChannel::kYawRate:
-      return x[kR];
-    case FitChannel::kAy:
-      return out.ay_mps2;
-    case FitChannel::kBeta:
-      return atan2(x[kVy], x[kVx]);
-    case FitChannel::kRoll:
-      return x[kPhi];
-    case FitChannel::kOmegaFl:
-    case FitChannel::kOmegaFr:
-    case FitChannel::kOmegaRl:
-    case FitChannel::kOmegaRr:
-      return x[kOmega + (channel - static_cast<int>(FitChannel::kOmegaFl))];
-    case FitChannel::kVx:
-      return x[kVx];
-    case FitChannel::kAx:
-      return out.ax_mps2;
-  }
-  return T(0.0);
-}
-
-template <class T>
-State<T> StateFromZ(const PreparedTrace& tr, int row, const T* z) {
-  State<T> x;
-  x.fill(T(0.0));
-  if (!tr.torques) x[kVx] = T(tr.trace->vx_mps[row]);
-  for (int j = 0; j < tr.ns(); ++j) x[tr.slots[j].index] = z[j] * T(tr.slots[j].scale);
-  return x;
-}
-
-std::vector<double> ZFromState(const PreparedTrace& tr, const Stated& x) {
-  std::vector<double> z(tr.ns());
-  for (int j = 0; j < tr.ns(); ++j) z[j] = x[tr.slots[j].index] / tr.slots[j].scale;
-  return z;
-}
-
-// Integrates `x` (the state at row `first`) through rows first..last of the trace: the model's
-// Derivative on the trace's inputs, RK4 at the interval's sub-steps. Calls on_row(k, x, outputs)
-// at rows first..last-1, and at `last` too if `evaluate_last`. False if the state turns
-// non-finite. The same code on double (simulations) and on ceres::Jet (derivatives).
-template <class T, class OnRow>
-bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p_in, const T& mu_value,
-                   int first, int last, bool evaluate_last, State<T>* x, OnRow&& on_row) {
-  const FitTrace& f = *tr.trace;
-  const T steer_scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p_in.steering_ratio;
-  VehicleParams<T> p_scaled;
-  if (tr.wheel_inertia_scale != 1.0) {
-    p_scaled = p_in;
-    p_scaled.wheel_inertia_kgm2 *= T(tr.wheel_inertia_scale);
-  }
-  const VehicleParams<T>& p = tr.wheel_inertia_scale != 1.0 ? p_scaled : p_in;
-  Input<T> u;
-  State<T> k1;
-  VehicleOutputs<T> out;
-  double s0 = 0, s1 = 0, t0 = 0, inv_dt = 0, dvx = 0;
-  std::array<double, kNumWheels> b0{}, b1{};
-  const auto set_inputs = [&](double t_s) {
-    const double frac = (t_s - t0) * inv_dt;
-    u.delta_rw_rad = tr.steer_delay
-                         ? steer_scale * DelayedSteer(f.t_s, f.steer, t_s, p.steering_delay_s)
-                         : steer_scale * T(s0 + frac * (s1 - s0));
-    if (tr.torques) {
-      for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(b0[i] + frac * (b1[i] - b0[i]));
-    }
-  };
-  const auto finish = [&](State<T>* d) {
-    if (!tr.torques) (*d)[kVx] = T(dvx);  // prescribed speed
-    (*d)[kX] = T(0.0);
-    (*d)[kY] = T(0.0);
-    (*d)[kPsi] = T(0.0);
-  };
-  // Prescribed speed: the drive and brake torques the measured speed implies (fit_inputs.h).
-  const auto set_torques = [&](const State<T>& s) {
-    if (!tr.torques) {
-      PrescribedSpeedTorques(s, tr.steer_lag ? s[kSteerLag] : u.delta_rw_rad, dvx, p, tr.brakes,
-                             &u);
-    }
-  };
-  const auto rhs = [&](const T& t, const State<T>& s, State<T>* d) {
-    set_inputs(ToDouble(t));
-    set_torques(s);
-    Derivative(s, u, p, d);
-    finish(d);
-  };
-  for (int k = first; k <= last; ++k) {
-    const bool step = k < last;
-    if (!step && !evaluate_last) break;
-    const T mu = tr.mu_from_column ? T(f.mu[k]) : mu_value;
-    for (T& m : u.mu) m = mu;
-    t0 = f.t_s[k];
-    s0 = f.steer[k];
-    s1 = step ? f.steer[k + 1] : s0;
-    inv_dt = step ? 1.0 / (f.t_s[k + 1] - t0) : 0.0;
-    if (tr.torques) {
-      for (int i = 0; i < kNumWheels; ++i) {
-        b0[i] = f.brake_Nm[i][k];
-        b1[i] = step ? f.brake_Nm[i][k + 1] : b0[i];
-      }
-    }
-    // (At the last row: the last interval's slope, for the implied torques.)
-    dvx = tr.torques ? 0.0 : (step ? tr.dvx[k] : (k > 0 ? tr.dvx[k - 1] : 0.0));
-    set_inputs(t0);
-    set_torques(*x);
-    Derivative(*x, u, p, &k1, &out);
-    finish(&k1);
-    on_row(k, *x, out);
-    if (!step) break;
-    const int n = tr.substeps[k];
-    const double h = (f.t_s[k + 1] - t0) / n;
-    for (int j = 0; j < n; ++j) {
-      const T tj(t0 + j * h);
-      if (j == 0) {
-        Rk4StepFromK1(rhs, tj, T(h), k1, x);
-      } else {
-        Rk4Step(rhs, tj, T(h), x);
-      }
-      for (int i = 0; i < kNumWheels; ++i) {
-        if ((*x)[kOmega + i] < T(0.0)) (*x)[kOmega + i] = T(0.0);  // as the simulator
-      }
-    }
-  }
-  for (const T& v : *x) {
-    if (!std::isfinite(ToDouble(v))) return false;
-  }
-  return true;
-}
 
 // Simulates a whole trace on double from x0; fills the channel values per row (NaN once
 // diverged) and, if `states` is not null, the state at every row.
