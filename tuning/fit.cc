@@ -93,28 +93,9 @@ Stated GuessState(const PreparedTrace& tr, const VehicleParamsd& p, double mu, i
     x[kVy] = f.vy_mps[row];
   }
   if (std::isfinite(measured(FitChannel::kRoll))) x[kPhi] = measured(FitChannel::kRoll);
-  Inputd u;
-  const double scale = f.steer_is_road_wheel ? 1.0 : kPi / 180.0 / p.steering_ratio;
-  u.delta_rw_rad = (tr.steer_delay ? DelayedSteer(f.t_s, f.steer, f.t_s[row], p.steering_delay_s)
-                                   : f.steer[row]) *
-                   scale;
-  x[kSteerLag] = u.delta_rw_rad;  // the actuator settled
-  for (double& m : u.mu) m = tr.mu_from_column ? f.mu[row] : mu;
-  if (tr.torques) {
-    for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = f.brake_Nm[i][row];
-  }
-  Stated d;
-  VehicleOutputs<double> out;
-  for (int pass = 0; pass < 3; ++pass) {
-    Derivative(x, u, p, &d, &out);
-    for (int i = 0; i < kNumWheels; ++i) {
-      x[kFs + i] = out.wheel[i].lateral_force_ss_N;
-      const double w = measured(ChannelAt(static_cast<int>(FitChannel::kOmegaFl) + i));
-      x[kOmega + i] = std::isfinite(w) ? w : out.wheel[i].wheel_speed_mps / p.wheel_radius_m;
-    }
-    x[kAxF] = out.ax_mps2;
-    x[kAyF] = out.ay_mps2;
-  }
+  const Inputd u = RowInputs(tr, p, mu, row);
+  x[kSteerLag] = u.delta_rw_rad;                                  // the actuator settled
+  RelaxFastStates(tr, p, u, row, FirstRelaxedStates(false), &x);  // every fast state
   for (double v : x) {
     if (!std::isfinite(v)) return InitialState(p, std::max(vx, 1.0));
   }
@@ -141,7 +122,9 @@ class SegmentFunctor {
     const VehicleParams<T> p = model_->Params(blocks[0], &mu);
     const int first = tr.segment_start[segment_];
     const int last_row = tr.segment_start[segment_ + 1];
-    State<T> x = StateFromZ(tr, first, blocks[1]);
+    // The first segment starts from its slow states, the fast ones relaxed (FirstState).
+    State<T> x = segment_ == 0 ? FirstState(tr, p, mu, blocks[1])
+                               : StateFromZ(tr, tr.slots, first, blocks[1]);
     int r = 0;
     const auto on_row = [&](int k, const State<T>& s, const VehicleOutputs<T>& out) {
       for (size_t c = 0; c < tr.channels.size(); ++c) {
@@ -174,7 +157,10 @@ class SegmentFunctor {
 class SegmentCost final : public ceres::CostFunction {
  public:
   SegmentCost(const FitModel* model, const PreparedTrace* trace, int segment)
-      : model_(model), n_theta_(static_cast<int>(model->free.size())), n_state_(trace->ns()) {
+      : model_(model),
+        n_theta_(static_cast<int>(model->free.size())),
+        n_state_(segment == 0 ? trace->ns_first() : trace->ns()),
+        n_next_(trace->ns()) {
     auto* functor = new SegmentFunctor(model, trace, segment);
     num_measurements_ = functor->num_measurements();
     has_next_ = !functor->last();
@@ -185,7 +171,7 @@ class SegmentCost final : public ceres::CostFunction {
     inner_->SetNumResiduals(residuals);
     mutable_parameter_block_sizes()->push_back(n_theta_);
     mutable_parameter_block_sizes()->push_back(n_state_);
-    if (has_next_) mutable_parameter_block_sizes()->push_back(n_state_);
+    if (has_next_) mutable_parameter_block_sizes()->push_back(n_next_);
     set_num_residuals(residuals);
   }
 
@@ -203,10 +189,10 @@ class SegmentCost final : public ceres::CostFunction {
     if (!has_next_) return true;
     const double* z_next = parameters[2];
     const double w = 1.0 / model_->continuity_tolerance;
-    for (int j = 0; j < n_state_; ++j) residuals[num_measurements_ + j] -= z_next[j] * w;
+    for (int j = 0; j < n_next_; ++j) residuals[num_measurements_ + j] -= z_next[j] * w;
     if (jacobians != nullptr && jacobians[2] != nullptr) {
-      std::fill(jacobians[2], jacobians[2] + num_residuals() * n_state_, 0.0);
-      for (int j = 0; j < n_state_; ++j) jacobians[2][(num_measurements_ + j) * n_state_ + j] = -w;
+      std::fill(jacobians[2], jacobians[2] + num_residuals() * n_next_, 0.0);
+      for (int j = 0; j < n_next_; ++j) jacobians[2][(num_measurements_ + j) * n_next_ + j] = -w;
     }
     return true;
   }
@@ -216,6 +202,10 @@ class SegmentCost final : public ceres::CostFunction {
  private:
   // The smallest Jet that carries every derivative in one pass (more than 32 takes passes).
   static std::unique_ptr<ceres::DynamicCostFunction> MakeInner(SegmentFunctor* f, int active) {
+    if (active <= 8)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 8>>(f);
+    if (active <= 12)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 12>>(f);
     if (active <= 16)
       return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 16>>(f);
     if (active <= 20)
@@ -227,7 +217,8 @@ class SegmentCost final : public ceres::CostFunction {
 
   const FitModel* model_;
   int n_theta_;
-  int n_state_;
+  int n_state_;  // z_k: the first segment's slow states, or every state that evolves
+  int n_next_;   // z_{k+1}
   int num_measurements_ = 0;
   bool has_next_ = false;
   std::unique_ptr<ceres::DynamicCostFunction> inner_;
@@ -346,7 +337,7 @@ void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParam
       for (double v : states[row]) finite = finite && std::isfinite(v);
       const Stated xs =
           s == 0 ? x0 : (finite ? states[row] : GuessState(*tr, model.base, start_mu, row));
-      zs.push_back(ZFromState(*tr, xs));
+      zs.push_back(ZFromState(s == 0 ? tr->first_slots : tr->slots, xs));
     }
     z_guess.push_back(zs.front());
     z.push_back(zs);
@@ -381,8 +372,8 @@ void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParam
       b.id = problem->AddResidualBlock(cost, nullptr, b.parameters);
       blocks.push_back(b);
     }
-    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(tr.ns(), tr.ns()) / kPriorSigma;
-    Eigen::VectorXd centre = Eigen::Map<const Eigen::VectorXd>(z_guess[t].data(), tr.ns());
+    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(tr.ns_first(), tr.ns_first()) / kPriorSigma;
+    Eigen::VectorXd centre = Eigen::Map<const Eigen::VectorXd>(z_guess[t].data(), tr.ns_first());
     auto* prior = new ceres::NormalPrior(a, centre);
     Block b;
     b.cost = prior;
@@ -436,7 +427,7 @@ void FitProblem::Impl::Covariance(FitResult* result) {
   double ssq = 0;
   for (double e : normalized) ssq += e * e;
   int dof = static_cast<int>(normalized.size()) - n;
-  for (const auto& tr : traces) dof -= tr->ns();
+  for (const auto& tr : traces) dof -= tr->ns_first();
   result->reduced_chi_square = dof > 0 ? ssq / dof : kNaN;
   result->covariance_scale = 1.0;
   if (any_estimated && model.huber && !normalized.empty()) {
@@ -702,7 +693,8 @@ FitResult FitProblem::Solve() {
                                 ": the simulation with the start parameters diverged");
     }
     if (result.solved) {
-      const Stated x0 = StateFromZ(tr, 0, m.z[t][0].data());
+      const Stated x0 =
+          FirstState(tr, result.vehicle, result.friction_coefficient, m.z[t][0].data());
       if (!SimulateTrace(tr, result.vehicle, result.friction_coefficient, x0, &curves.after,
                          nullptr)) {
         result.warnings.push_back(tr.trace->file +

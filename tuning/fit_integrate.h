@@ -1,7 +1,7 @@
 // The fit's integration, templated like the model (double for simulations, ceres::Jet for
 // derivatives): a trace's rows stepped by the one RK4 on the one Derivative (IntegrateRows), the
-// channel values the residuals compare, and a segment start's state from its unknowns.
-// Internal: tuning/fit.cc only.
+// channel values the residuals compare, and a segment start's state from its unknowns (the first
+// segment's fast states relaxed, RelaxFastStates). Internal: tuning/fit.cc only.
 #pragma once
 
 #include <algorithm>
@@ -46,19 +46,78 @@ T ChannelValue(int channel, const State<T>& x, const VehicleOutputs<T>& out) {
   return T(0.0);
 }
 
+// The state at row `row` from the unknowns z over `slots` (the other states 0; in
+// prescribed-speed mode vx is the measured speed).
 template <class T>
-State<T> StateFromZ(const PreparedTrace& tr, int row, const T* z) {
+State<T> StateFromZ(const PreparedTrace& tr, const std::vector<StateSlot>& slots, int row,
+                    const T* z) {
   State<T> x;
   x.fill(T(0.0));
   if (!tr.torques) x[kVx] = T(tr.trace->vx_mps[row]);
-  for (int j = 0; j < tr.ns(); ++j) x[tr.slots[j].index] = z[j] * T(tr.slots[j].scale);
+  for (size_t j = 0; j < slots.size(); ++j) x[slots[j].index] = z[j] * T(slots[j].scale);
   return x;
 }
 
-inline std::vector<double> ZFromState(const PreparedTrace& tr, const Stated& x) {
-  std::vector<double> z(tr.ns());
-  for (int j = 0; j < tr.ns(); ++j) z[j] = x[tr.slots[j].index] / tr.slots[j].scale;
+inline std::vector<double> ZFromState(const std::vector<StateSlot>& slots, const Stated& x) {
+  std::vector<double> z(slots.size());
+  for (size_t j = 0; j < slots.size(); ++j) z[j] = x[slots[j].index] / slots[j].scale;
   return z;
+}
+
+// The inputs at row `row` for relaxing the fast states: the (delayed) steering, the friction and,
+// in torque mode, the brake torques; in prescribed-speed mode no torque (free rolling).
+template <class T>
+Input<T> RowInputs(const PreparedTrace& tr, const VehicleParams<T>& p, const T& mu, int row) {
+  const FitTrace& f = *tr.trace;
+  const T scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p.steering_ratio;
+  Input<T> u;
+  u.delta_rw_rad =
+      scale * (tr.steer_delay ? DelayedSteer(f.t_s, f.steer, f.t_s[row], p.steering_delay_s)
+                              : T(f.steer[row]));
+  for (T& m : u.mu) m = tr.mu_from_column ? T(f.mu[row]) : mu;
+  if (tr.torques) {
+    for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(f.brake_Nm[i][row]);
+  }
+  return u;
+}
+
+// Sets the fast states listed in `relax` (state indices) to the model's steady values at the
+// other states and the inputs `u` (three passes): a lagged lateral tire force to its
+// steady Dugoff force, a filtered acceleration to the acceleration, a wheel spin to free rolling
+// (or its measured speed). They settle within tens of milliseconds (relaxation length / speed,
+// the 0.02 s filter, the wheel spin), so a log's first row has them settled.
+template <class T>
+void RelaxFastStates(const PreparedTrace& tr, const VehicleParams<T>& p, const Input<T>& u, int row,
+                     const std::vector<int>& relax, State<T>* x) {
+  const FitTrace& f = *tr.trace;
+  State<T> d;
+  VehicleOutputs<T> out;
+  const auto relaxed = [&](int index) {
+    return std::find(relax.begin(), relax.end(), index) != relax.end();
+  };
+  for (int pass = 0; pass < 3; ++pass) {
+    Derivative(*x, u, p, &d, &out);
+    for (int i = 0; i < kNumWheels; ++i) {
+      if (relaxed(kFs + i)) (*x)[kFs + i] = out.wheel[i].lateral_force_ss_N;
+      if (relaxed(kOmega + i)) {
+        const std::vector<double>& w = f.measured[static_cast<int>(FitChannel::kOmegaFl) + i];
+        (*x)[kOmega + i] = !w.empty() && std::isfinite(w[row])
+                               ? T(w[row])
+                               : out.wheel[i].wheel_speed_mps / p.wheel_radius_m;
+      }
+    }
+    if (relaxed(kAxF)) (*x)[kAxF] = out.ax_mps2;
+    if (relaxed(kAyF)) (*x)[kAyF] = out.ay_mps2;
+  }
+}
+
+// The first row's state of a trace from its unknowns z (PreparedTrace::first_slots), with the
+// other fast states (PreparedTrace::first_relaxed) relaxed at the parameters p.
+template <class T>
+State<T> FirstState(const PreparedTrace& tr, const VehicleParams<T>& p, const T& mu, const T* z) {
+  State<T> x = StateFromZ(tr, tr.first_slots, 0, z);
+  RelaxFastStates(tr, p, RowInputs(tr, p, mu, 0), 0, tr.first_relaxed, &x);
+  return x;
 }
 
 // Integrates `x` (the state at row `first`) through rows first..last of the trace: the model's

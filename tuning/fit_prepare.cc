@@ -37,6 +37,17 @@ std::vector<StateSlot> FreeStates(bool torques, bool steer_lag) {
   return slots;
 }
 
+std::vector<int> FirstRelaxedStates(bool torques) {
+  std::vector<int> relaxed;
+  if (!torques) {
+    for (int i = 0; i < kNumWheels; ++i) relaxed.push_back(kOmega + i);
+  }
+  for (int i = 0; i < kNumWheels; ++i) relaxed.push_back(kFs + i);
+  relaxed.push_back(kAxF);
+  relaxed.push_back(kAyF);
+  return relaxed;
+}
+
 FreeParameter MakeFreeParameter(const std::string& name, const VehicleParamsd& start,
                                 double start_mu) {
   FreeParameter fp;
@@ -186,6 +197,13 @@ PreparedTrace PrepareTrace(const FitTrace& f, int index, const FitOptions& optio
   tr.steer_delay = active("steering_delay_s", start.steering_delay_s);
   tr.steer_lag = active("steering_lag_time_constant_s", start.steering_lag_time_constant_s);
   tr.slots = FreeStates(tr.torques, tr.steer_lag);
+  tr.first_relaxed = FirstRelaxedStates(tr.torques);
+  for (const StateSlot& slot : tr.slots) {
+    if (std::find(tr.first_relaxed.begin(), tr.first_relaxed.end(), slot.index) ==
+        tr.first_relaxed.end()) {
+      tr.first_slots.push_back(slot);
+    }
+  }
   tr.brakes = options.prescribed_brakes;
   if (!tr.torques) {
     // The wheel spin's eigenvalue C_lambda*R_w^2/(I_w*v) at the slowest row: at most 1/h

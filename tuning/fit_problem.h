@@ -28,6 +28,9 @@ struct StateSlot {
 // unknown; with the steering actuator's lag in play, its state (the lagged road-wheel angle) is
 // one.
 std::vector<StateSlot> FreeStates(bool torques, bool steer_lag);
+// The fast states a trace's first row starts relaxed (not unknowns): the lagged lateral tire
+// forces and the filtered accelerations, and in prescribed-speed mode the wheel spins.
+std::vector<int> FirstRelaxedStates(bool torques);
 
 // ---------------------------------------------------------------------------------------------
 // The free parameters and the model every cost function shares.
@@ -89,14 +92,16 @@ struct PreparedTrace {
   std::vector<int> channels;  // FitChannel values the residuals compare
   std::vector<double> sigma;  // per `channels` entry
   std::vector<bool> sigma_given;
-  std::vector<int> valid;          // per `channels` entry: rows with a measurement
-  std::vector<int> substeps;       // per row interval
-  std::vector<double> dvx;         // per row interval: prescribed vx slope
-  std::vector<int> segment_start;  // N + 1 rows; the last is the final row
-  std::vector<StateSlot> slots;
-  bool steer_delay = false;  // the steering actuator's delay is free or non-zero
-  bool steer_lag = false;    // ... and its lag
-  bool brakes = true;        // prescribed speed: FitOptions::prescribed_brakes
+  std::vector<int> valid;              // per `channels` entry: rows with a measurement
+  std::vector<int> substeps;           // per row interval
+  std::vector<double> dvx;             // per row interval: prescribed vx slope
+  std::vector<int> segment_start;      // N + 1 rows; the last is the final row
+  std::vector<StateSlot> slots;        // a later segment's start: every state that evolves
+  std::vector<StateSlot> first_slots;  // the first segment's start: the slow states only
+  std::vector<int> first_relaxed;      // ... the others, relaxed (fit_integrate.h FirstState)
+  bool steer_delay = false;            // the steering actuator's delay is free or non-zero
+  bool steer_lag = false;              // ... and its lag
+  bool brakes = true;                  // prescribed speed: FitOptions::prescribed_brakes
   // Prescribed speed: the wheels' spin inertia is multiplied by this (>= 1) so that the stiff spin
   // dynamics stay stable at the RK4 sub-step (PrepareTrace); the torques the speed implies use the
   // same inertia, so the slip each wheel settles at is unchanged.
@@ -104,6 +109,7 @@ struct PreparedTrace {
   int rows() const { return static_cast<int>(trace->t_s.size()); }
   int segments() const { return static_cast<int>(segment_start.size()) - 1; }
   int ns() const { return static_cast<int>(slots.size()); }
+  int ns_first() const { return static_cast<int>(first_slots.size()); }
   // Residual rows of segment s: [first, end) (the last segment includes the final row).
   int SegmentEnd(int s) const { return s + 1 == segments() ? rows() : segment_start[s + 1]; }
   int MeasurementResiduals(int s) const {
