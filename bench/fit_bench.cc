@@ -11,6 +11,7 @@
 
 #include "model/io/vehicle_io.h"
 #include "tests/tuning/av21_fit_options.h"
+#include "tests/tuning/av21_peer.h"
 #include "tuning/fit.h"
 
 namespace yawlab {
@@ -52,16 +53,25 @@ void BM_FitChirpSegments(benchmark::State& state) {
 BENCHMARK(BM_FitChirpSegments)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The AV-21 worked example (docs/fit.md): one 60 s window at 25 Hz, the axles' stiffnesses and the
-// steering delay free, 10 ms steps (issue target: <= 5 s wall on two cores).
+// steering delay free, 10 ms steps (issue target: <= 5 s wall on two cores). Argument 0:
+// putnam_30_90s, 1: putnam_300_360s, 2: its 22.5-52.5 s piece (time re-based), the slowest fit of
+// docs/fit.md's pieces before the first segment's fast states started relaxed (50 iterations).
 void BM_FitAv21(benchmark::State& state) {
   static const VehicleParamsd car = LoadVehicle(YAWLAB_DATA_DIR "/vehicles/av21.json");
-  const FitTrace trace =
+  FitTrace trace =
       LoadFitTrace(std::string(YAWLAB_DATA_DIR "/traces/av21/") +
                    (state.range(0) == 0 ? "putnam_30_90s" : "putnam_300_360s") + ".csv");
+  if (state.range(0) == 2) trace = PieceOf(trace, 563, 750);  // rows at 25 Hz: 22.5 s, 30 s
   const FitOptions options = Av21FitOptions();
-  for (auto _ : state) benchmark::DoNotOptimize(FitVehicle({trace}, car, options).final_cost);
+  FitResult result;
+  for (auto _ : state) {
+    result = FitVehicle({trace}, car, options);
+    benchmark::DoNotOptimize(result.final_cost);
+  }
+  state.counters["iterations"] = result.iterations;
+  state.counters["converged"] = result.converged ? 1 : 0;
 }
-BENCHMARK(BM_FitAv21)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FitAv21)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace yawlab

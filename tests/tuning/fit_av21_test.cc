@@ -60,21 +60,24 @@ TEST(Av21, YawlabFitIsNoWorseThanTheLinearBicyclePeerOnEachWindow) {
   }
 }
 
-// Windows that are not shipped: the 30 s pieces of each window starting at 0, 15 and 30 s (rows
-// cut here, time re-based), the six the first try failed on two of (docs/fit.md). The
-// gate may refuse a piece's fit (on putnam_30_90s 30-60 s the steering delay is not determined);
-// the NRMSE must still be no worse than the peer's.
+// Windows that are not shipped: the 30 s pieces of each window starting at 0, 15, 22.5 and 30 s
+// (rows cut here, time re-based), among them the six the first try failed on two of
+// (docs/fit.md). The gate may refuse a piece's fit (on putnam_30_90s 30-60 s the steering delay
+// is not determined); the NRMSE must still be no worse than the peer's, and the solver must
+// converge within its 50 iterations (before the first segment's fast states started relaxed,
+// putnam_300_360s 22.5-52.5 s and 30-60 s ran out of iterations: docs/fit.md, "Speed").
 TEST(Av21, YawlabFitIsNoWorseThanTheLinearBicyclePeerOnThirtySecondPieces) {
   const VehicleParamsd start = LoadVehicle(kDataDir + "/vehicles/av21.json");
   for (const char* window : kWindows) {
     const FitTrace trace = LoadFitTrace(kDataDir + "/traces/av21/" + window + ".csv");
     const double rate_hz = (trace.t_s.size() - 1) / trace.duration_s();  // 25 Hz
-    for (const double from_s : {0.0, 15.0, 30.0}) {
+    for (const double from_s : {0.0, 15.0, 22.5, 30.0}) {
       const FitTrace piece = PieceOf(trace, static_cast<size_t>(std::lround(from_s * rate_hz)),
                                      static_cast<size_t>(std::lround(30.0 * rate_hz)));
-      ExpectNoWorseThanThePeer(
-          piece, start,
-          std::string(window) + " from " + std::to_string(static_cast<int>(from_s)) + " s");
+      char label[64];
+      std::snprintf(label, sizeof label, "%s from %g s", window, from_s);
+      const FitResult r = ExpectNoWorseThanThePeer(piece, start, label);
+      EXPECT_TRUE(r.converged) << label << ": " << r.iterations << " iterations, " << r.termination;
     }
   }
 }
