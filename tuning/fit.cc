@@ -255,6 +255,7 @@ struct FitProblem::Impl {
 
   void Build(const std::vector<FitTrace>& in, const VehicleParamsd& start, const FitOptions& o);
   void Covariance(FitResult* result);
+  void Curves(FitResult* result) const;
 };
 
 void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParamsd& start,
@@ -530,6 +531,56 @@ void FitProblem::Impl::Covariance(FitResult* result) {
   }
 }
 
+// The free simulations of every trace: before (start parameters, guessed state) and after
+// (fitted, fitted state), with each channel's quality.
+void FitProblem::Impl::Curves(FitResult* result) const {
+  for (size_t t = 0; t < traces.size(); ++t) {
+    const PreparedTrace& tr = *traces[t];
+    FitCurves curves;
+    curves.file = tr.trace->file;
+    curves.t_s = tr.trace->t_s;
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      const bool used = std::find(tr.channels.begin(), tr.channels.end(), c) != tr.channels.end();
+      if (used) curves.measured[c] = tr.trace->measured[c];
+    }
+    curves.before = before[t];
+    if (!before_ok[t]) {
+      result->warnings.push_back(tr.trace->file +
+                                 ": the simulation with the start parameters diverged");
+    }
+    if (result->solved) {
+      const Stated x0 =
+          FirstState(tr, result->vehicle, result->friction_coefficient, z[t][0].data());
+      if (!SimulateTrace(tr, result->vehicle, result->friction_coefficient, x0, &curves.after,
+                         nullptr)) {
+        result->warnings.push_back(tr.trace->file +
+                                   ": the simulation with the fitted parameters diverged");
+        result->ok = false;
+      }
+    } else {
+      curves.after = curves.before;
+    }
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      if (curves.measured[c].empty()) {
+        curves.before[c].clear();
+        curves.after[c].clear();
+      }
+    }
+    for (size_t c = 0; c < tr.channels.size(); ++c) {
+      FitChannelReport ch;
+      ch.trace = static_cast<int>(t);
+      ch.channel = ChannelAt(tr.channels[c]);
+      ch.sigma = tr.sigma[c];
+      ch.sigma_given = tr.sigma_given[c];
+      ch.samples = tr.valid[c];
+      ch.before = Quality(curves.measured[tr.channels[c]], curves.before[tr.channels[c]]);
+      ch.after = Quality(curves.measured[tr.channels[c]], curves.after[tr.channels[c]]);
+      result->channels.push_back(ch);
+    }
+    result->curves.push_back(std::move(curves));
+  }
+}
+
 FitProblem::FitProblem(const std::vector<FitTrace>& traces, const VehicleParamsd& start,
                        const FitOptions& options)
     : impl_(std::make_unique<Impl>()) {
@@ -677,52 +728,7 @@ FitResult FitProblem::Solve() {
     }
   }
 
-  // Free simulations: before (start parameters, guessed state) and after (fitted, fitted state).
-  for (size_t t = 0; t < m.traces.size(); ++t) {
-    const PreparedTrace& tr = *m.traces[t];
-    FitCurves curves;
-    curves.file = tr.trace->file;
-    curves.t_s = tr.trace->t_s;
-    for (int c = 0; c < kNumFitChannels; ++c) {
-      const bool used = std::find(tr.channels.begin(), tr.channels.end(), c) != tr.channels.end();
-      if (used) curves.measured[c] = tr.trace->measured[c];
-    }
-    curves.before = m.before[t];
-    if (!m.before_ok[t]) {
-      result.warnings.push_back(tr.trace->file +
-                                ": the simulation with the start parameters diverged");
-    }
-    if (result.solved) {
-      const Stated x0 =
-          FirstState(tr, result.vehicle, result.friction_coefficient, m.z[t][0].data());
-      if (!SimulateTrace(tr, result.vehicle, result.friction_coefficient, x0, &curves.after,
-                         nullptr)) {
-        result.warnings.push_back(tr.trace->file +
-                                  ": the simulation with the fitted parameters diverged");
-        result.ok = false;
-      }
-    } else {
-      curves.after = curves.before;
-    }
-    for (int c = 0; c < kNumFitChannels; ++c) {
-      if (curves.measured[c].empty()) {
-        curves.before[c].clear();
-        curves.after[c].clear();
-      }
-    }
-    for (size_t c = 0; c < tr.channels.size(); ++c) {
-      FitChannelReport ch;
-      ch.trace = static_cast<int>(t);
-      ch.channel = ChannelAt(tr.channels[c]);
-      ch.sigma = tr.sigma[c];
-      ch.sigma_given = tr.sigma_given[c];
-      ch.samples = tr.valid[c];
-      ch.before = Quality(curves.measured[tr.channels[c]], curves.before[tr.channels[c]]);
-      ch.after = Quality(curves.measured[tr.channels[c]], curves.after[tr.channels[c]]);
-      result.channels.push_back(ch);
-    }
-    result.curves.push_back(std::move(curves));
-  }
+  m.Curves(&result);
   return result;
 }
 
