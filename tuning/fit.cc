@@ -22,6 +22,7 @@
 #include "model/io/json_reader.h"
 #include "model/units.h"
 #include "tuning/fit_inputs.h"
+#include "tuning/fit_integrate.h"
 #include "tuning/fit_internal.h"
 #include "tuning/fit_problem.h"
 #include "tuning/fit_quality.h"
@@ -39,137 +40,6 @@ constexpr double kPoorRelativeStd = 0.10;       // warn above this relative stan
 constexpr double kNullSpaceWeight = 0.01;       // a parameter "in the null space" above this
 // Covariance (DENSE_SVD): rank-deficient when sigma_min / sigma_max < sqrt(this).
 constexpr double kMinReciprocalConditionNumber = 1e-14;
-
-template <class T>
-T ChannelValue(int channel, const State<T>& x, const VehicleOutputs<T>& out) {
-  using std::atan2;
-  switch (ChannelAt(channel)) {
-    case FitChannel::kYawRate:
-      return x[kR];
-    case FitChannel::kAy:
-      return out.ay_mps2;
-    case FitChannel::kBeta:
-      return atan2(x[kVy], x[kVx]);
-    case FitChannel::kRoll:
-      return x[kPhi];
-    case FitChannel::kOmegaFl:
-    case FitChannel::kOmegaFr:
-    case FitChannel::kOmegaRl:
-    case FitChannel::kOmegaRr:
-      return x[kOmega + (channel - static_cast<int>(FitChannel::kOmegaFl))];
-    case FitChannel::kVx:
-      return x[kVx];
-    case FitChannel::kAx:
-      return out.ax_mps2;
-  }
-  return T(0.0);
-}
-
-template <class T>
-State<T> StateFromZ(const PreparedTrace& tr, int row, const T* z) {
-  State<T> x;
-  x.fill(T(0.0));
-  if (!tr.torques) x[kVx] = T(tr.trace->vx_mps[row]);
-  for (int j = 0; j < tr.ns(); ++j) x[tr.slots[j].index] = z[j] * T(tr.slots[j].scale);
-  return x;
-}
-
-std::vector<double> ZFromState(const PreparedTrace& tr, const Stated& x) {
-  std::vector<double> z(tr.ns());
-  for (int j = 0; j < tr.ns(); ++j) z[j] = x[tr.slots[j].index] / tr.slots[j].scale;
-  return z;
-}
-
-// Integrates `x` (the state at row `first`) through rows first..last of the trace: the model's
-// Derivative on the trace's inputs, RK4 at the interval's sub-steps. Calls on_row(k, x, outputs)
-// at rows first..last-1, and at `last` too if `evaluate_last`. False if the state turns
-// non-finite. The same code on double (simulations) and on ceres::Jet (derivatives).
-template <class T, class OnRow>
-bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p_in, const T& mu_value,
-                   int first, int last, bool evaluate_last, State<T>* x, OnRow&& on_row) {
-  const FitTrace& f = *tr.trace;
-  const T steer_scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p_in.steering_ratio;
-  VehicleParams<T> p_scaled;
-  if (tr.wheel_inertia_scale != 1.0) {
-    p_scaled = p_in;
-    p_scaled.wheel_inertia_kgm2 *= T(tr.wheel_inertia_scale);
-  }
-  const VehicleParams<T>& p = tr.wheel_inertia_scale != 1.0 ? p_scaled : p_in;
-  Input<T> u;
-  State<T> k1;
-  VehicleOutputs<T> out;
-  double s0 = 0, s1 = 0, t0 = 0, inv_dt = 0, dvx = 0;
-  std::array<double, kNumWheels> b0{}, b1{};
-  const auto set_inputs = [&](double t_s) {
-    const double frac = (t_s - t0) * inv_dt;
-    u.delta_rw_rad = tr.steer_delay
-                         ? steer_scale * DelayedSteer(f.t_s, f.steer, t_s, p.steering_delay_s)
-                         : steer_scale * T(s0 + frac * (s1 - s0));
-    if (tr.torques) {
-      for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(b0[i] + frac * (b1[i] - b0[i]));
-    }
-  };
-  const auto finish = [&](State<T>* d) {
-    if (!tr.torques) (*d)[kVx] = T(dvx);  // prescribed speed
-    (*d)[kX] = T(0.0);
-    (*d)[kY] = T(0.0);
-    (*d)[kPsi] = T(0.0);
-  };
-  // Prescribed speed: the drive and brake torques the measured speed implies (fit_inputs.h).
-  const auto set_torques = [&](const State<T>& s) {
-    if (!tr.torques) {
-      PrescribedSpeedTorques(s, tr.steer_lag ? s[kSteerLag] : u.delta_rw_rad, dvx, p, tr.brakes,
-                             &u);
-    }
-  };
-  const auto rhs = [&](const T& t, const State<T>& s, State<T>* d) {
-    set_inputs(ToDouble(t));
-    set_torques(s);
-    Derivative(s, u, p, d);
-    finish(d);
-  };
-  for (int k = first; k <= last; ++k) {
-    const bool step = k < last;
-    if (!step && !evaluate_last) break;
-    const T mu = tr.mu_from_column ? T(f.mu[k]) : mu_value;
-    for (T& m : u.mu) m = mu;
-    t0 = f.t_s[k];
-    s0 = f.steer[k];
-    s1 = step ? f.steer[k + 1] : s0;
-    inv_dt = step ? 1.0 / (f.t_s[k + 1] - t0) : 0.0;
-    if (tr.torques) {
-      for (int i = 0; i < kNumWheels; ++i) {
-        b0[i] = f.brake_Nm[i][k];
-        b1[i] = step ? f.brake_Nm[i][k + 1] : b0[i];
-      }
-    }
-    // (At the last row: the last interval's slope, for the implied torques.)
-    dvx = tr.torques ? 0.0 : (step ? tr.dvx[k] : (k > 0 ? tr.dvx[k - 1] : 0.0));
-    set_inputs(t0);
-    set_torques(*x);
-    Derivative(*x, u, p, &k1, &out);
-    finish(&k1);
-    on_row(k, *x, out);
-    if (!step) break;
-    const int n = tr.substeps[k];
-    const double h = (f.t_s[k + 1] - t0) / n;
-    for (int j = 0; j < n; ++j) {
-      const T tj(t0 + j * h);
-      if (j == 0) {
-        Rk4StepFromK1(rhs, tj, T(h), k1, x);
-      } else {
-        Rk4Step(rhs, tj, T(h), x);
-      }
-      for (int i = 0; i < kNumWheels; ++i) {
-        if ((*x)[kOmega + i] < T(0.0)) (*x)[kOmega + i] = T(0.0);  // as the simulator
-      }
-    }
-  }
-  for (const T& v : *x) {
-    if (!std::isfinite(ToDouble(v))) return false;
-  }
-  return true;
-}
 
 // Simulates a whole trace on double from x0; fills the channel values per row (NaN once
 // diverged) and, if `states` is not null, the state at every row.
@@ -223,28 +93,9 @@ Stated GuessState(const PreparedTrace& tr, const VehicleParamsd& p, double mu, i
     x[kVy] = f.vy_mps[row];
   }
   if (std::isfinite(measured(FitChannel::kRoll))) x[kPhi] = measured(FitChannel::kRoll);
-  Inputd u;
-  const double scale = f.steer_is_road_wheel ? 1.0 : kPi / 180.0 / p.steering_ratio;
-  u.delta_rw_rad = (tr.steer_delay ? DelayedSteer(f.t_s, f.steer, f.t_s[row], p.steering_delay_s)
-                                   : f.steer[row]) *
-                   scale;
-  x[kSteerLag] = u.delta_rw_rad;  // the actuator settled
-  for (double& m : u.mu) m = tr.mu_from_column ? f.mu[row] : mu;
-  if (tr.torques) {
-    for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = f.brake_Nm[i][row];
-  }
-  Stated d;
-  VehicleOutputs<double> out;
-  for (int pass = 0; pass < 3; ++pass) {
-    Derivative(x, u, p, &d, &out);
-    for (int i = 0; i < kNumWheels; ++i) {
-      x[kFs + i] = out.wheel[i].lateral_force_ss_N;
-      const double w = measured(ChannelAt(static_cast<int>(FitChannel::kOmegaFl) + i));
-      x[kOmega + i] = std::isfinite(w) ? w : out.wheel[i].wheel_speed_mps / p.wheel_radius_m;
-    }
-    x[kAxF] = out.ax_mps2;
-    x[kAyF] = out.ay_mps2;
-  }
+  const Inputd u = RowInputs(tr, p, mu, row);
+  x[kSteerLag] = u.delta_rw_rad;                                  // the actuator settled
+  RelaxFastStates(tr, p, u, row, FirstRelaxedStates(false), &x);  // every fast state
   for (double v : x) {
     if (!std::isfinite(v)) return InitialState(p, std::max(vx, 1.0));
   }
@@ -271,7 +122,9 @@ class SegmentFunctor {
     const VehicleParams<T> p = model_->Params(blocks[0], &mu);
     const int first = tr.segment_start[segment_];
     const int last_row = tr.segment_start[segment_ + 1];
-    State<T> x = StateFromZ(tr, first, blocks[1]);
+    // The first segment starts from its slow states, the fast ones relaxed (FirstState).
+    State<T> x = segment_ == 0 ? FirstState(tr, p, mu, blocks[1])
+                               : StateFromZ(tr, tr.slots, first, blocks[1]);
     int r = 0;
     const auto on_row = [&](int k, const State<T>& s, const VehicleOutputs<T>& out) {
       for (size_t c = 0; c < tr.channels.size(); ++c) {
@@ -304,7 +157,10 @@ class SegmentFunctor {
 class SegmentCost final : public ceres::CostFunction {
  public:
   SegmentCost(const FitModel* model, const PreparedTrace* trace, int segment)
-      : model_(model), n_theta_(static_cast<int>(model->free.size())), n_state_(trace->ns()) {
+      : model_(model),
+        n_theta_(static_cast<int>(model->free.size())),
+        n_state_(segment == 0 ? trace->ns_first() : trace->ns()),
+        n_next_(trace->ns()) {
     auto* functor = new SegmentFunctor(model, trace, segment);
     num_measurements_ = functor->num_measurements();
     has_next_ = !functor->last();
@@ -315,7 +171,7 @@ class SegmentCost final : public ceres::CostFunction {
     inner_->SetNumResiduals(residuals);
     mutable_parameter_block_sizes()->push_back(n_theta_);
     mutable_parameter_block_sizes()->push_back(n_state_);
-    if (has_next_) mutable_parameter_block_sizes()->push_back(n_state_);
+    if (has_next_) mutable_parameter_block_sizes()->push_back(n_next_);
     set_num_residuals(residuals);
   }
 
@@ -333,10 +189,10 @@ class SegmentCost final : public ceres::CostFunction {
     if (!has_next_) return true;
     const double* z_next = parameters[2];
     const double w = 1.0 / model_->continuity_tolerance;
-    for (int j = 0; j < n_state_; ++j) residuals[num_measurements_ + j] -= z_next[j] * w;
+    for (int j = 0; j < n_next_; ++j) residuals[num_measurements_ + j] -= z_next[j] * w;
     if (jacobians != nullptr && jacobians[2] != nullptr) {
-      std::fill(jacobians[2], jacobians[2] + num_residuals() * n_state_, 0.0);
-      for (int j = 0; j < n_state_; ++j) jacobians[2][(num_measurements_ + j) * n_state_ + j] = -w;
+      std::fill(jacobians[2], jacobians[2] + num_residuals() * n_next_, 0.0);
+      for (int j = 0; j < n_next_; ++j) jacobians[2][(num_measurements_ + j) * n_next_ + j] = -w;
     }
     return true;
   }
@@ -346,6 +202,10 @@ class SegmentCost final : public ceres::CostFunction {
  private:
   // The smallest Jet that carries every derivative in one pass (more than 32 takes passes).
   static std::unique_ptr<ceres::DynamicCostFunction> MakeInner(SegmentFunctor* f, int active) {
+    if (active <= 8)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 8>>(f);
+    if (active <= 12)
+      return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 12>>(f);
     if (active <= 16)
       return std::make_unique<ceres::DynamicAutoDiffCostFunction<SegmentFunctor, 16>>(f);
     if (active <= 20)
@@ -357,7 +217,8 @@ class SegmentCost final : public ceres::CostFunction {
 
   const FitModel* model_;
   int n_theta_;
-  int n_state_;
+  int n_state_;  // z_k: the first segment's slow states, or every state that evolves
+  int n_next_;   // z_{k+1}
   int num_measurements_ = 0;
   bool has_next_ = false;
   std::unique_ptr<ceres::DynamicCostFunction> inner_;
@@ -394,6 +255,7 @@ struct FitProblem::Impl {
 
   void Build(const std::vector<FitTrace>& in, const VehicleParamsd& start, const FitOptions& o);
   void Covariance(FitResult* result);
+  void Curves(FitResult* result) const;
 };
 
 void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParamsd& start,
@@ -476,7 +338,7 @@ void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParam
       for (double v : states[row]) finite = finite && std::isfinite(v);
       const Stated xs =
           s == 0 ? x0 : (finite ? states[row] : GuessState(*tr, model.base, start_mu, row));
-      zs.push_back(ZFromState(*tr, xs));
+      zs.push_back(ZFromState(s == 0 ? tr->first_slots : tr->slots, xs));
     }
     z_guess.push_back(zs.front());
     z.push_back(zs);
@@ -511,8 +373,8 @@ void FitProblem::Impl::Build(const std::vector<FitTrace>& in, const VehicleParam
       b.id = problem->AddResidualBlock(cost, nullptr, b.parameters);
       blocks.push_back(b);
     }
-    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(tr.ns(), tr.ns()) / kPriorSigma;
-    Eigen::VectorXd centre = Eigen::Map<const Eigen::VectorXd>(z_guess[t].data(), tr.ns());
+    Eigen::MatrixXd a = Eigen::MatrixXd::Identity(tr.ns_first(), tr.ns_first()) / kPriorSigma;
+    Eigen::VectorXd centre = Eigen::Map<const Eigen::VectorXd>(z_guess[t].data(), tr.ns_first());
     auto* prior = new ceres::NormalPrior(a, centre);
     Block b;
     b.cost = prior;
@@ -566,7 +428,7 @@ void FitProblem::Impl::Covariance(FitResult* result) {
   double ssq = 0;
   for (double e : normalized) ssq += e * e;
   int dof = static_cast<int>(normalized.size()) - n;
-  for (const auto& tr : traces) dof -= tr->ns();
+  for (const auto& tr : traces) dof -= tr->ns_first();
   result->reduced_chi_square = dof > 0 ? ssq / dof : kNaN;
   result->covariance_scale = 1.0;
   if (any_estimated && model.huber && !normalized.empty()) {
@@ -666,6 +528,56 @@ void FitProblem::Impl::Covariance(FitResult* result) {
         result->correlation[i][j] = cov(i, j) / std::sqrt(cov(i, i) * cov(j, j));
       }
     }
+  }
+}
+
+// The free simulations of every trace: before (start parameters, guessed state) and after
+// (fitted, fitted state), with each channel's quality.
+void FitProblem::Impl::Curves(FitResult* result) const {
+  for (size_t t = 0; t < traces.size(); ++t) {
+    const PreparedTrace& tr = *traces[t];
+    FitCurves curves;
+    curves.file = tr.trace->file;
+    curves.t_s = tr.trace->t_s;
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      const bool used = std::find(tr.channels.begin(), tr.channels.end(), c) != tr.channels.end();
+      if (used) curves.measured[c] = tr.trace->measured[c];
+    }
+    curves.before = before[t];
+    if (!before_ok[t]) {
+      result->warnings.push_back(tr.trace->file +
+                                 ": the simulation with the start parameters diverged");
+    }
+    if (result->solved) {
+      const Stated x0 =
+          FirstState(tr, result->vehicle, result->friction_coefficient, z[t][0].data());
+      if (!SimulateTrace(tr, result->vehicle, result->friction_coefficient, x0, &curves.after,
+                         nullptr)) {
+        result->warnings.push_back(tr.trace->file +
+                                   ": the simulation with the fitted parameters diverged");
+        result->ok = false;
+      }
+    } else {
+      curves.after = curves.before;
+    }
+    for (int c = 0; c < kNumFitChannels; ++c) {
+      if (curves.measured[c].empty()) {
+        curves.before[c].clear();
+        curves.after[c].clear();
+      }
+    }
+    for (size_t c = 0; c < tr.channels.size(); ++c) {
+      FitChannelReport ch;
+      ch.trace = static_cast<int>(t);
+      ch.channel = ChannelAt(tr.channels[c]);
+      ch.sigma = tr.sigma[c];
+      ch.sigma_given = tr.sigma_given[c];
+      ch.samples = tr.valid[c];
+      ch.before = Quality(curves.measured[tr.channels[c]], curves.before[tr.channels[c]]);
+      ch.after = Quality(curves.measured[tr.channels[c]], curves.after[tr.channels[c]]);
+      result->channels.push_back(ch);
+    }
+    result->curves.push_back(std::move(curves));
   }
 }
 
@@ -816,51 +728,7 @@ FitResult FitProblem::Solve() {
     }
   }
 
-  // Free simulations: before (start parameters, guessed state) and after (fitted, fitted state).
-  for (size_t t = 0; t < m.traces.size(); ++t) {
-    const PreparedTrace& tr = *m.traces[t];
-    FitCurves curves;
-    curves.file = tr.trace->file;
-    curves.t_s = tr.trace->t_s;
-    for (int c = 0; c < kNumFitChannels; ++c) {
-      const bool used = std::find(tr.channels.begin(), tr.channels.end(), c) != tr.channels.end();
-      if (used) curves.measured[c] = tr.trace->measured[c];
-    }
-    curves.before = m.before[t];
-    if (!m.before_ok[t]) {
-      result.warnings.push_back(tr.trace->file +
-                                ": the simulation with the start parameters diverged");
-    }
-    if (result.solved) {
-      const Stated x0 = StateFromZ(tr, 0, m.z[t][0].data());
-      if (!SimulateTrace(tr, result.vehicle, result.friction_coefficient, x0, &curves.after,
-                         nullptr)) {
-        result.warnings.push_back(tr.trace->file +
-                                  ": the simulation with the fitted parameters diverged");
-        result.ok = false;
-      }
-    } else {
-      curves.after = curves.before;
-    }
-    for (int c = 0; c < kNumFitChannels; ++c) {
-      if (curves.measured[c].empty()) {
-        curves.before[c].clear();
-        curves.after[c].clear();
-      }
-    }
-    for (size_t c = 0; c < tr.channels.size(); ++c) {
-      FitChannelReport ch;
-      ch.trace = static_cast<int>(t);
-      ch.channel = ChannelAt(tr.channels[c]);
-      ch.sigma = tr.sigma[c];
-      ch.sigma_given = tr.sigma_given[c];
-      ch.samples = tr.valid[c];
-      ch.before = Quality(curves.measured[tr.channels[c]], curves.before[tr.channels[c]]);
-      ch.after = Quality(curves.measured[tr.channels[c]], curves.after[tr.channels[c]]);
-      result.channels.push_back(ch);
-    }
-    result.curves.push_back(std::move(curves));
-  }
+  m.Curves(&result);
   return result;
 }
 
