@@ -64,16 +64,30 @@ inline std::vector<double> ZFromState(const std::vector<StateSlot>& slots, const
   return z;
 }
 
+// Road-wheel radians per unit of the trace's steering column (road wheel, or steering wheel in
+// deg).
+template <class T>
+T SteerScale(const FitTrace& f, const VehicleParams<T>& p) {
+  return f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p.steering_ratio;
+}
+
+// The road-wheel angle commanded at t_s: the column delayed by the actuator's delay when that is
+// in play, else `column_at_t` (the column's value at t_s), times `scale` (SteerScale).
+template <class T>
+T CommandedSteer(const PreparedTrace& tr, const VehicleParams<T>& p, const T& scale, double t_s,
+                 double column_at_t) {
+  const FitTrace& f = *tr.trace;
+  return tr.steer_delay ? scale * DelayedSteer(f.t_s, f.steer, t_s, p.steering_delay_s)
+                        : scale * T(column_at_t);
+}
+
 // The inputs at row `row` for relaxing the fast states: the (delayed) steering, the friction and,
 // in torque mode, the brake torques; in prescribed-speed mode no torque (free rolling).
 template <class T>
 Input<T> RowInputs(const PreparedTrace& tr, const VehicleParams<T>& p, const T& mu, int row) {
   const FitTrace& f = *tr.trace;
-  const T scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p.steering_ratio;
   Input<T> u;
-  u.delta_rw_rad =
-      scale * (tr.steer_delay ? DelayedSteer(f.t_s, f.steer, f.t_s[row], p.steering_delay_s)
-                              : T(f.steer[row]));
+  u.delta_rw_rad = CommandedSteer(tr, p, SteerScale(f, p), f.t_s[row], f.steer[row]);
   for (T& m : u.mu) m = tr.mu_from_column ? T(f.mu[row]) : mu;
   if (tr.torques) {
     for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(f.brake_Nm[i][row]);
@@ -128,7 +142,7 @@ template <class T, class OnRow>
 bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p_in, const T& mu_value,
                    int first, int last, bool evaluate_last, State<T>* x, OnRow&& on_row) {
   const FitTrace& f = *tr.trace;
-  const T steer_scale = f.steer_is_road_wheel ? T(1.0) : T(kPi / 180.0) / p_in.steering_ratio;
+  const T steer_scale = SteerScale(f, p_in);
   VehicleParams<T> p_scaled;
   if (tr.wheel_inertia_scale != 1.0) {
     p_scaled = p_in;
@@ -142,9 +156,7 @@ bool IntegrateRows(const PreparedTrace& tr, const VehicleParams<T>& p_in, const 
   std::array<double, kNumWheels> b0{}, b1{};
   const auto set_inputs = [&](double t_s) {
     const double frac = (t_s - t0) * inv_dt;
-    u.delta_rw_rad = tr.steer_delay
-                         ? steer_scale * DelayedSteer(f.t_s, f.steer, t_s, p.steering_delay_s)
-                         : steer_scale * T(s0 + frac * (s1 - s0));
+    u.delta_rw_rad = CommandedSteer(tr, p, steer_scale, t_s, s0 + frac * (s1 - s0));
     if (tr.torques) {
       for (int i = 0; i < kNumWheels; ++i) u.brake_torque_Nm[i] = T(b0[i] + frac * (b1[i] - b0[i]));
     }
