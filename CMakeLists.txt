@@ -67,6 +67,7 @@ add_compile_definitions(YAWLAB_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(model)
 add_subdirectory(control)
+add_subdirectory(sim)
 add_subdirectory(tuning)
 add_subdirectory(validation)
 add_subdirectory(cli)
@@ -81,13 +82,14 @@ if(YAWLAB_SANITIZE)
 endif()
 
 # Install: `cmake --install build --prefix P` (docs/install.md).
-set(YAWLAB_LIBRARIES yawlab_model yawlab_model_io yawlab_control yawlab_control_io yawlab_parallel
+set(YAWLAB_LIBRARIES yawlab_model yawlab_model_io yawlab_control yawlab_control_io yawlab_sim yawlab_sim_io
+                     yawlab_parallel
                      yawlab_uncertainty yawlab_tuning yawlab_validation yawlab_design)
 set(YAWLAB_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/yawlab")
 install(TARGETS ${YAWLAB_LIBRARIES} yawlab EXPORT yawlabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY model control tuning validation DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+install(DIRECTORY model control sim tuning validation DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h")
 install(DIRECTORY data/ DESTINATION ${YAWLAB_INSTALL_DATADIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
@@ -101,7 +103,8 @@ write_basic_package_version_file("${PROJECT_BINARY_DIR}/yawlabConfigVersion.cmak
 install(FILES "${PROJECT_BINARY_DIR}/yawlabConfig.cmake" "${PROJECT_BINARY_DIR}/yawlabConfigVersion.cmake"
         DESTINATION ${YAWLAB_CMAKE_DIR})
 
-set(YAWLAB_TEST_LIBS yawlab_design yawlab_validation yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io yawlab_model)
+set(YAWLAB_TEST_LIBS yawlab_design yawlab_validation yawlab_tuning yawlab_sim_io yawlab_sim yawlab_control_io
+                     yawlab_control yawlab_model_io yawlab_model)
 
 if(YAWLAB_BUILD_TESTS)
   enable_testing()

@@ -4,7 +4,7 @@
 // docs/montecarlo.md ("Speed").
 #include <benchmark/benchmark.h>
 
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/parallel_map.h"
 #include "validation/montecarlo.h"
 

@@ -20,10 +20,10 @@
 #include "cli/commands.h"
 #include "cli/simulation_run.h"
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
 #include "model/dynamics.h"
 #include "model/integrator.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {
@@ -144,7 +144,7 @@ void BM_MsmcPaperTunedControllerSteps(benchmark::State& state) {
   Simulate(s, &recorder, o);
   for (auto _ : state) {
     const std::unique_ptr<Controller> c = MakeController(spec);
-    c->Reset(s);
+    c->Reset(s.vehicle);
     ControllerDiagnostics d;
     for (const Measurement& m : recorder.seen) {
       benchmark::DoNotOptimize(c->Step(m, s.controller_dt_s, &d));

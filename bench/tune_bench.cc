@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "control/io/controller_io.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/cost.h"
 
 namespace yawlab {

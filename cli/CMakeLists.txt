@@ -13,8 +13,8 @@ add_library(yawlab_commands_light STATIC
   simulation_run.cc
 )
 target_include_directories(yawlab_commands_light PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(yawlab_commands_light PUBLIC yawlab_validation yawlab_control_io yawlab_control
-                                                   yawlab_model_io)
+target_link_libraries(yawlab_commands_light PUBLIC yawlab_validation yawlab_sim_io yawlab_sim
+                                                   yawlab_control_io yawlab_control yawlab_model_io)
 # Its data (cli/data_dir.cc DataDir): YAWLAB_DATA_DIR in the environment, else the installed data
 # beside the binary (<prefix>/bin/../share/yawlab/data), else the source tree's (a build-tree binary).
 file(RELATIVE_PATH data_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_DATADIR}")
@@ -32,7 +32,8 @@ add_library(yawlab_commands STATIC
   verify_command.cc
 )
 target_link_libraries(yawlab_commands PUBLIC yawlab_commands_light yawlab_design yawlab_validation
-                                             yawlab_tuning yawlab_control_io yawlab_control yawlab_model_io)
+                                             yawlab_tuning yawlab_sim_io yawlab_sim yawlab_control_io
+                                             yawlab_control yawlab_model_io)
 yawlab_warnings(yawlab_commands)
 
 # The verbs module: the static libraries' symbols stay inside it (only yawlab_verbs_main is seen).

@@ -2,8 +2,8 @@
 
 #include "cli/args.h"
 #include "cli/commands.h"
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "sim/io/scenario_io.h"
 #include "validation/comparison.h"
 
 namespace yawlab::cli {

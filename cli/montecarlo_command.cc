@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "cli/interrupt.h"
 #include "model/io/atomic_file.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/parallel_map.h"
 #include "validation/montecarlo.h"
 

@@ -5,8 +5,8 @@
 #include "cli/commands.h"
 #include "cli/simulation_run.h"
 #include "model/io/atomic_file.h"
+#include "sim/io/run_outputs.h"
 #include "validation/plot.h"
-#include "validation/report.h"
 
 namespace yawlab::cli {
 
@@ -40,7 +40,7 @@ int Simulate(const std::vector<std::string>& argv) {
   const ControllerSpec& spec = run.controller;
   const SimulationResult& result = run.result;
   const std::string out_dir = args.Get("out", "results/" + scenario.name);
-  // The trace goes to trace.csv as it is recorded (validation/report.h TraceCsvWriter); the file
+  // The trace goes to trace.csv as it is recorded (sim/io/run_outputs.h TraceCsvWriter); the file
   // appears with the commit, after the run, and metrics.json after it.
   EnsureDirectory(out_dir);
   TraceCsvWriter trace(out_dir + "/trace.csv");

@@ -2,8 +2,8 @@
 
 #include <memory>
 
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab::cli {
 

@@ -1,5 +1,5 @@
 // One `yawlab simulate` run from its files, writing nothing: the command writes trace.csv and
-// metrics.json from it (validation/report.h), the Python module returns the same trace and metrics
+// metrics.json from it (sim/io/run_outputs.h), the Python module returns the same trace and metrics
 // (python/). Throws InputError for a bad file (naming the file and the key).
 #pragma once
 
@@ -7,8 +7,8 @@
 #include <string>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
 
 namespace yawlab::cli {
 

@@ -8,8 +8,8 @@
 #include "cli/commands.h"
 #include "control/io/controller_io.h"
 #include "model/io/atomic_file.h"
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/verify.h"
 
 namespace yawlab::cli {

@@ -1,15 +1,13 @@
-# control: the controller interface, actuators, metrics and the closed-loop simulation; the
-# nominal model the controllers believe, the sideslip observer, the MSMC upper layer with its
-# coordination, the slip-controller lower layer, and the MAC baseline.
+# control: the controller interface and the actuators; the nominal model the controllers believe,
+# the sideslip observer, the friction estimator, the MSMC upper layer with its coordination, the
+# slip-controller lower layer, and the MAC baseline. Runs of a controller: sim/.
 add_library(yawlab_control
   actuators.cc
   friction_estimator.cc
   mac.cc
-  metrics.cc
   msmc.cc
   nominal_model.cc
   observer.cc
-  simulator.cc
   slip_controller.cc
 )
 yawlab_library_includes(yawlab_control)

@@ -10,7 +10,6 @@
 #include <limits>
 #include <string>
 
-#include "model/scenario.h"
 #include "model/state.h"
 #include "model/vehicle_params.h"
 
@@ -72,12 +71,9 @@ class Controller {
   virtual ~Controller() = default;
   virtual std::string Name() const = 0;
   // Called once before a run, with the nominal vehicle parameters: the controller's model of the
-  // car (a scenario's `vehicle`, not its plant). Needs no Scenario: a program of its own can create
-  // a controller from its file (control/io/controller_io.h) and reset it from a vehicle file.
+  // car (a scenario's `vehicle`, not its plant). A program of its own can create a controller from
+  // its file (control/io/controller_io.h) and reset it from a vehicle file.
   virtual void Reset(const VehicleParamsd& nominal) = 0;
-  // The same for a scenario: Reset(scenario.vehicle). Not virtual: override the one above (and
-  // write `using Controller::Reset;` to keep this one callable on the derived class).
-  void Reset(const Scenario& scenario) { Reset(scenario.vehicle); }
   // One sample: the command to hold until the next sample, and the diagnostics to log.
   virtual ActuatorCommand Step(const Measurement& measurement, double dt_s,
                                ControllerDiagnostics* diagnostics) = 0;
@@ -88,7 +84,6 @@ class Controller {
 // The uncontrolled car: no AFS, no brakes.
 class NoController final : public Controller {
  public:
-  using Controller::Reset;
   std::string Name() const override { return "none"; }
   void Reset(const VehicleParamsd&) override {}
   ActuatorCommand Step(const Measurement&, double, ControllerDiagnostics*) override { return {}; }

@@ -6,7 +6,6 @@
 
 #include "control/msmc.h"
 #include "control/nominal_model.h"
-#include "model/scenario.h"
 
 namespace yawlab {
 namespace {

@@ -144,7 +144,6 @@ class MacController final : public Controller {
   explicit MacController(const MacConfig& config = {}, std::string name = "mac");
   std::string Name() const override { return name_; }
   // `nominal` is the controller's model (a scenario's vehicle); the estimates restart at 2*C_alpha.
-  using Controller::Reset;
   void Reset(const VehicleParamsd& nominal) override;
   ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override;
   void Applied(const ActuatorCommand& applied) override;

@@ -4,7 +4,6 @@
 #include <cmath>
 
 #include "control/nominal_model.h"
-#include "model/scenario.h"
 
 namespace yawlab {
 

@@ -100,7 +100,6 @@ class MsmcController final : public Controller {
  public:
   explicit MsmcController(const MsmcConfig& config, std::string name = "msmc");
   std::string Name() const override { return name_; }
-  using Controller::Reset;
   void Reset(const VehicleParamsd& nominal) override;
   ActuatorCommand Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) override;
   void Applied(const ActuatorCommand& applied) override { applied_ = applied; }

@@ -11,8 +11,8 @@ endif()
 # sanitizers, so the fuzzer sees (and checks) the code under test, not only the harness. Anything
 # that links them (the yawlab command, validation) gets the sanitizer runtime through INTERFACE.
 set(YAWLAB_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=all)
-set(YAWLAB_FUZZ_INSTRUMENTED yawlab_model yawlab_model_io yawlab_control yawlab_control_io
-                             yawlab_uncertainty)
+set(YAWLAB_FUZZ_INSTRUMENTED yawlab_model yawlab_model_io yawlab_control yawlab_control_io yawlab_sim
+                             yawlab_sim_io yawlab_uncertainty)
 foreach(lib ${YAWLAB_FUZZ_INSTRUMENTED})
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${YAWLAB_FUZZ_SANITIZERS}
                                         -fno-omit-frame-pointer)
@@ -35,8 +35,8 @@ function(yawlab_fuzz_target name source dict)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer ${YAWLAB_FUZZ_SANITIZERS}
                                            -fno-omit-frame-pointer)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer ${YAWLAB_FUZZ_SANITIZERS})
-  target_link_libraries(${target} PRIVATE yawlab_uncertainty yawlab_control_io yawlab_control
-                                          yawlab_model_io yawlab_model)
+  target_link_libraries(${target} PRIVATE yawlab_uncertainty yawlab_sim_io yawlab_sim yawlab_control_io
+                                          yawlab_control yawlab_model_io yawlab_model)
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
                                                YAWLAB_MALFORMED_DIR="${YAWLAB_MALFORMED_DIR}")

@@ -1,4 +1,4 @@
-// Fuzz target for scenario files (model/io/scenario_io.h): the input is the content of a scenario
+// Fuzz target for scenario files (sim/io/scenario_io.h): the input is the content of a scenario
 // file. It is written into a folder laid out like the repository, so that the relative references
 // the seeds make resolve and the loader gets past the vehicle into the rest of the file:
 //
@@ -20,7 +20,7 @@
 
 #include "fuzz/fuzz_support.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

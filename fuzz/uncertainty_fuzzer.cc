@@ -13,7 +13,7 @@
 
 #include "fuzz/fuzz_support.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/uncertainty.h"
 
 namespace yawlab {

@@ -85,7 +85,7 @@ struct VehicleParams {
   // Driver interface (section 4): road-wheel angle = steering-wheel angle / ratio.
   T steering_ratio = T(20.0);
   // Steering actuator between the command (driver / ratio + AFS) and the front road wheels: a
-  // transport delay, then a first-order lag (model/dynamics.h, control/simulator.cc). Both 0 for
+  // transport delay, then a first-order lag (model/dynamics.h, sim/simulator.cc). Both 0 for
   // the paper's car: the road wheels follow the command exactly.
   T steering_delay_s = T(0.0);
   T steering_lag_time_constant_s = T(0.0);

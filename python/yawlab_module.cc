@@ -21,7 +21,7 @@
 #include "cli/interrupt.h"
 #include "cli/simulation_run.h"
 #include "model/io/errors.h"
-#include "validation/report.h"
+#include "sim/io/run_outputs.h"
 
 namespace py = pybind11;
 

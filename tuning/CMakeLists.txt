@@ -6,7 +6,7 @@ find_package(NLopt REQUIRED)
 # their loader without compiling the fitter.
 add_library(yawlab_uncertainty uncertainty.cc distributions.cc)
 yawlab_library_includes(yawlab_uncertainty)
-target_link_libraries(yawlab_uncertainty PUBLIC yawlab_model_io yawlab_model)
+target_link_libraries(yawlab_uncertainty PUBLIC yawlab_sim yawlab_model_io yawlab_model)
 yawlab_warnings(yawlab_uncertainty)
 
 # Runs spread over threads and MPI ranks (parallel_map.h); MPI stays inside parallel_map.cc.
@@ -34,8 +34,9 @@ add_library(yawlab_tuning
   verify_report.cc
 )
 yawlab_library_includes(yawlab_tuning)
-target_link_libraries(yawlab_tuning PUBLIC yawlab_parallel yawlab_uncertainty yawlab_control_io yawlab_control
-                                           yawlab_model_io yawlab_model Ceres::ceres NLopt::nlopt)
+target_link_libraries(yawlab_tuning PUBLIC yawlab_parallel yawlab_uncertainty yawlab_sim_io yawlab_sim
+                                           yawlab_control_io yawlab_control yawlab_model_io yawlab_model
+                                           Ceres::ceres NLopt::nlopt)
 yawlab_warnings(yawlab_tuning)
 
 # Requirement-driven design (`yawlab tune --spec`): the spec loader and the standards evaluation.

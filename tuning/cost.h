@@ -2,7 +2,7 @@
 // set and an uncertainty set (every scenario on every corner), plus the figures the constraints
 // need.
 //
-//   term                  metric (control/metrics.h)                 scale (what counts as "1")
+//   term                  metric (sim/metrics.h)                 scale (what counts as "1")
 //   yaw_rate_rms          yaw_rate_rms_error_radps                   0.02 rad/s
 //   sideslip_violation    beta_bound_violation_rad_s, capped at      0.01 rad*s
 //                         0.2 rad*s per run: a spun run counts 20 and no more, so a scenario
@@ -21,8 +21,8 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
 #include "tuning/uncertainty.h"
 
 namespace yawlab {

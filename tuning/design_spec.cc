@@ -5,7 +5,7 @@
 #include "control/io/controller_io.h"
 #include "model/io/errors.h"
 #include "model/io/json_reader.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

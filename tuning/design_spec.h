@@ -60,7 +60,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/scenario.h"
+#include "sim/scenario.h"
 #include "tuning/cost.h"
 #include "tuning/tune.h"
 #include "tuning/uncertainty.h"

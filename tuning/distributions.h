@@ -22,7 +22,7 @@
 //                            range of a scenario file)
 //   initial_speed_mps        the entry speed, in (0.5, 80]
 //   initial_speed_factor     multiplies the scenario's entry speed, in [0.1, 10]
-//   sensors.FIELD            a noise or bias of the scenario's sensor model (model/scenario.h
+//   sensors.FIELD            a noise or bias of the scenario's sensor model (sim/scenario.h
 //                            SensorModel: yaw rate, ay, ax, speed, wheel speeds), in its range
 // Types: uniform {min, max} (min <= max); normal {mean, sigma, min, max}: the normal distribution
 // truncated to [min, max] (sigma >= 0, min <= mean <= max; sigma 0 is the constant mean); discrete
@@ -36,7 +36,7 @@
 #include <vector>
 
 #include "model/io/json_reader.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
 
 namespace yawlab {
 

@@ -16,11 +16,11 @@
 #include <sstream>
 #include <thread>
 
-#include "control/simulator.h"
 #include "model/dynamics.h"
 #include "model/integrator.h"
 #include "model/io/json_reader.h"
 #include "model/units.h"
+#include "sim/simulator.h"
 #include "tuning/fit_inputs.h"
 #include "tuning/fit_integrate.h"
 #include "tuning/fit_internal.h"

@@ -32,10 +32,10 @@
 #include "control/controller.h"
 #include "model/io/csv.h"
 #include "model/io/errors.h"
-#include "model/maneuver.h"
-#include "model/scenario.h"
 #include "model/state.h"
 #include "model/vehicle_params.h"
+#include "sim/maneuver.h"
+#include "sim/scenario.h"
 
 namespace ceres {
 class CostFunction;

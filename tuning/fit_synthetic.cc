@@ -4,9 +4,9 @@
 #include <random>
 #include <stdexcept>
 
-#include "control/simulator.h"
 #include "model/io/csv.h"
 #include "model/units.h"
+#include "sim/simulator.h"
 #include "tuning/fit.h"
 #include "tuning/fit_internal.h"
 

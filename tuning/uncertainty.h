@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "model/scenario.h"
+#include "sim/scenario.h"
 #include "tuning/distributions.h"
 
 namespace yawlab {

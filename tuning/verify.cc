@@ -10,12 +10,12 @@
 #include <set>
 
 #include "control/nominal_model.h"
-#include "control/simulator.h"
 #include "model/dynamics.h"
 #include "model/io/errors.h"
 #include "model/reference_model.h"
 #include "model/tire.h"
 #include "model/units.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
 #include "tuning/uncertainty.h"
 
 namespace yawlab {

@@ -11,7 +11,7 @@ add_library(yawlab_validation
   montecarlo_output.cc
   montecarlo_stats.cc
   plot.cc
-  report.cc
+  report_cells.cc
   signal.cc
   smoothest_line.cc
   suite.cc
@@ -22,6 +22,7 @@ add_library(yawlab_validation
   suite_stages.cc
 )
 yawlab_library_includes(yawlab_validation)
-target_link_libraries(yawlab_validation PUBLIC yawlab_parallel yawlab_uncertainty yawlab_control_io yawlab_control yawlab_model_io
+target_link_libraries(yawlab_validation PUBLIC yawlab_parallel yawlab_uncertainty yawlab_sim_io yawlab_sim
+                                               yawlab_control_io yawlab_control yawlab_model_io
                                                nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_validation)

@@ -7,8 +7,9 @@
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
+#include "sim/io/run_outputs.h"
 #include "validation/plot.h"
-#include "validation/report.h"
+#include "validation/report_cells.h"
 
 namespace yawlab {
 namespace {

@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 

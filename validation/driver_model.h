@@ -1,5 +1,5 @@
 // Closed-loop drivers for the standard tests (docs/validation.md, "The driver model"), as
-// control/simulator.h `Driver`s: the simulator samples them at every plant step and holds their
+// sim/simulator.h `Driver`s: the simulator samples them at every plant step and holds their
 // command over the step.
 //
 // SpeedHolder: a PI on the drive torque (per driven wheel; the model drives all four):
@@ -46,8 +46,8 @@
 
 #include <vector>
 
-#include "control/simulator.h"
-#include "model/maneuver.h"
+#include "sim/maneuver.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 

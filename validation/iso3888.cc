@@ -9,7 +9,7 @@
 
 #include "model/io/csv.h"
 #include "model/units.h"
-#include "validation/report.h"
+#include "validation/report_cells.h"
 #include "validation/signal.h"
 #include "validation/smoothest_line.h"
 

@@ -51,8 +51,8 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
 #include "validation/driver_model.h"
 #include "validation/lq_preview_driver.h"
 

@@ -1,6 +1,6 @@
 // A path-tracking driver with the car's own dynamics: discrete linear-quadratic control with
 // preview of the path's curvature (docs/validation.md, "The LQ preview driver"), a
-// control/simulator.h `Driver`.
+// sim/simulator.h `Driver`.
 //
 // The model the driver holds of the car, in path coordinates (the CG's foot point on the path at
 // station s, signed lateral offset e_y positive to the right, heading error e_psi = psi - theta,
@@ -26,7 +26,7 @@
 
 #include <vector>
 
-#include "control/simulator.h"
+#include "sim/simulator.h"
 #include "validation/driver_model.h"
 
 namespace yawlab {

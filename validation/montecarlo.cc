@@ -4,8 +4,8 @@
 #include <chrono>
 #include <cstdio>
 
-#include "control/simulator.h"
 #include "model/io/errors.h"
+#include "sim/simulator.h"
 #include "tuning/parallel_map.h"
 
 namespace yawlab {

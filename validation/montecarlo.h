@@ -26,8 +26,8 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
-#include "control/metrics.h"
-#include "model/scenario.h"
+#include "sim/metrics.h"
+#include "sim/scenario.h"
 #include "tuning/byte_codec.h"
 #include "tuning/uncertainty.h"
 
@@ -37,7 +37,7 @@ namespace yawlab {
 enum class SampleStatus : std::uint8_t {
   kCompleted,
   kStopped,
-  kDiverged,  // a numerical fault: NaN or Inf in the state (control/simulator.h)
+  kDiverged,  // a numerical fault: NaN or Inf in the state (sim/simulator.h)
   kSpun,
   kInvalid,  // the sampled scenario is impossible (e.g. sprung mass above the total)
   kError,    // an exception inside the run

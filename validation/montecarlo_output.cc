@@ -8,8 +8,8 @@
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
-#include "model/io/scenario_io.h"
 #include "model/units.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/parallel_map.h"
 #include "validation/montecarlo.h"
 #include "validation/montecarlo_stats.h"

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "control/coordination.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
 
 namespace yawlab {
 

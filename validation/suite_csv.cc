@@ -3,7 +3,8 @@
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
-#include "validation/report.h"
+#include "sim/io/run_outputs.h"
+#include "validation/report_cells.h"
 #include "validation/suite_writers.h"
 
 namespace yawlab {

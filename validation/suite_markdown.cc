@@ -1,5 +1,5 @@
 #include "model/io/csv.h"
-#include "validation/report.h"
+#include "validation/report_cells.h"
 #include "validation/suite_writers.h"
 
 namespace yawlab {

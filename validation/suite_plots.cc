@@ -2,7 +2,7 @@
 
 #include "model/units.h"
 #include "tuning/parallel_map.h"
-#include "validation/report.h"
+#include "validation/report_cells.h"
 #include "validation/suite_writers.h"
 
 namespace yawlab {

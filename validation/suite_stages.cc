@@ -4,8 +4,8 @@
 #include <cmath>
 #include <set>
 
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/parallel_map.h"
 #include "validation/result_codec.h"
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "control/io/controller_io.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
 #include "validation/suite.h"
 
 namespace yawlab {

@@ -15,6 +15,6 @@ find_package(yawlab CONFIG REQUIRED)
 
 add_executable(yawlab_consumer main.cc)
 # control_io loads controller files, model_io scenario files; control has the simulator.
-target_link_libraries(yawlab_consumer PRIVATE yawlab::control yawlab::control_io yawlab::model_io)
+target_link_libraries(yawlab_consumer PRIVATE yawlab::sim yawlab::sim_io yawlab::control_io)
 # The default scenario and controller: the installed data.
 target_compile_definitions(yawlab_consumer PRIVATE YAWLAB_INSTALLED_DATA_DIR="${yawlab_DATA_DIR}")

@@ -7,9 +7,9 @@
 #include <string>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 int main(int argc, char** argv) {
   const std::string data = YAWLAB_INSTALLED_DATA_DIR;

@@ -1,5 +1,5 @@
-# model/io: strict JSON and CSV readers, atomic file writes, and the loaders of vehicle and
-# scenario files. Kept apart from yawlab_model so the model itself needs no JSON library.
+# model/io: strict JSON and CSV readers, atomic file writes, and the vehicle file loader. Kept
+# apart from yawlab_model so the model itself needs no JSON library.
 add_library(yawlab_model_io
   atomic_file.cc
   csv.cc
@@ -7,7 +7,6 @@ add_library(yawlab_model_io
   json_reader.cc
   read_file.cc
   vehicle_io.cc
-  scenario_io.cc
 )
 yawlab_library_includes(yawlab_model_io)
 target_link_libraries(yawlab_model_io PUBLIC yawlab_model nlohmann_json::nlohmann_json)

@@ -9,9 +9,9 @@
 
 #include "control/io/controller_io.h"
 #include "control/nominal_model.h"
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
 #include "model/tire.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {

@@ -11,9 +11,9 @@
 #include <random>
 #include <string>
 
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
-#include "model/scenario.h"
+#include "sim/io/scenario_io.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {
@@ -239,7 +239,7 @@ TEST(MacController, OversteerInARightTurnBrakesTheRearLeftWheelAndTheMirrorTheRe
       MacController mac(c);
       Scenario scenario;
       scenario.vehicle = p;
-      mac.Reset(scenario);
+      mac.Reset(scenario.vehicle);
       Measurement m = SteadyMeasurement(p, 22.0, delta, 0.4);
       const SteadyState x = LinearSteadyState(p, 22.0, delta);
       ASSERT_NEAR(std::abs(x.beta_rad), 0.11, 0.005);
@@ -282,7 +282,7 @@ TEST(MacController, ASaturatedSampleFreezesTheNextAdaptationStep) {
     MacController mac(c);
     Scenario scenario;
     scenario.vehicle = p;
-    mac.Reset(scenario);
+    mac.Reset(scenario.vehicle);
     Measurement m = SteadyMeasurement(p, 22.0, 0.03, 0.9);
     ControllerDiagnostics d;
     ActuatorCommand cmd = mac.Step(m, 1e-3, &d);

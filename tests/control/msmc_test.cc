@@ -8,9 +8,9 @@
 
 #include "control/io/controller_io.h"
 #include "control/nominal_model.h"
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
 #include "model/units.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {
@@ -100,7 +100,7 @@ TEST(Msmc, OversteerInARightTurnBrakesTheLeftRearAndSteersLeft) {
     c.use_true_beta = true;
     c.friction.source = FrictionSource::kTrue;
     MsmcController ctl(c);
-    ctl.Reset(s);
+    ctl.Reset(s.vehicle);
     // The reference saturates near 0.15 rad/s on mu = 0.4.
     const Measurement m = RightTurnOnMu04(0.3, 3.5, -0.02);
     ControllerDiagnostics d;
@@ -160,7 +160,7 @@ TEST(Msmc, BeyondTheSideslipBoundNothingYawsTheCarIntoTheSpin) {
     c.friction.source = FrictionSource::kTrue;
     c.sideslip_channel = channel;
     MsmcController ctl(c);
-    ctl.Reset(s);
+    ctl.Reset(s.vehicle);
     // Yaw rate below the 0.15 rad/s reference; the bound is atan(0.02*0.4*g) = 0.078 rad.
     const Measurement m = RightTurnOnMu04(0.05, 3.5, -0.15);
     ControllerDiagnostics d;
@@ -186,7 +186,7 @@ TEST(Msmc, TheDeadbandLeavesSmallErrorsAloneAndTheBrakesEngageWithHysteresis) {
   c.coordination.chi_low = 0.0;  // rho = 1: the allocation prefers the brakes when it may
   c.coordination.chi_high = 0.01;
   MsmcController ctl(c);
-  ctl.Reset(s);
+  ctl.Reset(s.vehicle);
   Measurement m = RightTurnOnMu04(0.0, 3.0, -0.02);
   ControllerDiagnostics d;
   const auto settle = [&](double r) {

@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {

@@ -23,10 +23,10 @@
 
 #include "control/io/controller_io.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
-#include "model/scenario.h"
 #include "model/vehicle_params.h"
+#include "sim/io/scenario_io.h"
+#include "sim/scenario.h"
 #include "tests/run_yawlab.h"
 
 namespace yawlab {

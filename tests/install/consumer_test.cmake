@@ -28,7 +28,7 @@ endfunction()
 
 run(install ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 set(data "${prefix}/share/yawlab/data")
-foreach(file include/control/io/controller_io.h include/model/io/scenario_io.h
+foreach(file include/control/io/controller_io.h include/sim/io/scenario_io.h
              lib/cmake/yawlab/yawlabConfig.cmake lib/cmake/yawlab/yawlabConfigVersion.cmake
              lib/libyawlab_control.a bin/yawlab lib/yawlab/libyawlab_verbs.so
              share/yawlab/data/scenarios/jturn_slippery.json)

@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {

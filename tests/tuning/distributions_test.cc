@@ -8,7 +8,7 @@
 #include <cmath>
 #include <fstream>
 
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "tests/test_support.h"
 #include "tuning/uncertainty.h"
 

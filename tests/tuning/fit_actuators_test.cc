@@ -7,10 +7,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "control/simulator.h"
 #include "model/dynamics.h"
 #include "model/io/vehicle_io.h"
 #include "model/units.h"
+#include "sim/simulator.h"
 #include "tests/tuning/fit_truth_scenario.h"
 #include "tuning/fit.h"
 #include "tuning/fit_inputs.h"

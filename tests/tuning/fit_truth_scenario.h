@@ -6,7 +6,7 @@
 #include <string>
 
 #include "model/io/vehicle_io.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
 
 namespace yawlab::test {
 

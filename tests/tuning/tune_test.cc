@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "control/io/controller_io.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "tests/test_support.h"
 
 namespace yawlab {

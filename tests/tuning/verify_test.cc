@@ -14,10 +14,10 @@
 #include <sstream>
 
 #include "control/io/controller_io.h"
-#include "control/simulator.h"
 #include "model/io/errors.h"
 #include "model/io/json_reader.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 #include "tests/run_yawlab.h"
 
 namespace yawlab {

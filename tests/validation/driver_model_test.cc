@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "control/io/controller_io.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

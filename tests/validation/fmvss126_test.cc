@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

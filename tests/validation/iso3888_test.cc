@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

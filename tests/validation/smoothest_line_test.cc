@@ -8,7 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 #include "validation/iso3888.h"
 
 namespace yawlab {

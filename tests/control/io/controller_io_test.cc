@@ -11,10 +11,10 @@
 #include <stdexcept>
 #include <string>
 
-#include "control/simulator.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {
@@ -26,7 +26,6 @@ const std::string kData = YAWLAB_DATA_DIR;
 class ConstantBrake final : public Controller {
  public:
   ConstantBrake(double torque_Nm, double start_s) : torque_Nm_(torque_Nm), start_s_(start_s) {}
-  using Controller::Reset;
   std::string Name() const override { return "constant_brake"; }
   void Reset(const VehicleParamsd& nominal) override { resets_with_mass_kg = nominal.mass_kg; }
   ActuatorCommand Step(const Measurement& m, double, ControllerDiagnostics*) override {
@@ -170,16 +169,15 @@ std::vector<ActuatorCommand> Commands(Controller* controller) {
   return out;
 }
 
-TEST(ControllerReset, FromTheVehicleAloneIsTheSameAsFromAScenarioWithThatVehicle) {
+TEST(ControllerReset, FromTheVehicleFileIsTheSameAsFromTheScenarioThatNamesIt) {
   const VehicleParamsd sedan = LoadVehicle(kData + "/vehicles/paper_sedan.json");
-  Scenario scenario = LoadScenario(kData + "/scenarios/jturn_slippery.json");
-  scenario.vehicle = sedan;
+  const Scenario scenario = LoadScenario(kData + "/scenarios/jturn_slippery.json");
   for (const char* file : {"msmc_default.json", "mac_default.json"}) {
     const ControllerSpec spec = LoadControllerSpec(kData + "/controllers/" + file);
     const std::unique_ptr<Controller> from_vehicle = MakeController(spec);
     const std::unique_ptr<Controller> from_scenario = MakeController(spec);
     from_vehicle->Reset(sedan);
-    from_scenario->Reset(scenario);
+    from_scenario->Reset(scenario.vehicle);
     const std::vector<ActuatorCommand> a = Commands(from_vehicle.get());
     const std::vector<ActuatorCommand> b = Commands(from_scenario.get());
     double largest = 0;

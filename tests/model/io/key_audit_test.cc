@@ -23,9 +23,9 @@
 
 #include "control/io/controller_io.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
 #include "model/vehicle_params.h"
+#include "sim/io/scenario_io.h"
 #include "tuning/uncertainty.h"
 
 namespace yawlab {

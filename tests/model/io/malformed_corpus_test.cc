@@ -13,8 +13,8 @@
 
 #include "model/io/csv.h"
 #include "model/io/errors.h"
-#include "model/io/scenario_io.h"
 #include "model/io/vehicle_io.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "validation/report.h"
+#include "sim/io/run_outputs.h"
 
 #include <cmath>
 #include <cstdio>
@@ -135,25 +135,6 @@ void WriteRunOutputs(const std::string& dir, const SimulationResult& result,
   for (const TraceRow& row : result.trace) trace.Add(row);
   trace.Commit();
   WriteMetricsFile(dir, result, scenario);
-}
-
-std::string FixedOrDash(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-std::string MarkdownCell(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    if (c == '|') {
-      out += "\\|";
-    } else {
-      out += c == '\n' ? ' ' : c;
-    }
-  }
-  return out;
 }
 
 }  // namespace yawlab

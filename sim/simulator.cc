@@ -1,4 +1,4 @@
-#include "control/simulator.h"
+#include "sim/simulator.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,14 +1,14 @@
-// The closed-loop simulation (control/simulator.h) on the shipped scenarios: what the uncontrolled
+// The closed-loop simulation (sim/simulator.h) on the shipped scenarios: what the uncontrolled
 // paper car does, integration accuracy, guards, sampling and determinism.
-#include "control/simulator.h"
+#include "sim/simulator.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 
-#include "model/io/scenario_io.h"
-#include "validation/report.h"
+#include "sim/io/run_outputs.h"
+#include "sim/io/scenario_io.h"
 
 namespace yawlab {
 namespace {

@@ -1,12 +1,12 @@
-// ScenarioToJson (model/io/scenario_io.h): the written file reads back as the same scenario, bit
+// ScenarioToJson (sim/io/scenario_io.h): the written file reads back as the same scenario, bit
 // for bit, for every shipped scenario and for a table steering profile.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "control/simulator.h"
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/io/scenario_io.h"
+#include "sim/io/scenario_io.h"
 
 #include <gtest/gtest.h>
 #include <stdlib.h>

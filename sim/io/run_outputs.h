@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "control/simulator.h"
 #include "model/io/atomic_file.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
+#include "sim/simulator.h"
 
 namespace yawlab {
 
@@ -34,13 +34,6 @@ class TraceCsvWriter : public TraceSink {
 };
 nlohmann::json MetricsJson(const SimulationResult& result, const Scenario& scenario);
 std::string SummaryText(const SimulationResult& result, const Scenario& scenario);
-
-// `v` with `digits` decimals, "-" when it is not finite: the cell format of every report table.
-std::string FixedOrDash(double v, int digits);
-
-// `text` for a Markdown table cell: every '|' escaped ("|beta|" would split the cell) and line
-// breaks turned into spaces.
-std::string MarkdownCell(const std::string& text);
 
 // Writes DIR/trace.csv and DIR/metrics.json, each atomically (without fsync: they survive a
 // crash of the process, not of the OS; model/io/atomic_file.h); creates DIR.

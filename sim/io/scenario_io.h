@@ -38,14 +38,14 @@
 //   sensors            optional {yaw_rate_noise_radps, yaw_rate_bias_radps, ay_noise_mps2,
 //                      ay_bias_mps2, ax_noise_mps2, ax_bias_mps2, speed_noise_mps,
 //                      wheel_speed_noise_radps, seed}: white noise (standard deviations) and
-//                      biases on what the controllers measure (model/scenario.h SensorModel)
+//                      biases on what the controllers measure (sim/scenario.h SensorModel)
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "model/io/errors.h"
-#include "model/scenario.h"
+#include "sim/scenario.h"
 
 namespace yawlab {
 

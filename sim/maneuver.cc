@@ -1,4 +1,4 @@
-#include "model/maneuver.h"
+#include "sim/maneuver.h"
 
 #include <algorithm>
 #include <cmath>

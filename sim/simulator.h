@@ -23,9 +23,9 @@
 
 #include "control/actuators.h"
 #include "control/controller.h"
-#include "control/metrics.h"
-#include "model/scenario.h"
 #include "model/state.h"
+#include "sim/metrics.h"
+#include "sim/scenario.h"
 
 namespace yawlab {
 

@@ -1,4 +1,4 @@
-#include "control/metrics.h"
+#include "sim/metrics.h"
 
 #include <algorithm>
 

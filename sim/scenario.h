@@ -1,5 +1,5 @@
 // A scenario: which car, which plant it really is, on which road, with which steering, for how
-// long and at which step sizes. Loaded from data/scenarios/*.json by model/io/scenario_io.h.
+// long and at which step sizes. Loaded from data/scenarios/*.json by sim/io/scenario_io.h.
 //
 // The plant differs from the controller's nominal vehicle by multiplicative factors on named
 // vehicle fields (docs/validation.md, "The paper's scenarios": the paper's +10 % mass, +15 % yaw
@@ -11,9 +11,9 @@
 #include <map>
 #include <string>
 
-#include "model/maneuver.h"
 #include "model/road.h"
 #include "model/vehicle_params.h"
+#include "sim/maneuver.h"
 
 namespace yawlab {
 

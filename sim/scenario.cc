@@ -1,4 +1,4 @@
-#include "model/scenario.h"
+#include "sim/scenario.h"
 
 #include <stdexcept>
 
