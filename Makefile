@@ -9,7 +9,7 @@ CMAKE_ARGS ?=
 # Debian 12 packages yawlab needs to build, test and plot; the last two lines are the Python module's
 # (docs/python.md): pandas and matplotlib are optional to it, installed for its tests and examples.
 DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libgtest-dev \
-               libgmock-dev libbenchmark-dev nlohmann-json3-dev gnuplot-nox \
+               libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
                python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pandas \
                python3-matplotlib
 # MPI for montecarlo, tune and suite across ranks (docs/montecarlo.md; CMake YAWLAB_MPI).
@@ -79,7 +79,7 @@ test-sanitize: deps
 # The paper's J-turn on the slippery road: uncontrolled, MAC, the paper's MSMC, the MSMC tuned on
 # the paper's scenarios and the default MSMC (tuned to the standards).
 demo: build
-	./$(BUILD)/cli/yawlab compare --scenario data/scenarios/jturn_slippery.json \
+	./$(BUILD)/cli/yawlab compare --scenarios data/scenarios/jturn_slippery.json \
 	  --controllers none,data/controllers/mac_default.json,data/controllers/msmc_paper.json,data/controllers/msmc_paper_tuned.json,data/controllers/msmc_default.json \
 	  --out results/demo
 

@@ -13,6 +13,8 @@ add_library(yawlab_commands_light STATIC
   simulation_run.cc
 )
 target_include_directories(yawlab_commands_light PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(CLI11 CONFIG REQUIRED)  # cli/args.cc only: parsing and --help
+target_link_libraries(yawlab_commands_light PRIVATE CLI11::CLI11)
 target_link_libraries(yawlab_commands_light PUBLIC yawlab_validation yawlab_sim_io yawlab_sim
                                                    yawlab_control_io yawlab_control yawlab_model_io)
 # Its data (cli/data_dir.cc DataDir): YAWLAB_DATA_DIR in the environment, else the installed data

@@ -32,22 +32,22 @@ bool IsUsageOrVersion(const std::string& arg) {
 }  // namespace
 
 bool FindVerbIn(const std::vector<VerbEntry>& table, const std::string& verb,
-                VerbFunction* function, const VerbOptions** options) {
+                VerbFunction* function, const VerbSpec** spec) {
   for (const VerbEntry& e : table) {
     if (verb != e.name) continue;
     if (function != nullptr) *function = e.function;
-    if (options != nullptr) *options = e.options;
+    if (spec != nullptr) *spec = e.spec;
     return true;
   }
   return false;
 }
 
-bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbOptions** options) {
+bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbSpec** spec) {
   static const std::vector<VerbEntry> kVerbs = {
-      {"simulate", Simulate, &kSimulateOptions},
-      {"compare", Compare, &kCompareOptions},
+      {"simulate", Simulate, &kSimulateSpec},
+      {"compare", Compare, &kCompareSpec},
   };
-  return FindVerbIn(kVerbs, verb, function, options);
+  return FindVerbIn(kVerbs, verb, function, spec);
 }
 
 bool NeedsVerbsModule(const std::vector<std::string>& command_line) {

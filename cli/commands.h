@@ -8,9 +8,10 @@
 #pragma once
 
 #include <functional>
-#include <set>
 #include <string>
 #include <vector>
+
+#include "cli/args.h"
 
 namespace yawlab::cli {
 
@@ -26,26 +27,23 @@ int Verify(const std::vector<std::string>& args);
 int Suite(const std::vector<std::string>& args);
 int MonteCarlo(const std::vector<std::string>& args);
 
-// A verb's options (cli/args.h): those that take a value and the flags, without the "--".
-struct VerbOptions {
-  std::set<std::string> valued;
-  std::set<std::string> flags;
-};
-extern const VerbOptions kSimulateOptions, kCompareOptions, kFitOptions, kTuneOptions,
-    kVerifyOptions, kSuiteOptions, kMonteCarloOptions;
+// Each verb's command line (cli/args.h): its options and its --help.
+extern const VerbSpec kSimulateSpec, kCompareSpec, kFitSpec, kTuneSpec, kVerifySpec, kSuiteSpec,
+    kMonteCarloSpec;
 
 using VerbFunction = int (*)(const std::vector<std::string>&);
 struct VerbEntry {
   const char* name;
   VerbFunction function;
-  const VerbOptions* options;
+  const VerbSpec* spec;
 };
-// The entry `verb` of `table`: its function and options (each when not null); false when none.
+// The entry `verb` of `table`: its function and command line (each when not null); false when
+// none.
 bool FindVerbIn(const std::vector<VerbEntry>& table, const std::string& verb,
-                VerbFunction* function, const VerbOptions** options);
+                VerbFunction* function, const VerbSpec** spec);
 // ... of the light verbs (yawlab_commands_light), and of every verb (yawlab_commands).
-bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbOptions** options);
-bool FindVerb(const std::string& verb, VerbFunction* function, const VerbOptions** options);
+bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbSpec** spec);
+bool FindVerb(const std::string& verb, VerbFunction* function, const VerbSpec** spec);
 
 // How a verb ended, as the command line reports it.
 struct VerbOutcome {
@@ -68,7 +66,7 @@ VerbOutcome RunVerb(const std::string& verb, const std::vector<std::string>& arg
 // `yawlab ARGS...` (without the program name) as the command runs it, finding the verb with
 // `find`: the usage (exit code 2 without arguments, 0 for --help), --version, an unknown verb
 // (2), else the verb's outcome printed to stderr and its exit code.
-using FindVerbFunction = bool (*)(const std::string&, VerbFunction*, const VerbOptions**);
+using FindVerbFunction = bool (*)(const std::string&, VerbFunction*, const VerbSpec**);
 int RunCommandLine(const std::vector<std::string>& args, FindVerbFunction find);
 
 // True when `yawlab ARGS...` needs the verbs module: a verb other than the light ones, or any

@@ -8,25 +8,31 @@
 
 namespace yawlab::cli {
 
-namespace {
-const char kCompareHelp[] =
-    "usage: yawlab compare [--scenario FILE[,FILE...]] [--controllers none,FILE,...] [--out DIR]\n"
-    "                      [--vehicle FILE] [--no-plots]\n"
-    "Runs every controller on every scenario and writes, under DIR (default results/compare):\n"
-    "<scenario>/<controller>/{trace.csv,metrics.json}, <scenario>/*.png (all controllers\n"
-    "overlaid), comparison.md, comparison.csv and report.md.\n"
-    "Defaults: the paper's three scenarios; none, mac_default, msmc_paper, msmc_paper_tuned,\n"
-    "msmc_afs_only, msmc_dyc_only (its ablations) and msmc_default from DATA/controllers.\n"
-    "--vehicle FILE replaces every scenario's nominal vehicle (plant factors still apply).\n";
-}  // namespace
-
-const VerbOptions kCompareOptions = {{"scenario", "scenarios", "controllers", "out", "vehicle"},
-                                     {"no-plots"}};
+const VerbSpec kCompareSpec = {
+    "compare",
+    {"[--scenarios FILE,...] [--controllers none|FILE,...] [--vehicle FILE] [--out DIR] "
+     "[--no-plots]"},
+    "Runs every controller on every scenario and writes, under DIR: "
+    "<scenario>/<controller>/{trace.csv,metrics.json}, <scenario>/*.png (all controllers "
+    "overlaid), comparison.md, comparison.csv and report.md.",
+    Joined({{"scenarios", "FILE,...",
+             "scenario files (default: the paper's three, DATA/scenarios/{dlc_gravel,"
+             "jturn_slippery,jturn_ice_entry}.json)"},
+            {"controllers", "none|FILE,...",
+             "controller files and 'none' (default: none, mac_default, msmc_paper, "
+             "msmc_paper_tuned, msmc_afs_only, msmc_dyc_only (its ablations) and msmc_default "
+             "from DATA/controllers)"},
+            {"vehicle", "FILE",
+             "replace every scenario's nominal vehicle (plant factors still apply)"},
+            {"out", "DIR", "output folder (default: results/compare)"}},
+           PlotOptions(/*default_on=*/true)),
+    "Exit code: 0 every run completed, 1 a run diverged, 2 bad usage or input.",
+    {{"scenario", "scenarios"}}};
 
 int Compare(const std::vector<std::string>& argv) {
-  const Args args(argv, kCompareOptions.valued, kCompareOptions.flags);
+  const Args args(argv, kCompareSpec);
   if (args.help()) {
-    std::cout << kCompareHelp;
+    std::cout << kCompareSpec.Help();
     return 0;
   }
   const std::string data = DataDir();
@@ -39,8 +45,7 @@ int Compare(const std::vector<std::string>& argv) {
     default_controllers += "," + data + "/controllers/" + c + ".json";
   }
   std::vector<Scenario> scenarios;
-  for (const std::string& f :
-       SplitList(args.Get("scenario", args.Get("scenarios", default_scenarios)))) {
+  for (const std::string& f : SplitList(args.Get("scenarios", default_scenarios))) {
     scenarios.push_back(LoadScenario(f));
   }
   if (args.Has("vehicle")) {
@@ -59,7 +64,7 @@ int Compare(const std::vector<std::string>& argv) {
   std::string command = "yawlab compare";
   for (const std::string& a : argv) command += " " + a;
   const ComparisonResult result =
-      RunComparison(scenarios, controllers, out_dir, !args.Flag("no-plots"), command);
+      RunComparison(scenarios, controllers, out_dir, args.Plots(/*fallback=*/true), command);
   std::cout << ComparisonTable(result);
   for (const std::string& w : result.warnings) std::cerr << "yawlab: warning: " << w << "\n";
   std::cout << "report: " << out_dir << "/report.md (table: " << out_dir << "/comparison.md, .csv; "

@@ -19,67 +19,6 @@
 namespace yawlab::cli {
 
 namespace {
-const char kFitHelp[] =
-    "usage: yawlab fit [--trace FILE.csv[,FILE.csv...]] [--vehicle FILE] [--free NAME,NAME...]\n"
-    "                  [--out FILE] [--report DIR] [--map LOG=OURS,...] [--loss huber|none]\n"
-    "                  [--segments N] [--noise CHANNEL=SIGMA,...] [--mu MU]\n"
-    "                  [--speed-mode auto|prescribed|torques] [--min-r2 R2] [--max-step-s H]\n"
-    "                  [--no-data-checks] [--no-brakes]\n"
-    "                  [--verbose]\n"
-    "Fits the named vehicle parameters (and friction_coefficient, the road's) to measured\n"
-    "traces by running the 8-DOF model on them (Ceres, automatic derivatives, multiple\n"
-    "shooting), or with no --free reports how well the model reproduces them.\n"
-    "  --trace FILES     CSV traces (default: DATA/traces/chirp_20mps_limit.csv); columns t_s, a\n"
-    "                    steering column (delta_rw_rad or steer_sw_deg), vx_mps or brake_*_Nm,\n"
-    "                    and measured channels: yaw_rate_radps, ay_mps2, beta_rad, roll_rad,\n"
-    "                    omega_*_radps (vx_mps, ax_mps2 with brake torques); optional mu\n"
-    "  --vehicle FILE    start vehicle (default: DATA/vehicles/paper_sedan.json)\n"
-    "  --free NAMES      parameters to fit: any vehicle field by its key name (e.g.\n"
-    "                    cornering_stiffness_N_per_rad, yaw_inertia_kgm2) and "
-    "friction_coefficient\n"
-    "  --out FILE        write the fitted vehicle file (atomically)\n"
-    "  --report DIR      write report.md, fit.json, the curves CSV and a PNG per channel\n"
-    "  --map LOG=OURS    rename a log's columns to ours (e.g. YawRate=yaw_rate_radps,time=t_s);\n"
-    "                    LOG[UNIT] converts from the log's unit (Speed[km/h]=vx_mps,\n"
-    "                    YawRate[deg/s]=yaw_rate_radps, LatAcc[g]=ay_mps2, "
-    "Steer[deg]=delta_rw_rad)\n"
-    "                    and -LOG flips the sign (-YawRate=yaw_rate_radps)\n"
-    "  --loss            huber (robust to outliers, threshold 1.345 sigma) or none (default)\n"
-    "  --segments N      multiple-shooting segments per trace (default: one per started 8 s;\n"
-    "                    1 = single shooting)\n"
-    "  --noise CH=SIGMA  channel noise sigmas (default: estimated from each trace)\n"
-    "  --mu MU           friction where a trace has no mu column; the start value when\n"
-    "                    friction_coefficient is free (default 1)\n"
-    "  --speed-mode      auto (default: brake torques as inputs if the trace has all four\n"
-    "                    brake_*_Nm columns, else the measured speed prescribed), prescribed,\n"
-    "                    torques\n"
-    "  --max-step-s H    RK4 sub-step bound (default 0.001 s); a coarser step is faster, and in\n"
-    "                    prescribed-speed mode the wheel spin is slowed to stay stable at it\n"
-    "  --min-r2 R2       quality gate: every fitted channel's R^2 at least this (default 0.8)\n"
-    "  --no-data-checks  skip the unit and sign checks of the traces' kinematics\n"
-    "  --no-brakes       prescribed speed: where the speed falls the wheels roll along instead of\n"
-    "                    braking (the deceleration is the speed's alone; for a log whose speed's\n"
-    "                    slope is not the car's braking, docs/fit.md); default: all four brake\n"
-    "  --verbose         Ceres' iteration log (progress goes to stderr for any solve > 1 s)\n"
-    "Ctrl-C ends the solve at the next iteration and writes the best iterate (marked "
-    "interrupted).\n"
-    "Before fitting, each trace's kinematics are checked (ay against vx*r + dvy/dt, the yaw rate\n"
-    "against the steering): a unit or sign mistake exits 2 naming it and its factor.\n"
-    "Exit code: 0 done (warnings such as a poorly determined parameter go to stderr); 1 the\n"
-    "quality gate failed (a channel's R^2 < --min-r2, a parameter at a bound, an unidentifiable\n"
-    "direction), the solver failed, the fitted model diverged or fails the vehicle checks (then\n"
-    "--out is not written; the report is), or the fit was interrupted; 2 bad usage or input.\n";
-
-double ParseNumber(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  errno = 0;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
-    throw UsageError("--" + option + ": expected a number, got '" + text + "'");
-  }
-  return v;
-}
-
 // "a=b,c=d" -> {a: b, c: d}.
 std::map<std::string, std::string> ParsePairs(const std::string& option, const std::string& text) {
   std::map<std::string, std::string> out;
@@ -146,14 +85,66 @@ void WriteReport(const std::string& dir, const FitResult& result) {
 
 }  // namespace
 
-const VerbOptions kFitOptions = {{"trace", "vehicle", "free", "out", "report", "map", "loss",
-                                  "segments", "noise", "mu", "speed-mode", "min-r2", "max-step-s"},
-                                 {"verbose", "no-data-checks", "no-brakes"}};
+const VerbSpec kFitSpec = {
+    "fit",
+    {"[--trace FILE.csv,...] [--vehicle FILE] [--free NAME,...] [--out FILE] [--report DIR] "
+     "[--map LOG=OURS,...] [--loss huber|none] [--segments N] [--noise CHANNEL=SIGMA,...] "
+     "[--mu MU] [--speed-mode auto|prescribed|torques] [--min-r2 R2] [--max-step-s H] "
+     "[--no-data-checks] [--no-brakes] [--verbose]"},
+    "Fits the named vehicle parameters (and friction_coefficient, the road's) to measured "
+    "traces by running the 8-DOF model on them (Ceres, automatic derivatives, multiple "
+    "shooting), or with no --free reports how well the model reproduces them.",
+    {{"trace", "FILE.csv,...",
+      "CSV traces (default: DATA/traces/chirp_20mps_limit.csv); columns t_s, a steering column "
+      "(delta_rw_rad or steer_sw_deg), vx_mps or brake_*_Nm, and measured channels: "
+      "yaw_rate_radps, ay_mps2, beta_rad, roll_rad, omega_*_radps (vx_mps, ax_mps2 with brake "
+      "torques); optional mu"},
+     {"vehicle", "FILE", "start vehicle (default: DATA/vehicles/paper_sedan.json)"},
+     {"free", "NAME,...",
+      "parameters to fit: any vehicle field by its key name (e.g. "
+      "cornering_stiffness_N_per_rad, yaw_inertia_kgm2) and friction_coefficient"},
+     {"out", "FILE", "write the fitted vehicle file (atomically)"},
+     {"report", "DIR", "write report.md, fit.json, the curves CSV and a PNG per channel"},
+     {"map", "LOG=OURS,...",
+      "rename a log's columns to ours (e.g. YawRate=yaw_rate_radps,time=t_s); LOG[UNIT] "
+      "converts from the log's unit (Speed[km/h]=vx_mps, YawRate[deg/s]=yaw_rate_radps, "
+      "LatAcc[g]=ay_mps2, Steer[deg]=delta_rw_rad) and -LOG flips the sign "
+      "(-YawRate=yaw_rate_radps)"},
+     {"loss", "huber|none", "huber (robust to outliers, threshold 1.345 sigma) or none (default)"},
+     {"segments", "N",
+      "multiple-shooting segments per trace (default: one per started 8 s; 1 = single "
+      "shooting)"},
+     {"noise", "CHANNEL=SIGMA,...", "channel noise sigmas (default: estimated from each trace)"},
+     {"mu", "MU",
+      "friction where a trace has no mu column; the start value when friction_coefficient is "
+      "free (default 1)"},
+     {"speed-mode", "auto|prescribed|torques",
+      "auto (default: brake torques as inputs if the trace has all four brake_*_Nm columns, "
+      "else the measured speed prescribed), prescribed, torques"},
+     {"max-step-s", "H",
+      "RK4 sub-step bound (default 0.001 s); a coarser step is faster, and in prescribed-speed "
+      "mode the wheel spin is slowed to stay stable at it"},
+     {"min-r2", "R2", "quality gate: every fitted channel's R^2 at least this (default 0.8)"},
+     {"no-data-checks", "", "skip the unit and sign checks of the traces' kinematics"},
+     {"no-brakes", "",
+      "prescribed speed: where the speed falls the wheels roll along instead of braking (the "
+      "deceleration is the speed's alone; for a log whose speed's slope is not the car's "
+      "braking, docs/fit.md); default: all four brake"},
+     {"verbose", "", "Ceres' iteration log (progress goes to stderr for any solve > 1 s)"}},
+    "Ctrl-C ends the solve at the next iteration and writes the best iterate (marked "
+    "interrupted). Before fitting, each trace's kinematics are checked (ay against vx*r + "
+    "dvy/dt, the yaw rate against the steering): a unit or sign mistake exits 2 naming it and "
+    "its factor.\n"
+    "Exit code: 0 done (warnings such as a poorly determined parameter go to stderr); 1 the "
+    "quality gate failed (a channel's R^2 < --min-r2, a parameter at a bound, an unidentifiable "
+    "direction), the solver failed, the fitted model diverged or fails the vehicle checks (then "
+    "--out is not written; the report is), or the fit was interrupted; 2 bad usage or input.",
+    {}};
 
 int Fit(const std::vector<std::string>& argv) {
-  const Args args(argv, kFitOptions.valued, kFitOptions.flags);
+  const Args args(argv, kFitSpec);
   if (args.help()) {
-    std::cout << kFitHelp;
+    std::cout << kFitSpec.Help();
     return 0;
   }
   FitOptions options;

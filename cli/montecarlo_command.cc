@@ -15,37 +15,39 @@
 
 namespace yawlab::cli {
 
-namespace {
-const char kMonteCarloHelp[] =
-    "usage: yawlab montecarlo [--controller none|FILE] [--scenarios FILE[,FILE...]]\n"
-    "                         [--uncertainty FILE] [--samples N] [--seed K] [--jobs J]\n"
-    "                         [--out DIR] [--no-plots] [--quiet]\n"
-    "Runs the controller on every scenario for each of N samples of the uncertainty file's\n"
-    "distributions (tuning/distributions.h) and writes DIR/montecarlo.json (per scenario: spin,\n"
-    "sideslip-bound and wheel-lock probabilities with 95 % Clopper-Pearson intervals, metric\n"
-    "percentiles 5/50/95 and maximum), DIR/samples.csv (every sample's values and metrics),\n"
-    "DIR/worst/ (the 5 samples with the largest peak |beta| per scenario, as scenario files that\n"
-    "`yawlab simulate --scenario FILE --controller C` reproduces) and DIR/plots/ (histograms,\n"
-    "peak |beta| against every sampled value; not with --no-plots).\n"
-    "Sample i depends on (K, i) only: the files are the same bytes for any --jobs and any number\n"
-    "of MPI ranks (mpirun -np R yawlab montecarlo ...: docs/montecarlo.md). Progress and an ETA\n"
-    "on stderr (not with --quiet). Ctrl-C stops after the samples running, writes the finished\n"
-    "ones marked \"interrupted\": true.\n"
-    "Defaults: --controller DATA/controllers/msmc_default.json, --scenarios\n"
-    "DATA/scenarios/jturn_slippery.json, --uncertainty DATA/uncertainty/paper_montecarlo.json,\n"
-    "--samples 1000, --seed 1, --jobs = the hardware threads, --out results/montecarlo.\n"
-    "Exit code: 0 written, 1 interrupted or a run diverged, was impossible or failed (counted in\n"
-    "montecarlo.json), 2 bad usage or input.\n";
-}  // namespace
-
-const VerbOptions kMonteCarloOptions = {
-    {"controller", "scenarios", "uncertainty", "samples", "seed", "jobs", "out"},
-    {"no-plots", "quiet"}};
+const VerbSpec kMonteCarloSpec = {
+    "montecarlo",
+    {"[--controller none|FILE] [--scenarios FILE,...] [--uncertainty FILE] [--samples N] "
+     "[--seed N] [--jobs N] [--out DIR] [--no-plots] [--quiet]"},
+    "Runs the controller on every scenario for each of N samples of the uncertainty file's "
+    "distributions (tuning/distributions.h) and writes DIR/montecarlo.json (per scenario: spin, "
+    "sideslip-bound and wheel-lock probabilities with 95 % Clopper-Pearson intervals, metric "
+    "percentiles 5/50/95 and maximum), DIR/samples.csv (every sample's values and metrics), "
+    "DIR/worst/ (the 5 samples with the largest peak |beta| per scenario, as scenario files that "
+    "`yawlab simulate --scenario FILE --controller C` reproduces) and DIR/plots/ (histograms, "
+    "peak |beta| against every sampled value).",
+    Joined(
+        {{"controller", "none|FILE",
+          "the controller (default: DATA/controllers/msmc_default.json)"},
+         {"scenarios", "FILE,...", "scenario files (default: DATA/scenarios/jturn_slippery.json)"},
+         {"uncertainty", "FILE",
+          "the distributions (default: DATA/uncertainty/paper_montecarlo.json)"},
+         {"samples", "N", "samples, in [1, 1e8] (default 1000)"},
+         {"seed", "N", "seed (default 1)"},
+         {"jobs", "N", "threads, in [1, 256] (default: the hardware threads)"},
+         {"out", "DIR", "output folder (default: results/montecarlo)"}},
+        Joined(PlotOptions(/*default_on=*/true), {{"quiet", "", "no progress and ETA on stderr"}})),
+    "Sample i depends on (seed, i) only: the files are the same bytes for any --jobs and any "
+    "number of MPI ranks (mpirun -np R yawlab montecarlo ...: docs/montecarlo.md). Ctrl-C stops "
+    "after the samples running and writes the finished ones, marked \"interrupted\": true.\n"
+    "Exit code: 0 written, 1 interrupted or a run diverged, was impossible or failed (counted in "
+    "montecarlo.json), 2 bad usage or input.",
+    {}};
 
 int MonteCarlo(const std::vector<std::string>& argv) {
-  const Args args(argv, kMonteCarloOptions.valued, kMonteCarloOptions.flags);
+  const Args args(argv, kMonteCarloSpec);
   if (args.help()) {
-    std::cout << kMonteCarloHelp;
+    std::cout << kMonteCarloSpec.Help();
     return 0;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -57,7 +59,7 @@ int MonteCarlo(const std::vector<std::string>& argv) {
   options.jobs = static_cast<int>(args.Integer("jobs", cores, 1, 256));
   options.out_dir = args.Get("out", "results/montecarlo");
   while (options.out_dir.size() > 1 && options.out_dir.back() == '/') options.out_dir.pop_back();
-  options.plots = !args.Flag("no-plots");
+  options.plots = args.Plots(/*fallback=*/true);
   options.progress = !args.Flag("quiet");
   options.controller_file = args.Get("controller", data + "/controllers/msmc_default.json");
   options.controller = LoadControllerSpec(options.controller_file);

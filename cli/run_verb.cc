@@ -2,15 +2,15 @@
 
 namespace yawlab::cli {
 
-bool FindVerb(const std::string& verb, VerbFunction* function, const VerbOptions** options) {
+bool FindVerb(const std::string& verb, VerbFunction* function, const VerbSpec** spec) {
   static const std::vector<VerbEntry> kVerbs = {
-      {"fit", Fit, &kFitOptions},
-      {"tune", Tune, &kTuneOptions},
-      {"verify", Verify, &kVerifyOptions},
-      {"suite", Suite, &kSuiteOptions},
-      {"montecarlo", MonteCarlo, &kMonteCarloOptions},
+      {"fit", Fit, &kFitSpec},
+      {"tune", Tune, &kTuneSpec},
+      {"verify", Verify, &kVerifySpec},
+      {"suite", Suite, &kSuiteSpec},
+      {"montecarlo", MonteCarlo, &kMonteCarloSpec},
   };
-  return FindLightVerb(verb, function, options) || FindVerbIn(kVerbs, verb, function, options);
+  return FindLightVerb(verb, function, spec) || FindVerbIn(kVerbs, verb, function, spec);
 }
 
 VerbOutcome RunVerb(const std::string& verb, const std::vector<std::string>& args) {

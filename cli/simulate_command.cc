@@ -10,28 +10,29 @@
 
 namespace yawlab::cli {
 
-namespace {
-const char kSimulateHelp[] =
-    "usage: yawlab simulate [--scenario FILE] [--controller none|FILE] [--vehicle FILE]\n"
-    "                       [--out DIR] [--plot]\n"
-    "Runs one scenario and writes DIR/trace.csv and DIR/metrics.json (and PNG plots with --plot).\n"
-    "  --scenario FILE   scenario JSON (default: DATA/scenarios/jturn_slippery.json)\n"
-    "  --controller      'none' (the uncontrolled car, default) or a controller file\n"
-    "  --vehicle FILE    replace the scenario's nominal vehicle (plant factors still apply)\n"
-    "  --out DIR         output folder (default: results/<scenario name>)\n"
-    "  --plot            also render PNG plots with gnuplot\n"
-    "Exit code: 0 run completed (spun or stopped are results, not errors), 1 diverged, 2 bad\n"
-    "usage or input.\n";
-}  // namespace
-
-const VerbOptions kSimulateOptions = {{"scenario", "controller", "vehicle", "out"}, {"plot"}};
+const VerbSpec kSimulateSpec = {
+    "simulate",
+    {"[--scenario FILE] [--controller none|FILE] [--vehicle FILE] [--out DIR] [--plots]"},
+    "Runs one scenario and writes DIR/trace.csv and DIR/metrics.json (and PNG plots with "
+    "--plots).",
+    Joined(
+        {{"scenario", "FILE", "scenario JSON (default: DATA/scenarios/jturn_slippery.json)"},
+         {"controller", "none|FILE",
+          "'none' (the uncontrolled car, the default) or a controller file"},
+         {"vehicle", "FILE", "replace the scenario's nominal vehicle (plant factors still apply)"},
+         {"out", "DIR", "output folder (default: results/<scenario name>)"}},
+        PlotOptions(/*default_on=*/false)),
+    "Exit code: 0 run completed (spun or stopped are results, not errors), 1 diverged, 2 bad "
+    "usage or input.",
+    {{"plot", "plots"}}};
 
 int Simulate(const std::vector<std::string>& argv) {
-  const Args args(argv, kSimulateOptions.valued, kSimulateOptions.flags);
+  const Args args(argv, kSimulateSpec);
   if (args.help()) {
-    std::cout << kSimulateHelp;
+    std::cout << kSimulateSpec.Help();
     return 0;
   }
+  const bool plots = args.Plots(/*fallback=*/false);  // a usage error before anything runs
   const std::string vehicle = args.Get("vehicle", "");
   SimulationRun run = LoadSimulationFiles(
       args.Get("scenario", DataDir() + "/scenarios/jturn_slippery.json"),
@@ -49,7 +50,7 @@ int Simulate(const std::vector<std::string>& argv) {
   WriteMetricsFile(out_dir, result, scenario);
   std::cout << SummaryText(result, scenario);
   std::cout << "wrote " << out_dir << "/trace.csv, " << out_dir << "/metrics.json\n";
-  if (args.Flag("plot")) {
+  if (plots) {
     std::vector<std::string> errors;
     const auto written = RenderStandardPlots(
         {{result.controller_name, out_dir + "/trace.csv"}}, out_dir, scenario.name + ": ",

@@ -10,35 +10,41 @@
 
 namespace yawlab::cli {
 
-namespace {
-const char kSuiteHelp[] =
-    "usage: yawlab suite [--controller FILE|none] [--out DIR] [--base FILE] [--jobs N]\n"
-    "                    [--vehicle FILE] [--driver lq_preview|preview] [--no-plots]\n"
-    "Runs, for the controller and for the uncontrolled car (none): the paper's three scenarios\n"
-    "(as `yawlab compare`), FMVSS 126 sine with dwell (slowly increasing steer for A, then the\n"
-    "amplitude series both ways), ISO 3888-1 and ISO 3888-2 (highest entry speed passed on\n"
-    "mu = 1.0 and 0.6, LQ preview driver), ISO 7401 step steer and the ISO 4138 understeer "
-    "gradient.\n"
-    "Writes DIR/report.md (every table, the PNG plots linked, the command that reproduces it)\n"
-    "with the CSV tables and traces under DIR/{paper,fmvss126,iso3888,iso7401}.\n"
-    "Defaults: --controller DATA/controllers/msmc_default.json, --out results/suite,\n"
-    "--base DATA/scenarios/standard/base_80kmh_mu1.json (vehicle, plant, road of the standard\n"
-    "tests), --jobs = the number of hardware threads. The output is the same whatever --jobs.\n"
-    "--vehicle FILE replaces the nominal vehicle of every scenario and standard test (their\n"
-    "plant factors still apply).\n"
-    "--driver: who drives ISO 3888: lq_preview (the default: the LQ preview tracker on the\n"
-    "smoothest line) or preview (the single-point preview driver on the lane-centre line).\n"
-    "Exit status: 0 when the report is written (whatever the verdicts), 1 if a run diverged,\n"
-    "2 on bad usage or input.\n";
-}  // namespace
-
-const VerbOptions kSuiteOptions = {{"controller", "out", "base", "jobs", "vehicle", "driver"},
-                                   {"no-plots"}};
+const VerbSpec kSuiteSpec = {
+    "suite",
+    {"[--controller FILE|none] [--vehicle FILE] [--base FILE] [--driver lq_preview|preview] "
+     "[--jobs N] [--out DIR] [--no-plots]"},
+    "Runs, for the controller and for the uncontrolled car (none): the paper's three scenarios "
+    "(as `yawlab compare`), FMVSS 126 sine with dwell (slowly increasing steer for A, then the "
+    "amplitude series both ways), ISO 3888-1 and ISO 3888-2 (highest entry speed passed on "
+    "mu = 1.0 and 0.6), ISO 7401 step steer and the ISO 4138 understeer gradient. Writes "
+    "DIR/report.md (every table, the PNG plots linked, the command that reproduces it) with the "
+    "CSV tables and traces under DIR/{paper,fmvss126,iso3888,iso7401}.",
+    Joined(
+        {{"controller", "FILE|none",
+          "the controller (default: DATA/controllers/msmc_default.json)"},
+         {"vehicle", "FILE",
+          "replace the nominal vehicle of every scenario and standard test (their plant factors "
+          "still apply)"},
+         {"base", "FILE",
+          "vehicle, plant and road of the standard tests (default: "
+          "DATA/scenarios/standard/base_80kmh_mu1.json)"},
+         {"driver", "lq_preview|preview",
+          "who drives ISO 3888: lq_preview (the default: the LQ preview tracker on the smoothest "
+          "line) or preview (the single-point preview driver on the lane-centre line)"},
+         {"jobs", "N",
+          "threads, in [1, 256] (default: the hardware threads); the output is the same whatever "
+          "--jobs"},
+         {"out", "DIR", "output folder (default: results/suite)"}},
+        PlotOptions(/*default_on=*/true)),
+    "Exit code: 0 when the report is written (whatever the verdicts), 1 if a run diverged, 2 bad "
+    "usage or input.",
+    {}};
 
 int Suite(const std::vector<std::string>& argv) {
-  const Args args(argv, kSuiteOptions.valued, kSuiteOptions.flags);
+  const Args args(argv, kSuiteSpec);
   if (args.help()) {
-    std::cout << kSuiteHelp;
+    std::cout << kSuiteSpec.Help();
     return 0;
   }
   const auto start = std::chrono::steady_clock::now();
@@ -49,27 +55,14 @@ int Suite(const std::vector<std::string>& argv) {
   while (options.out_dir.size() > 1 && options.out_dir.back() == '/') options.out_dir.pop_back();
   options.base_scenario = args.Get("base", "");
   options.vehicle_file = args.Get("vehicle", "");
-  options.plots = !args.Flag("no-plots");
+  options.plots = args.Plots(/*fallback=*/true);
   const std::string driver = args.Get("driver", "lq_preview");
   LaneChangeDriver driver_kind;
   if (!ParseLaneChangeDriver(driver, &driver_kind)) {
     throw UsageError("--driver needs preview or lq_preview, got '" + driver + "'");
   }
   options.lane_change.UseDriver(driver_kind);
-  if (args.Has("jobs")) {
-    const std::string jobs = args.Get("jobs", "");
-    size_t used = 0;
-    int value = 0;
-    try {
-      value = std::stoi(jobs, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != jobs.size() || value < 1 || value > 256) {
-      throw UsageError("--jobs needs a whole number in [1, 256], got '" + jobs + "'");
-    }
-    options.jobs = value;
-  }
+  if (args.Has("jobs")) options.jobs = static_cast<int>(args.Integer("jobs", 0, 1, 256));
   // The command that reproduces the report: every option that changes it, none that does not
   // (--jobs changes nothing in the output, so it is left out and the bytes stay the same).
   options.command_line =

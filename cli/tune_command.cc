@@ -18,35 +18,6 @@
 namespace yawlab::cli {
 
 namespace {
-const char kTuneHelp[] =
-    "usage: yawlab tune --out FILE [--controller FILE] [--scenarios FILE,...]\n"
-    "                   [--uncertainty FILE|none] [--algorithm GLOBAL[+LOCAL]] [--max-evals N]\n"
-    "                   [--time-budget-s S] [--seed N] [--jobs N] [--weights TERM=W,...]\n"
-    "                   [--require-verified] [--vehicle FILE] [--quiet]\n"
-    "       yawlab tune --spec FILE.json --out FILE [--controller FILE] [--vehicle FILE]\n"
-    "                   [--algorithm GLOBAL[+LOCAL]] [--max-evals N] [--time-budget-s S]\n"
-    "                   [--seed N] [--jobs N] [--quiet]\n"
-    "Searches the controller's gains (NLopt) against the scenario set on every corner of the\n"
-    "uncertainty set and writes the tuned controller file (same format, with a provenance block).\n"
-    "The file is rewritten atomically at every improvement: Ctrl-C or the time budget leave the\n"
-    "best point so far. --require-verified adds the sliding-condition bounds K >= K_min of\n"
-    "`yawlab verify` (sampled states, no trajectories) as constraints.\n"
-    "Defaults: controller DATA/controllers/msmc_paper_tuned.json, the paper's three scenarios,\n"
-    "uncertainty DATA/uncertainty/paper_corners.json, GN_ISRES+LN_BOBYQA, 1000 evaluations,\n"
-    "seed 1, jobs = all cores; weights yaw_rate_rms=1, sideslip_violation=1, brake_effort=0.05,\n"
-    "afs_effort=0.05, chattering=0.05, speed_loss=0.05 (tuning/cost.h: each term normalised).\n"
-    "--vehicle FILE replaces the nominal vehicle of every scenario (and standard test); plant\n"
-    "factors still apply.\n"
-    "--spec FILE: a requirement-driven design problem (data/tune/standards.json, format in\n"
-    "tuning/design_spec.h, docs/tuning-to-standards.md): its variables, scenarios, uncertainty,\n"
-    "standard tests (FMVSS 126, ISO 3888, ISO 7401), weights, requirements and search settings;\n"
-    "--controller replaces its start controller, --algorithm, --max-evals, --seed and\n"
-    "--time-budget-s its search settings. Prints each requirement (value, limit, margin) of the\n"
-    "best point, always checked on the full evaluation set.\n"
-    "Exit code: 0 finished with a feasible point (with --spec: every requirement met), 1\n"
-    "interrupted, infeasible (a requirement not met) or an error inside the objective (the best\n"
-    "point so far is still written), 2 bad usage or input.\n";
-
 // `yawlab tune --spec`: the design problem of a spec file.
 int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string& data) {
   for (const char* other : {"scenarios", "uncertainty", "weights"}) {
@@ -128,15 +99,56 @@ int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string&
 
 }  // namespace
 
-const VerbOptions kTuneOptions = {
-    {"controller", "scenarios", "uncertainty", "algorithm", "max-evals", "time-budget-s", "seed",
-     "jobs", "out", "weights", "spec", "vehicle"},
-    {"quiet", "require-verified"}};
+const VerbSpec kTuneSpec = {
+    "tune",
+    {"--out FILE [--controller FILE] [--scenarios FILE,...] [--uncertainty FILE|none] "
+     "[--weights TERM=W,...] [--require-verified] [--vehicle FILE] [--algorithm GLOBAL[+LOCAL]] "
+     "[--max-evals N] [--time-budget-s S] [--seed N] [--jobs N] [--quiet]",
+     "--spec FILE.json --out FILE [--controller FILE] [--vehicle FILE] "
+     "[--algorithm GLOBAL[+LOCAL]] [--max-evals N] [--time-budget-s S] [--seed N] [--jobs N] "
+     "[--quiet]"},
+    "Searches the controller's gains (NLopt) against the scenario set on every corner of the "
+    "uncertainty set and writes the tuned controller file (same format, with a provenance "
+    "block). The file is rewritten atomically at every improvement: Ctrl-C or the time budget "
+    "leave the best point so far.\n"
+    "With --spec, a requirement-driven design problem (data/tune/standards.json, format in "
+    "docs/file-formats.md, docs/tuning-to-standards.md): its variables, scenarios, uncertainty, "
+    "standard tests (FMVSS 126, ISO 3888, ISO 7401), weights, requirements and search settings; "
+    "--controller replaces its start controller, and --algorithm, --max-evals, --seed and "
+    "--time-budget-s its search settings. Prints each requirement (value, limit, margin) of the "
+    "best point, always checked on the full evaluation set.",
+    {{"out", "FILE", "the tuned controller file (required)"},
+     {"spec", "FILE.json", "the design problem (replaces --scenarios, --uncertainty, --weights)"},
+     {"controller", "FILE",
+      "the start controller (default: DATA/controllers/msmc_paper_tuned.json; with --spec, the "
+      "spec's)"},
+     {"scenarios", "FILE,...",
+      "scenario files (default: DATA/scenarios/{dlc_gravel,jturn_slippery,jturn_ice_entry}.json)"},
+     {"uncertainty", "FILE|none", "corners (default: DATA/uncertainty/paper_corners.json)"},
+     {"weights", "TERM=W,...",
+      "cost weights (default: yaw_rate_rms=1, sideslip_violation=1, brake_effort=0.05, "
+      "afs_effort=0.05, chattering=0.05, speed_loss=0.05; each term normalised)"},
+     {"require-verified", "",
+      "add the sliding-condition bounds K >= K_min of `yawlab verify` (sampled states, no "
+      "trajectories) as constraints"},
+     {"vehicle", "FILE",
+      "replace the nominal vehicle of every scenario and standard test (plant factors still "
+      "apply)"},
+     {"algorithm", "GLOBAL[+LOCAL]", "NLopt algorithms (default: GN_ISRES+LN_BOBYQA)"},
+     {"max-evals", "N", "evaluations (default 1000)"},
+     {"time-budget-s", "S", "stop after S seconds with the best point so far"},
+     {"seed", "N", "seed of the global search (default 1)"},
+     {"jobs", "N", "threads, in [1, 256] (default: the hardware threads)"},
+     {"quiet", "", "no progress on stderr"}},
+    "Exit code: 0 finished with a feasible point (with --spec: every requirement met), 1 "
+    "interrupted, infeasible (a requirement not met) or an error inside the objective (the best "
+    "point so far is still written), 2 bad usage or input.",
+    {}};
 
 int Tune(const std::vector<std::string>& argv) {
-  const Args args(argv, kTuneOptions.valued, kTuneOptions.flags);
+  const Args args(argv, kTuneSpec);
   if (args.help()) {
-    std::cout << kTuneHelp;
+    std::cout << kTuneSpec.Help();
     return 0;
   }
   if (!args.Has("out")) throw UsageError("--out FILE is required (the tuned controller file)");

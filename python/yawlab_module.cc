@@ -147,16 +147,15 @@ std::pair<int, std::string> RunVerb(const std::string& verb, const std::vector<s
   return {outcome.exit_code, output};
 }
 
-const cli::VerbOptions& OptionsOf(const std::string& verb) {
-  const cli::VerbOptions* options = nullptr;
-  if (!cli::FindVerb(verb, nullptr, &options))
-    throw InputError("yawlab: unknown verb '" + verb + "'");
-  return *options;
+const cli::VerbSpec& SpecOf(const std::string& verb) {
+  const cli::VerbSpec* spec = nullptr;
+  if (!cli::FindVerb(verb, nullptr, &spec)) throw InputError("yawlab: unknown verb '" + verb + "'");
+  return *spec;
 }
 
 // What `yawlab VERB --help` prints.
 std::string VerbHelp(const std::string& verb) {
-  OptionsOf(verb);
+  SpecOf(verb);
   const std::lock_guard<std::mutex> lock(g_verb_mutex);
   const CaptureStdout capture;
   RaiseIfFailed(cli::RunVerb(verb, {"--help"}));
@@ -202,8 +201,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "verb_options",
       [](const std::string& verb) {
-        const yawlab::cli::VerbOptions& o = OptionsOf(verb);
-        return std::make_pair(o.valued, o.flags);
+        const yawlab::cli::VerbSpec& spec = SpecOf(verb);
+        return std::make_pair(spec.Valued(), spec.Flags());
       },
       py::arg("verb"), "(options that take a value, flags) of a verb, without the '--'.");
   m.def("verb_help", &VerbHelp, py::arg("verb"));

@@ -209,9 +209,9 @@ def tune(**options):
 
 
 def verify(**options):
-    """`yawlab verify` in-process; returns the --json report as a CommandResult. json=FILE
+    """`yawlab verify` in-process; returns the --out report as a CommandResult. out=FILE
     keeps it there; without it a temporary file is used and removed."""
-    return _run("verify", options, "json", temporary=True)
+    return _run("verify", options, "out", temporary=True)
 
 
 def suite(**options):

@@ -122,6 +122,52 @@ TEST(Cli, UsageErrorsExitTwoAndHelpExitsZero) {
       << driver.err;
 }
 
+// docs/cli.md: one option scheme. A misspelt option names the nearest, an old spelling names its
+// replacement, and the malformed ones say what is wrong; none of them runs anything.
+TEST(Cli, OptionsFollowOneSchemeAndMistakesNameTheFix) {
+  const std::string dir = Scratch("scheme");
+  const auto fails_with = [&](const std::string& args, const std::string& message) {
+    const YawlabRun r = RunYawlab(args + " --out " + dir + "/out", dir);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(message), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(Exists(dir + "/out")) << args << " wrote an output";
+  };
+  fails_with("simulate --scenaro x.json", "; did you mean --scenario?");
+  fails_with("simulate --controler none", "; did you mean --controller?");
+  fails_with("compare --controller none", "; did you mean --controllers?");
+  fails_with("simulate --plot", "option --plot is now --plots");
+  fails_with("compare --scenario data/scenarios/jturn_slippery.json",
+             "option --scenario is now --scenarios");
+  fails_with("verify --controller data/controllers/msmc_default.json --json r.json",
+             "option --json is now --out");
+  fails_with("simulate --plots --no-plots", "give --plots or --no-plots, not both");
+  fails_with("simulate --plots=yes", "option --plots is a flag and takes no value");
+  fails_with("simulate stray", "unexpected argument 'stray'");
+  const YawlabRun no_value = RunYawlab("simulate --out", dir);
+  EXPECT_EQ(no_value.exit_code, 2);
+  EXPECT_NE(no_value.err.find("option --out needs a value"), std::string::npos) << no_value.err;
+  // Nothing near: the valid options, and no guess.
+  const YawlabRun far = RunYawlab("simulate --frobnicate 1", dir);
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("(valid: --scenario --controller"), std::string::npos) << far.err;
+  EXPECT_EQ(far.err.find("did you mean"), std::string::npos) << far.err;
+  // A value is the next argument whatever it looks like: a sign-flipping map starts with '-'.
+  EXPECT_EQ(RunYawlab("fit --map -YawRate=yaw_rate_radps --help", dir).exit_code, 0);
+  // Every verb's --help is made from its options: the synopsis, each option, --help itself.
+  for (const char* verb : {"simulate", "compare", "fit", "tune", "verify", "suite", "montecarlo"}) {
+    const YawlabRun help = RunYawlab(std::string(verb) + " --help", dir);
+    EXPECT_EQ(help.exit_code, 0) << verb;
+    EXPECT_EQ(help.out.rfind(std::string("usage: yawlab ") + verb + " ", 0), 0u) << help.out;
+    EXPECT_NE(help.out.find("\n  -h,--help "), std::string::npos) << help.out;
+    EXPECT_NE(help.out.find("Exit code: 0"), std::string::npos) << help.out;
+    for (const std::string& line : {std::string("\n  --out "), std::string("\n  --plots ")}) {
+      if (std::string(verb) == "simulate" || std::string(verb) == "compare") {
+        EXPECT_NE(help.out.find(line), std::string::npos) << verb << " lacks" << line;
+      }
+    }
+  }
+}
+
 // The command loads MPI, Ceres and NLopt only with the verbs module, for the verbs that need them
 // (cli/main.cc): the libraries the loader gives the command itself are none of theirs, and a verb
 // of the module still runs.

@@ -54,7 +54,7 @@ TEST(Determinism, SimulateTwiceWritesTheSameBytes) {
 TEST(Determinism, CompareTwiceWritesTheSameBytesPlotsIncluded) {
   const std::string dir = test::ScratchWithData("det_compare");
   const std::string args =
-      "compare --scenario data/scenarios/jturn_slippery.json,data/scenarios/dlc_gravel.json "
+      "compare --scenarios data/scenarios/jturn_slippery.json,data/scenarios/dlc_gravel.json "
       "--controllers none,data/controllers/mac_default.json,data/controllers/msmc_default.json "
       "--out cmp";
   const Files a = RunTwiceExpectingTheSameBytes(dir, args, "cmp");

@@ -169,9 +169,9 @@ TEST(Vehicle, AHeavierVehicleChangesTheSimulatedMetrics) {
   EXPECT_NE(Slurp(dir + "_a/metrics.json"), Slurp(dir + "_b/metrics.json"));
   const std::string cmp = testing::TempDir() + "/vehicle_cmp";
   const std::string s = kData + "/scenarios/jturn_slippery.json";
-  const test::YawlabRun c = RunYawlab("compare --no-plots --controllers none --scenario '" + s +
+  const test::YawlabRun c = RunYawlab("compare --no-plots --controllers none --scenarios '" + s +
                                       "' --out '" + cmp + "_a'");
-  const test::YawlabRun d = RunYawlab("compare --no-plots --controllers none --scenario '" + s +
+  const test::YawlabRun d = RunYawlab("compare --no-plots --controllers none --scenarios '" + s +
                                       "' --vehicle '" + HeavyVehicle() + "' --out '" + cmp + "_b'");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   ASSERT_EQ(d.exit_code, 0) << d.err;

@@ -57,11 +57,11 @@ def test_verify_returns_the_json_the_command_writes(tmp_path):
     code, stdout, stderr = run_yawlab(
         "verify", "--controller", MSMC, "--scenarios", JTURN, "--uncertainty", "none",
         "--samples", "40", "--seed", "3", "--margin", "0.1", "--no-trajectories",
-        "--json", str(tmp_path / "cli.json"))
+        "--out", str(tmp_path / "cli.json"))
     assert code in (0, 1), stderr
     expected = load(tmp_path / "cli.json")
 
-    r = yawlab.verify(**VERIFY)  # no json=: a temporary file, removed
+    r = yawlab.verify(**VERIFY)  # no out=: a temporary file, removed
     assert isinstance(r, dict) and dict(r) == expected
     assert r.exit_code == code and r.path is None
     assert r["pass"] == (code == 0)
@@ -73,7 +73,7 @@ def test_verify_returns_the_json_the_command_writes(tmp_path):
     assert r.output.splitlines()[-1].startswith("wrote ")
 
     kept = tmp_path / "py.json"
-    r = yawlab.verify(**VERIFY, json=kept)
+    r = yawlab.verify(**VERIFY, out=kept)
     assert r.path == str(kept) and load(kept) == expected
 
 
@@ -91,7 +91,7 @@ def test_verify_malformed_scenario_raises_and_writes_nothing(tmp_path):
     bad = os.path.join(MALFORMED, "scenario_amplitude_string.json")
     out = tmp_path / "verify.json"
     with pytest.raises(yawlab.InputError) as raised:
-        yawlab.verify(**{**VERIFY, "scenarios": [bad]}, json=out)
+        yawlab.verify(**{**VERIFY, "scenarios": [bad]}, out=out)
     message = str(raised.value)
     assert message.startswith("yawlab verify: " + bad)
     assert "key 'steering.amplitude_sw_deg': expected a number" in message

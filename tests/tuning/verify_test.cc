@@ -85,7 +85,7 @@ TEST(VerifyBinary, HugeGainsPassWithExitCode0AndTheJsonSaysTheSame) {
   const std::string json =
       ::testing::TempDir() + "verify_report_" + std::to_string(::getpid()) + ".json";
   std::string out;
-  EXPECT_EQ(RunVerify("--controller " + file + " --samples 300 --json " + json, &out), 0) << out;
+  EXPECT_EQ(RunVerify("--controller " + file + " --samples 300 --out " + json, &out), 0) << out;
   EXPECT_NE(out.find("verdict: PASS"), std::string::npos) << out;
   const nlohmann::json report = ParseJsonFile(json);
   EXPECT_TRUE(report.at("pass").get<bool>());
@@ -113,7 +113,7 @@ TEST(VerifyBinary, BadInputIsExitCode2) {
       << out;
   EXPECT_EQ(RunVerify("--controller /nonexistent/c.json", &out), 2) << out;
   EXPECT_EQ(
-      RunVerify("--controller " + kData + "/controllers/msmc_start.json --samples 10 --json " +
+      RunVerify("--controller " + kData + "/controllers/msmc_start.json --samples 10 --out " +
                     kData + "/controllers/msmc_start.json/r.json",
                 &out),
       2)
