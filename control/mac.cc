@@ -129,6 +129,54 @@ void MacController::Applied(const ActuatorCommand& applied) {
   applied_ = applied;
 }
 
+// Nominal roll (eqs. 2, 4 driven by the measured ay), semi-implicit Euler:
+//   Ixx*p_dot = -ms*hs*ay + ms*g*hs*sin(phi) - K_theta*phi - C_theta*p.
+// Returns the roll acceleration of the step.
+double MacController::StepNominalRoll(double ay_mps2, double dt_s) {
+  const double ms_hs = p_.sprung_mass_kg * p_.roll_arm_m;
+  const double roll_accel =
+      (-ms_hs * ay_mps2 + ms_hs * p_.gravity_mps2 * std::sin(roll_rad_) -
+       p_.roll_stiffness_Nm_per_rad * roll_rad_ - p_.roll_damping_Nms_per_rad * roll_rate_radps_) /
+      p_.roll_inertia_kgm2;
+  roll_rate_radps_ += dt_s * roll_accel;
+  roll_rad_ += dt_s * roll_rate_radps_;
+  return roll_accel;
+}
+
+// The stiffness estimation from the slip angles of the motion just measured: the front wheels
+// carried the driver's angle plus the AFS applied over the last sample (and the roll steer).
+void MacController::Adapt(const Measurement& m, double beta, double roll, double force_N,
+                          double mz_brake, double yaw_accel_radps2, double dt_s) {
+  const double vx = m.vx_mps, r = m.yaw_rate_radps;
+  const double a = p_.cg_to_front_axle_m, b = p_.cg_to_rear_axle_m;
+  if (vx > config_.min_adaptation_speed_mps) {
+    const double delta_f = m.delta_driver_rad + applied_.afs_rad;
+    StiffnessRegression raw;
+    raw.force_N = force_N;
+    raw.moment_Nm = -mz_brake;  // Izz*r_dot is added after the filter (it is filtered already)
+    raw.alpha_front_rad = delta_f + p_.front_roll_steer_rad_per_rad * roll - beta - a * r / vx;
+    raw.alpha_rear_rad = p_.rear_roll_steer_rad_per_rad * roll - beta + b * r / vx;
+    const double blend = config_.regressor_filter && filter_started_
+                             ? regressor_blend_(dt_s, config_.observer.yaw_accel_time_constant_s)
+                             : 1.0;
+    filtered_.force_N += blend * (raw.force_N - filtered_.force_N);
+    filtered_.moment_Nm += blend * (raw.moment_Nm - filtered_.moment_Nm);
+    filtered_.alpha_front_rad += blend * (raw.alpha_front_rad - filtered_.alpha_front_rad);
+    filtered_.alpha_rear_rad += blend * (raw.alpha_rear_rad - filtered_.alpha_rear_rad);
+    filter_started_ = true;
+    StiffnessRegression sample = filtered_;
+    sample.moment_Nm += p_.yaw_inertia_kgm2 * yaw_accel_radps2;
+    const double excitation = std::hypot(sample.alpha_front_rad, sample.alpha_rear_rad);
+    if (config_.adaptation && excitation > config_.min_excitation_rad &&
+        !(config_.freeze_on_saturation && saturated_)) {
+      estimator_->Update(sample, dt_s);
+      ++adapted_samples_;
+    }
+  } else {
+    filter_started_ = false;  // restart the filter from the first sample above the speed
+  }
+}
+
 ActuatorCommand MacController::Step(const Measurement& m, double dt_s, ControllerDiagnostics* d) {
   const double mz_brake = YawMomentOfBrakes(p_, applied_);
   const ObserverOutput est = observer_->Update(m, mz_brake, friction_->Before(m), dt_s);
@@ -139,18 +187,8 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
   const double a = p_.cg_to_front_axle_m, b = p_.cg_to_rear_axle_m, l = a + b;
   const double ms_hs = p_.sprung_mass_kg * p_.roll_arm_m;
 
-  // Nominal roll (eqs. 2, 4 driven by the measured ay), semi-implicit Euler:
-  //   Ixx*p_dot = -ms*hs*ay + ms*g*hs*sin(phi) - K_theta*phi - C_theta*p.
-  double roll_accel = 0.0;
   const double roll = roll_rad_;
-  if (config_.roll_compensation) {
-    roll_accel = (-ms_hs * m.ay_mps2 + ms_hs * p_.gravity_mps2 * std::sin(roll_rad_) -
-                  p_.roll_stiffness_Nm_per_rad * roll_rad_ -
-                  p_.roll_damping_Nms_per_rad * roll_rate_radps_) /
-                 p_.roll_inertia_kgm2;
-    roll_rate_radps_ += dt_s * roll_accel;
-    roll_rad_ += dt_s * roll_rate_radps_;
-  }
+  const double roll_accel = config_.roll_compensation ? StepNominalRoll(m.ay_mps2, dt_s) : 0.0;
   // Sum of the axle forces and the rear one from the measured motion (with the roll inertia term
   // that m*ay leaves out, eq. 2).
   const double force_N = p_.mass_kg * m.ay_mps2 + ms_hs * roll_accel;
@@ -179,34 +217,8 @@ ActuatorCommand MacController::Step(const Measurement& m, double dt_s, Controlle
     beta_dot = m.truth.beta_dot_radps;
   }
 
-  // 1. Estimation. The slip angles of the motion just measured: the front wheels carried the
-  // driver's angle plus the AFS applied over the last sample (and the roll steer).
-  if (vx > config_.min_adaptation_speed_mps) {
-    const double delta_f = m.delta_driver_rad + applied_.afs_rad;
-    StiffnessRegression raw;
-    raw.force_N = force_N;
-    raw.moment_Nm = -mz_brake;  // Izz*r_dot is added after the filter (it is filtered already)
-    raw.alpha_front_rad = delta_f + p_.front_roll_steer_rad_per_rad * roll - beta - a * r / vx;
-    raw.alpha_rear_rad = p_.rear_roll_steer_rad_per_rad * roll - beta + b * r / vx;
-    const double blend = config_.regressor_filter && filter_started_
-                             ? regressor_blend_(dt_s, config_.observer.yaw_accel_time_constant_s)
-                             : 1.0;
-    filtered_.force_N += blend * (raw.force_N - filtered_.force_N);
-    filtered_.moment_Nm += blend * (raw.moment_Nm - filtered_.moment_Nm);
-    filtered_.alpha_front_rad += blend * (raw.alpha_front_rad - filtered_.alpha_front_rad);
-    filtered_.alpha_rear_rad += blend * (raw.alpha_rear_rad - filtered_.alpha_rear_rad);
-    filter_started_ = true;
-    StiffnessRegression sample = filtered_;
-    sample.moment_Nm += p_.yaw_inertia_kgm2 * est.yaw_accel_radps2;
-    const double excitation = std::hypot(sample.alpha_front_rad, sample.alpha_rear_rad);
-    if (config_.adaptation && excitation > config_.min_excitation_rad &&
-        !(config_.freeze_on_saturation && saturated_)) {
-      estimator_->Update(sample, dt_s);
-      ++adapted_samples_;
-    }
-  } else {
-    filter_started_ = false;  // restart the filter from the first sample above the speed
-  }
+  // 1. Estimation.
+  Adapt(m, beta, roll, force_N, mz_brake, est.yaw_accel_radps2, dt_s);
   const double cf = estimator_->front_N_per_rad(), cr = estimator_->rear_N_per_rad();
 
   // 2. Model following on the certainty-equivalence model (with the optionally filtered r).

@@ -155,6 +155,10 @@ class MacController final : public Controller {
   long adapted_samples() const { return adapted_samples_; }
 
  private:
+  double StepNominalRoll(double ay_mps2, double dt_s);
+  void Adapt(const Measurement& m, double beta, double roll, double force_N, double mz_brake,
+             double yaw_accel_radps2, double dt_s);
+
   MacConfig config_;
   std::string name_;
   VehicleParamsd p_;

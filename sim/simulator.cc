@@ -40,6 +40,137 @@ std::array<double, kNumWheels> WheelGroundX(const Stated& x, const VehicleParams
   return out;
 }
 
+// The sensors' model of a run. With biases only (every noise 0, as yawlab montecarlo's sampled
+// biases often are) no noise is drawn: each draw would be multiplied by 0, so the sums are the
+// same, a tenth of a run faster.
+struct SensorState {
+  explicit SensorState(const SensorModel& model)
+      : sm(model),
+        active(model.Active()),
+        noise_active(model.yaw_rate_noise_radps > 0 || model.ay_noise_mps2 > 0 ||
+                     model.ax_noise_mps2 > 0 || model.speed_noise_mps > 0 ||
+                     model.wheel_speed_noise_radps > 0) {}
+  const SensorModel& sm;
+  const bool active;
+  const bool noise_active;
+};
+
+// What the controller sees at a sample (the driver's steering is filled in by the caller), and
+// the plant's truth beside it. One noise draw per channel in a fixed order; none at all when
+// every noise is 0.
+Measurement Sense(double t, const Stated& x, const VehicleOutputs<double>& out, const Inputd& u,
+                  double beta, double beta_dot, const SensorState& sensors, std::mt19937_64* rng,
+                  std::normal_distribution<double>* noise) {
+  Measurement meas;
+  meas.t_s = t;
+  meas.vx_mps = x[kVx];
+  meas.yaw_rate_radps = x[kR];
+  meas.ax_mps2 = out.ax_mps2;
+  meas.ay_mps2 = out.ay_mps2;
+  for (int i = 0; i < kNumWheels; ++i) meas.omega_radps[i] = x[kOmega + i];
+  if (sensors.active) {
+    const SensorModel& sm = sensors.sm;
+    const auto draw = [&](double sigma) {
+      return sensors.noise_active ? sigma * (*noise)(*rng) : 0.0;
+    };
+    meas.vx_mps += draw(sm.speed_noise_mps);
+    meas.yaw_rate_radps += sm.yaw_rate_bias_radps + draw(sm.yaw_rate_noise_radps);
+    meas.ax_mps2 += sm.ax_bias_mps2 + draw(sm.ax_noise_mps2);
+    meas.ay_mps2 += sm.ay_bias_mps2 + draw(sm.ay_noise_mps2);
+    for (double& w : meas.omega_radps) w += draw(sm.wheel_speed_noise_radps);
+  }
+  PlantTruth& truth = meas.truth;
+  truth.beta_rad = beta;
+  truth.beta_dot_radps = beta_dot;
+  truth.vy_mps = x[kVy];
+  for (int i = 0; i < kNumWheels; ++i) {
+    truth.mu[i] = u.mu[i];
+    truth.normal_load_N[i] = out.wheel[i].normal_load_N;
+    truth.slip_ratio[i] = out.wheel[i].slip_ratio;
+    truth.tan_slip_angle[i] = out.wheel[i].tan_slip_angle;
+    truth.lateral_force_N[i] = x[kFs + i];
+    truth.longitudinal_force_N[i] = out.wheel[i].longitudinal_force_N;
+  }
+  return meas;
+}
+
+// One row of the trace (docs/file-formats.md, "trace.csv").
+TraceRow Record(double t, const Stated& x, const VehicleOutputs<double>& out, const Inputd& u,
+                const std::array<double, kNumWheels>& slip, double beta, double beta_dot,
+                double steer_sw_deg, double delta_driver, double afs_rad,
+                const ControllerDiagnostics& diagnostics, const ReferenceOutput& ref,
+                double mu_nominal) {
+  TraceRow row;
+  row.t_s = t;
+  row.steer_sw_deg = steer_sw_deg;
+  row.delta_rw_rad = delta_driver + afs_rad;  // the command, undelayed
+  row.vx_mps = x[kVx];
+  row.vy_mps = x[kVy];
+  row.yaw_rate_radps = x[kR];
+  row.ax_mps2 = out.ax_mps2;
+  row.ay_mps2 = out.ay_mps2;
+  row.beta_rad = beta;
+  row.beta_dot_radps = beta_dot;
+  row.roll_rad = x[kPhi];
+  for (int i = 0; i < kNumWheels; ++i) {
+    row.omega_radps[i] = x[kOmega + i];
+    row.brake_Nm[i] = u.brake_torque_Nm[i];
+    row.slip_ratio[i] = slip[i];
+    row.normal_load_N[i] = out.wheel[i].normal_load_N;
+  }
+  row.afs_rad = afs_rad;
+  row.mz_cmd_Nm = diagnostics.mz_cmd_Nm;
+  row.yaw_rate_ref_radps = ref.yaw_rate_radps;
+  row.beta_ref_rad = ref.beta_rad;
+  row.beta_bound_rad = ref.beta_bound_rad;
+  row.chi = diagnostics.chi;
+  row.rho = diagnostics.rho;
+  row.mu = mu_nominal;
+  row.x_m = x[kX];
+  row.y_m = x[kY];
+  row.psi_rad = x[kPsi];
+  row.diagnostics = diagnostics;
+  return row;
+}
+
+// Whether the state or its derivative at t is no longer finite, with the status and message in
+// `result`.
+bool Diverged(double t, const Stated& x, const Stated& derivative, SimulationResult* result) {
+  const int bad = FirstNonFinite(x) >= 0 ? FirstNonFinite(x) : FirstNonFinite(derivative);
+  if (bad < 0) return false;
+  result->status = RunStatus::kDiverged;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "diverged at t = %.4f s: %s of %s is not finite", t,
+                FirstNonFinite(x) >= 0 ? "state" : "derivative", kStateNames[bad]);
+  result->message = buf;
+  return true;
+}
+
+// Whether the run ends at t: spun or stopped, with the status and message in `result`. The spin
+// guard first, and only while the car still moves: beta = atan2(vy, vx) is meaningless near
+// standstill (any small velocity has some direction). A car sliding sideways has a small vx but
+// a large total speed; it has not stopped, and once |beta| passes terminate_beta it has spun.
+bool Ended(double t, double beta, double speed, double terminate_beta, double terminate_beta_deg,
+           SimulationResult* result) {
+  char buf[160];
+  if (speed >= kStopSpeed_mps && std::abs(beta) > terminate_beta) {
+    result->status = RunStatus::kSpun;
+    std::snprintf(buf, sizeof buf,
+                  "spun at t = %.4f s: |beta| = %.1f deg > %.1f deg (speed %.2f m/s)", t,
+                  std::abs(beta) * 180.0 / kPi, terminate_beta_deg, speed);
+    result->message = buf;
+    return true;
+  }
+  if (speed < kStopSpeed_mps) {
+    result->status = RunStatus::kStopped;
+    std::snprintf(buf, sizeof buf, "stopped at t = %.4f s: speed = %.3f m/s < %.1f m/s", t, speed,
+                  kStopSpeed_mps);
+    result->message = buf;
+    return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 const char* RunStatusName(RunStatus status) {
@@ -126,13 +257,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
   };
 
   // Sensor noise: one seeded generator per run, drawn in a fixed order, so runs are reproducible.
-  const bool sensors_active = scenario.sensors.Active();
-  // With biases only (every noise 0, as yawlab montecarlo's sampled biases often are) no noise is
-  // drawn: each draw would be multiplied by 0, so the sums are the same, a tenth of a run faster.
-  const SensorModel& sm = scenario.sensors;
-  const bool noise_active = sm.yaw_rate_noise_radps > 0 || sm.ay_noise_mps2 > 0 ||
-                            sm.ax_noise_mps2 > 0 || sm.speed_noise_mps > 0 ||
-                            sm.wheel_speed_noise_radps > 0;
+  const SensorState sensors(scenario.sensors);
   std::mt19937_64 rng(scenario.sensors.seed);
   std::normal_distribution<double> noise(0.0, 1.0);
   const bool position_dependent_friction = scenario.friction.kind == FrictionMap::Kind::kZones;
@@ -169,36 +294,9 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     for (int i = 0; i < kNumWheels; ++i) slip[i] = out.wheel[i].slip_ratio;
 
     if (k % control_every == 0) {
-      Measurement meas;
-      meas.t_s = t;
-      meas.vx_mps = vx;
-      meas.yaw_rate_radps = x[kR];
-      meas.ax_mps2 = out.ax_mps2;
-      meas.ay_mps2 = out.ay_mps2;
-      for (int i = 0; i < kNumWheels; ++i) meas.omega_radps[i] = x[kOmega + i];
-      if (sensors_active) {
-        // One draw per channel in a fixed order; none at all when every noise is 0.
-        const auto draw = [&](double sigma) { return noise_active ? sigma * noise(rng) : 0.0; };
-        meas.vx_mps += draw(sm.speed_noise_mps);
-        meas.yaw_rate_radps += sm.yaw_rate_bias_radps + draw(sm.yaw_rate_noise_radps);
-        meas.ax_mps2 += sm.ax_bias_mps2 + draw(sm.ax_noise_mps2);
-        meas.ay_mps2 += sm.ay_bias_mps2 + draw(sm.ay_noise_mps2);
-        for (double& w : meas.omega_radps) w += draw(sm.wheel_speed_noise_radps);
-      }
+      Measurement meas = Sense(t, x, out, u, beta, beta_dot, sensors, &rng, &noise);
       meas.steer_sw_deg = steer_sw_deg;
       meas.delta_driver_rad = delta_driver;
-      PlantTruth& truth = meas.truth;
-      truth.beta_rad = beta;
-      truth.beta_dot_radps = beta_dot;
-      truth.vy_mps = vy;
-      for (int i = 0; i < kNumWheels; ++i) {
-        truth.mu[i] = u.mu[i];
-        truth.normal_load_N[i] = out.wheel[i].normal_load_N;
-        truth.slip_ratio[i] = out.wheel[i].slip_ratio;
-        truth.tan_slip_angle[i] = out.wheel[i].tan_slip_angle;
-        truth.lateral_force_N[i] = x[kFs + i];
-        truth.longitudinal_force_N[i] = out.wheel[i].longitudinal_force_N;
-      }
       diagnostics = ControllerDiagnostics();
       command = controller->Step(meas, control_dt, &diagnostics);
       controller->Applied(actuators.Apply(command, control_dt));
@@ -218,47 +316,11 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
     const ReferenceOutput ref = reference.Step(delta_driver, vx, mu_nominal, dt);
 
     // Guards, before anything of this state is recorded.
-    const int bad = FirstNonFinite(x) >= 0 ? FirstNonFinite(x) : FirstNonFinite(k1);
-    if (bad >= 0) {
-      result.status = RunStatus::kDiverged;
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "diverged at t = %.4f s: %s of %s is not finite", t,
-                    FirstNonFinite(x) >= 0 ? "state" : "derivative", kStateNames[bad]);
-      result.message = buf;
-      break;
-    }
+    if (Diverged(t, x, k1, &result)) break;
 
     if (options.record_trace && k % log_every == 0) {
-      TraceRow row;
-      row.t_s = t;
-      row.steer_sw_deg = steer_sw_deg;
-      row.delta_rw_rad = delta_driver + actuators.applied().afs_rad;  // the command, undelayed
-      row.vx_mps = vx;
-      row.vy_mps = vy;
-      row.yaw_rate_radps = x[kR];
-      row.ax_mps2 = out.ax_mps2;
-      row.ay_mps2 = out.ay_mps2;
-      row.beta_rad = beta;
-      row.beta_dot_radps = beta_dot;
-      row.roll_rad = x[kPhi];
-      for (int i = 0; i < kNumWheels; ++i) {
-        row.omega_radps[i] = x[kOmega + i];
-        row.brake_Nm[i] = u.brake_torque_Nm[i];
-        row.slip_ratio[i] = slip[i];
-        row.normal_load_N[i] = out.wheel[i].normal_load_N;
-      }
-      row.afs_rad = actuators.applied().afs_rad;
-      row.mz_cmd_Nm = diagnostics.mz_cmd_Nm;
-      row.yaw_rate_ref_radps = ref.yaw_rate_radps;
-      row.beta_ref_rad = ref.beta_rad;
-      row.beta_bound_rad = ref.beta_bound_rad;
-      row.chi = diagnostics.chi;
-      row.rho = diagnostics.rho;
-      row.mu = mu_nominal;
-      row.x_m = x[kX];
-      row.y_m = x[kY];
-      row.psi_rad = x[kPsi];
-      row.diagnostics = diagnostics;
+      const TraceRow row = Record(t, x, out, u, slip, beta, beta_dot, steer_sw_deg, delta_driver,
+                                  actuators.applied().afs_rad, diagnostics, ref, mu_nominal);
       if (options.trace_sink != nullptr) {
         options.trace_sink->Add(row);
       } else {
@@ -271,26 +333,7 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
         out.ay_mps2, x[kPhi], vx,   &actuators.applied(), slip};
     if (k < n_steps) metrics.AddPlantStep(sample);
 
-    // The spin guard first, and only while the car still moves: beta = atan2(vy, vx) is
-    // meaningless near standstill (any small velocity has some direction). A car sliding
-    // sideways has a small vx but a large total speed; it has not stopped, and once |beta|
-    // passes terminate_beta it has spun.
-    const double speed = std::sqrt(speed_sq);
-    if (speed >= kStopSpeed_mps && std::abs(beta) > terminate_beta) {
-      result.status = RunStatus::kSpun;
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "spun at t = %.4f s: |beta| = %.1f deg > %.1f deg (speed %.2f m/s)", t,
-                    std::abs(beta) * 180.0 / kPi, scenario.terminate_beta_deg, speed);
-      result.message = buf;
-      break;
-    }
-    if (speed < kStopSpeed_mps) {
-      result.status = RunStatus::kStopped;
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "stopped at t = %.4f s: speed = %.3f m/s < %.1f m/s", t, speed,
-                    kStopSpeed_mps);
-      result.message = buf;
+    if (Ended(t, beta, std::sqrt(speed_sq), terminate_beta, scenario.terminate_beta_deg, &result)) {
       break;
     }
     if (k >= n_steps) break;

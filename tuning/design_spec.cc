@@ -21,21 +21,12 @@ std::string Suggest(const std::string& name, const std::vector<std::string>& can
   return near.empty() ? std::string() : " (did you mean '" + near + "'?)";
 }
 
-}  // namespace
-
-DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) {
-  const nlohmann::json doc = ParseJsonFile(path);
-  JsonObjectReader r(doc, path);
-  DesignSpec spec;
-  spec.file = path;
-  spec.name = r.String("name");
-  spec.description = r.StringOr("description", "");
-  spec.start_controller = Resolve(path, r.String("start_controller"));
-  ControllerSpec start = LoadControllerSpec(spec.start_controller);
-  if (start.type == "none") r.Fail("start_controller", "the uncontrolled car has nothing to tune");
+// The variables: each a numeric key of the start controller, with bounds in order.
+void ReadVariables(JsonObjectReader& r, ControllerSpec* start_controller, DesignSpec* spec_out) {
+  DesignSpec& spec = *spec_out;
+  const ControllerSpec& start = *start_controller;
   std::vector<std::string> fields;
-  for (const SpecField& f : NumericFields(&start)) fields.push_back(f.path);
-
+  for (const SpecField& f : NumericFields(start_controller)) fields.push_back(f.path);
   std::vector<JsonObjectReader> vars = r.ObjectArray("variables", 1);
   for (JsonObjectReader& v : vars) {
     TuneVariable t;
@@ -60,9 +51,58 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
     v.Finish();
     spec.variables.push_back(t);
   }
+}
 
+// evaluation.standard_tests; returns the base scenario file of the standard tests.
+std::string ReadStandardTests(JsonObjectReader& ev, const std::string& path,
+                              const std::string& data_dir, DesignSpec* spec_out) {
+  DesignSpec& spec = *spec_out;
+  std::string base_file = data_dir + "/scenarios/standard/base_80kmh_mu1.json";
+  if (!ev.Has("standard_tests")) return base_file;
+  JsonObjectReader st = ev.Object("standard_tests");
+  const std::vector<std::string> known = {"base_scenario", "fmvss126", "iso3888", "iso3888_driver",
+                                          "iso7401"};
+  for (const std::string& key : st.Keys()) {
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      st.Fail(key, "unknown standard test '" + key +
+                       "' (known: fmvss126, iso3888, iso7401; and base_scenario, iso3888_driver)" +
+                       Suggest(key, known));
+    }
+  }
+  if (st.Has("base_scenario")) base_file = Resolve(path, st.String("base_scenario"));
+  if (st.Has("fmvss126")) {
+    JsonObjectReader f = st.Object("fmvss126");
+    spec.fmvss126_max_amplitude_deg =
+        f.NumberOr("max_amplitude_deg", spec.fmvss126_max_amplitude_deg, 1.0, 300.0, "deg");
+    f.Finish();
+    spec.fmvss126 = true;
+  }
+  if (st.Has("iso3888")) {
+    for (JsonObjectReader& c : st.ObjectArray("iso3888", 1)) {
+      Iso3888Case k;
+      k.part = c.Integer("part", 1, 2);
+      k.mu = c.Number("mu", 0.05, 1.5);
+      c.Finish();
+      spec.iso3888.push_back(k);
+    }
+  }
+  if (st.Has("iso3888_driver")) {
+    const std::string driver = st.String("iso3888_driver", {"preview", "lq_preview"});
+    ParseLaneChangeDriver(driver, &spec.iso3888_driver);
+  }
+  if (st.Has("iso7401")) {
+    st.Object("iso7401").Finish();
+    spec.iso7401 = true;
+  }
+  st.Finish();
+  return base_file;
+}
+
+// evaluation: the scenarios, the uncertainty set and the standard tests.
+void ReadEvaluation(JsonObjectReader& r, const std::string& path, const std::string& data_dir,
+                    DesignSpec* spec_out) {
+  DesignSpec& spec = *spec_out;
   JsonObjectReader ev = r.Object("evaluation");
-  std::vector<std::string> scenario_files;
   if (ev.Has("scenarios")) {
     const nlohmann::json& list = ev.Get("scenarios");
     if (!list.is_array()) ev.Fail("scenarios", "expected an array of scenario files");
@@ -84,55 +124,18 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
   spec.uncertainty = ev.Has("uncertainty")
                          ? LoadUncertaintySet(Resolve(path, ev.String("uncertainty")))
                          : NominalOnly();
-  std::string base_file = data_dir + "/scenarios/standard/base_80kmh_mu1.json";
-  if (ev.Has("standard_tests")) {
-    JsonObjectReader st = ev.Object("standard_tests");
-    const std::vector<std::string> known = {"base_scenario", "fmvss126", "iso3888",
-                                            "iso3888_driver", "iso7401"};
-    for (const std::string& key : st.Keys()) {
-      if (std::find(known.begin(), known.end(), key) == known.end()) {
-        st.Fail(key,
-                "unknown standard test '" + key +
-                    "' (known: fmvss126, iso3888, iso7401; and base_scenario, iso3888_driver)" +
-                    Suggest(key, known));
-      }
-    }
-    if (st.Has("base_scenario")) base_file = Resolve(path, st.String("base_scenario"));
-    if (st.Has("fmvss126")) {
-      JsonObjectReader f = st.Object("fmvss126");
-      spec.fmvss126_max_amplitude_deg =
-          f.NumberOr("max_amplitude_deg", spec.fmvss126_max_amplitude_deg, 1.0, 300.0, "deg");
-      f.Finish();
-      spec.fmvss126 = true;
-    }
-    if (st.Has("iso3888")) {
-      for (JsonObjectReader& c : st.ObjectArray("iso3888", 1)) {
-        Iso3888Case k;
-        k.part = c.Integer("part", 1, 2);
-        k.mu = c.Number("mu", 0.05, 1.5);
-        c.Finish();
-        spec.iso3888.push_back(k);
-      }
-    }
-    if (st.Has("iso3888_driver")) {
-      const std::string driver = st.String("iso3888_driver", {"preview", "lq_preview"});
-      ParseLaneChangeDriver(driver, &spec.iso3888_driver);
-    }
-    if (st.Has("iso7401")) {
-      st.Object("iso7401").Finish();
-      spec.iso7401 = true;
-    }
-    st.Finish();
-  }
+  const std::string base_file = ReadStandardTests(ev, path, data_dir, &spec);
   ev.Finish();
   spec.base = LoadScenario(base_file);
   if (spec.scenarios.empty() && !spec.fmvss126 && spec.iso3888.empty() && !spec.iso7401) {
     r.Fail("evaluation", "nothing to evaluate: no scenarios and no standard tests");
   }
+}
 
+void ReadCostWeights(JsonObjectReader& r, CostWeights* weights) {
   if (r.Has("cost_weights")) {
     JsonObjectReader w = r.Object("cost_weights");
-    CostWeights& cw = spec.weights;
+    CostWeights& cw = *weights;
     cw.yaw_rate_rms = w.NumberOr("yaw_rate_rms", cw.yaw_rate_rms, 0.0, 1e6);
     cw.sideslip_violation = w.NumberOr("sideslip_violation", cw.sideslip_violation, 0.0, 1e6);
     cw.brake_effort = w.NumberOr("brake_effort", cw.brake_effort, 0.0, 1e6);
@@ -141,7 +144,11 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
     cw.speed_loss = w.NumberOr("speed_loss", cw.speed_loss, 0.0, 1e6);
     w.Finish();
   }
+}
 
+// requirements: each checked against what the evaluation set holds.
+void ReadRequirements(JsonObjectReader& r, DesignSpec* spec_out) {
+  DesignSpec& spec = *spec_out;
   std::vector<std::string> names;
   for (const Scenario& s : spec.scenarios) names.push_back(s.name);
   const auto check_name = [&](const JsonObjectReader& reader, const std::string& key,
@@ -228,10 +235,12 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
     }
     q.Finish();
   }
+}
 
+void ReadSearch(JsonObjectReader& r, DesignSearch* search) {
   if (r.Has("search")) {
     JsonObjectReader s = r.Object("search");
-    DesignSearch& d = spec.search;
+    DesignSearch& d = *search;
     if (s.Has("algorithm")) {
       const std::string a = s.String("algorithm");
       const size_t plus = a.find('+');
@@ -247,6 +256,25 @@ DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) 
         s.IntegerOr("fmvss126_critical_runs", d.fmvss126_critical_runs, 1, 1000);
     s.Finish();
   }
+}
+
+}  // namespace
+
+DesignSpec LoadDesignSpec(const std::string& path, const std::string& data_dir) {
+  const nlohmann::json doc = ParseJsonFile(path);
+  JsonObjectReader r(doc, path);
+  DesignSpec spec;
+  spec.file = path;
+  spec.name = r.String("name");
+  spec.description = r.StringOr("description", "");
+  spec.start_controller = Resolve(path, r.String("start_controller"));
+  ControllerSpec start = LoadControllerSpec(spec.start_controller);
+  if (start.type == "none") r.Fail("start_controller", "the uncontrolled car has nothing to tune");
+  ReadVariables(r, &start, &spec);
+  ReadEvaluation(r, path, data_dir, &spec);
+  ReadCostWeights(r, &spec.weights);
+  ReadRequirements(r, &spec);
+  ReadSearch(r, &spec.search);
   r.Finish();
   return spec;
 }

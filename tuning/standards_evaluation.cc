@@ -64,6 +64,51 @@ double SwdViolation(const SwdRun& r, const Fmvss126Config& c) {
   return std::min(g, kRunViolationCap);
 }
 
+// `r` with its margin and verdict, added to `out`; `lower_limit`: the value must reach the limit.
+void AddRequirement(RequirementResult r, bool lower_limit, std::vector<RequirementResult>* out) {
+  r.margin = lower_limit ? r.value - r.limit : r.limit - r.value;
+  if (!(r.margin >= 0.0) && !std::isfinite(r.constraint)) r.constraint = 1.0;
+  r.met = r.margin >= 0.0 && r.constraint <= 0.0;
+  out->push_back(r);
+}
+
+// FMVSS 126 compliance: every run passes; the constraint is the worst run's violation.
+RequirementResult FmvssRequirement(const StandardsFigures& f, const Fmvss126Config& fmvss) {
+  RequirementResult r;
+  r.name = "fmvss126_compliant";
+  r.unit = "failed runs";
+  r.limit = 0.0;
+  int failed = 0;
+  double worst = -kRunViolationCap;
+  size_t worst_i = 0;
+  for (size_t i = 0; i < f.swd.size(); ++i) {
+    if (!SwdPassed(f.swd[i])) ++failed;
+    const double g = SwdViolation(f.swd[i], fmvss);
+    if (g > worst) {
+      worst = g;
+      worst_i = i;
+    }
+  }
+  r.value = failed;
+  r.constraint = worst;
+  if (f.swd.empty()) {
+    r.constraint = 1.0;
+    r.value = 1.0;
+    r.detail = f.full ? "A could not be determined (slowly increasing steer)" : "no runs";
+  } else {
+    const SwdRun& w = f.swd[worst_i];
+    r.detail = std::to_string(f.swd.size() - failed) + " of " + std::to_string(f.swd.size()) +
+               " runs pass" + (f.full ? "" : " (critical runs only)") + "; worst " +
+               Number(w.multiple, 2) + "A = " + Number(w.amplitude_deg, 1) + " deg " +
+               (w.direction < 0 ? "left" : "right") + ": ratio COS+1 s " +
+               Number(100.0 * w.figures.ratio_1000, 1) + " %, COS+1.75 s " +
+               Number(100.0 * w.figures.ratio_1750, 1) + " %, peak |beta| " +
+               Number(w.metrics.peak_abs_beta_rad * kRadToDeg, 1) + " deg";
+    if (f.full) r.detail += ", A = " + Number(f.a_deg, 1) + " deg";
+  }
+  return r;
+}
+
 double LaneRunViolation(const LaneChangeRun& r) {
   if (r.passed) return 0.0;
   if (!r.cones.reached_end || r.status != RunStatus::kCompleted) return 1.0;
@@ -297,72 +342,43 @@ StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) 
 
 void StandardsEvaluator::Requirements(StandardsFigures* f) const {
   const DesignRequirements& q = spec_.requirements;
-  std::vector<RequirementResult>& out = f->requirements;
-  const auto add = [&](RequirementResult r, bool lower_limit) {
-    r.margin = lower_limit ? r.value - r.limit : r.limit - r.value;
-    if (!(r.margin >= 0.0) && !std::isfinite(r.constraint)) r.constraint = 1.0;
-    r.met = r.margin >= 0.0 && r.constraint <= 0.0;
-    out.push_back(r);
-  };
-  if (q.fmvss126_compliant) {
+  std::vector<RequirementResult>* out = &f->requirements;
+  if (q.fmvss126_compliant) AddRequirement(FmvssRequirement(*f, fmvss_), false, out);
+  if (q.has_iso3888_margin) Iso3888Requirements(*f, out);
+  ScenarioRequirements(*f, out);
+  if (q.has_iso7401_gain_floor) AddRequirement(Iso7401Requirement(*f), true, out);
+}
+
+void StandardsEvaluator::Iso3888Requirements(const StandardsFigures& f,
+                                             std::vector<RequirementResult>* out) const {
+  const DesignRequirements& q = spec_.requirements;
+  for (size_t k = 0; k < spec_.iso3888.size(); ++k) {
     RequirementResult r;
-    r.name = "fmvss126_compliant";
-    r.unit = "failed runs";
-    r.limit = 0.0;
-    int failed = 0;
-    double worst = -kRunViolationCap;
-    size_t worst_i = 0;
-    for (size_t i = 0; i < f->swd.size(); ++i) {
-      if (!SwdPassed(f->swd[i])) ++failed;
-      const double g = SwdViolation(f->swd[i], fmvss_);
-      if (g > worst) {
-        worst = g;
-        worst_i = i;
-      }
-    }
-    r.value = failed;
-    r.constraint = worst;
-    if (f->swd.empty()) {
-      r.constraint = 1.0;
-      r.value = 1.0;
-      r.detail = f->full ? "A could not be determined (slowly increasing steer)" : "no runs";
+    r.name = CaseName(spec_.iso3888[k]) + "_entry_speed";
+    r.unit = "km/h";
+    const double u = uncontrolled_.iso3888_kmh[k];
+    const double floor_kmh = Iso3888FloorKmh();
+    const double margin = q.Iso3888MarginKmh(spec_.iso3888[k].part);
+    r.limit = Iso3888LimitKmh(k);
+    r.detail = "uncontrolled " + (std::isfinite(u) ? Number(u, 0) : std::string("< 40")) +
+               " km/h + " + Number(margin, 1);
+    if (f.full) {
+      const double v = f.iso3888_kmh[k];
+      r.value = std::isfinite(v) ? v : floor_kmh;
+      r.constraint = (r.limit - r.value) / kSpeedScaleKmh;
+      AddRequirement(r, true, out);
     } else {
-      const SwdRun& w = f->swd[worst_i];
-      r.detail = std::to_string(f->swd.size() - failed) + " of " + std::to_string(f->swd.size()) +
-                 " runs pass" + (f->full ? "" : " (critical runs only)") + "; worst " +
-                 Number(w.multiple, 2) + "A = " + Number(w.amplitude_deg, 1) + " deg " +
-                 (w.direction < 0 ? "left" : "right") + ": ratio COS+1 s " +
-                 Number(100.0 * w.figures.ratio_1000, 1) + " %, COS+1.75 s " +
-                 Number(100.0 * w.figures.ratio_1750, 1) + " %, peak |beta| " +
-                 Number(w.metrics.peak_abs_beta_rad * kRadToDeg, 1) + " deg";
-      if (f->full) r.detail += ", A = " + Number(f->a_deg, 1) + " deg";
-    }
-    add(r, false);
-  }
-  if (q.has_iso3888_margin) {
-    for (size_t k = 0; k < spec_.iso3888.size(); ++k) {
-      RequirementResult r;
-      r.name = CaseName(spec_.iso3888[k]) + "_entry_speed";
-      r.unit = "km/h";
-      const double u = uncontrolled_.iso3888_kmh[k];
-      const double floor_kmh = Iso3888FloorKmh();
-      const double margin = q.Iso3888MarginKmh(spec_.iso3888[k].part);
-      r.limit = Iso3888LimitKmh(k);
-      r.detail = "uncontrolled " + (std::isfinite(u) ? Number(u, 0) : std::string("< 40")) +
-                 " km/h + " + Number(margin, 1);
-      if (f->full) {
-        const double v = f->iso3888_kmh[k];
-        r.value = std::isfinite(v) ? v : floor_kmh;
-        r.constraint = (r.limit - r.value) / kSpeedScaleKmh;
-        add(r, true);
-      } else {
-        r.constraint = f->iso3888_search[k];
-        r.value = r.constraint <= 0.0 ? r.limit : NAN;
-        r.detail += r.constraint <= 0.0 ? "; passed at the limit" : "; failed at the limit";
-        add(r, true);
-      }
+      r.constraint = f.iso3888_search[k];
+      r.value = r.constraint <= 0.0 ? r.limit : NAN;
+      r.detail += r.constraint <= 0.0 ? "; passed at the limit" : "; failed at the limit";
+      AddRequirement(r, true, out);
     }
   }
+}
+
+void StandardsEvaluator::ScenarioRequirements(const StandardsFigures& f,
+                                              std::vector<RequirementResult>* out) const {
+  const DesignRequirements& q = spec_.requirements;
   const size_t n_corners = std::max<size_t>(1, spec_.uncertainty.corners.size());
   // The corner without factors or friction offset: corners replace the scenario's plant factors,
   // so it is the nominal plant (none such: n_corners, every corner).
@@ -403,33 +419,33 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
     RequirementResult r;
     r.name = "no_spin." + name;
     r.unit = "deg";
-    r.value = scenario_max(name, f->cost.peak_beta_rad, n_corners) * kRadToDeg;
+    r.value = scenario_max(name, f.cost.peak_beta_rad, n_corners) * kRadToDeg;
     r.limit = spec_.scenarios[scenario_index(name)].spin_beta_deg;
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = "max peak |beta| over " + std::to_string(n_corners) + " corner(s)";
     if (r.value >= r.limit) r.constraint = std::max(r.constraint, 1e-9);  // reaching it spins
-    add(r, false);
+    AddRequirement(r, false, out);
   }
   if (q.has_max_wheel_lock) {
     RequirementResult r;
     r.name = "max_wheel_lock_s";
     r.unit = "s";
     r.limit = q.max_wheel_lock_s;
-    r.value = f->cost.max_wheel_lock_s;
-    for (const SwdRun& w : f->swd) r.value = std::max(r.value, w.metrics.longest_wheel_lock_s);
+    r.value = f.cost.max_wheel_lock_s;
+    for (const SwdRun& w : f.swd) r.value = std::max(r.value, w.metrics.longest_wheel_lock_s);
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = "scenario runs and sine-with-dwell runs";
-    add(r, false);
+    AddRequirement(r, false, out);
   }
   for (const auto& [name, limit] : q.peak_beta_rad) {
     RequirementResult r;
     r.name = "peak_beta_rad." + name;
     r.unit = "rad";
-    r.value = scenario_max(name, f->cost.peak_beta_rad, n_corners);
+    r.value = scenario_max(name, f.cost.peak_beta_rad, n_corners);
     r.limit = limit;
     r.constraint = (r.value - r.limit) / r.limit;
     r.detail = "max over " + std::to_string(n_corners) + " corner(s)";
-    add(r, false);
+    AddRequirement(r, false, out);
   }
   const std::string nominal_detail =
       shipped < n_corners ? "the nominal plant (the corner without factors or offset)"
@@ -442,9 +458,9 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
   };
   for (const NominalLimit& l :
        {NominalLimit{"peak_beta_rad_nominal_plant.", "rad", q.peak_beta_rad_nominal_plant,
-                     f->cost.peak_beta_rad},
+                     f.cost.peak_beta_rad},
         NominalLimit{"yaw_rate_rms_radps_nominal_plant.", "rad/s",
-                     q.yaw_rate_rms_radps_nominal_plant, f->cost.yaw_rate_rms_error_radps}}) {
+                     q.yaw_rate_rms_radps_nominal_plant, f.cost.yaw_rate_rms_error_radps}}) {
     for (const auto& [name, limit] : l.limits) {
       RequirementResult r;
       r.name = l.prefix + name;
@@ -453,26 +469,28 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
       r.limit = limit;
       r.constraint = (r.value - r.limit) / r.limit;
       r.detail = nominal_detail;
-      add(r, false);
+      AddRequirement(r, false, out);
     }
   }
-  if (q.has_iso7401_gain_floor) {
-    RequirementResult r;
-    r.name = "iso7401_yaw_gain";
-    r.limit = q.iso7401_yaw_gain_floor;
-    const double g = f->iso7401.yaw_rate.ok ? f->iso7401.yaw_rate.gain : NAN;
-    const VehicleParamsd& v = spec_.base.vehicle;
-    const double neutral =
-        iso7401_.speed_kmh / 3.6 / (v.wheelbase_m() * v.steering_ratio);  // (deg/s)/deg
-    const double of = q.iso7401_gain_of_neutral_steer ? neutral : uncontrolled_.iso7401_gain;
-    r.unit = q.iso7401_gain_of_neutral_steer ? "of neutral steer" : "of uncontrolled";
-    r.value = g / of;
-    r.constraint = std::isfinite(r.value) ? (r.limit - r.value) / r.limit : 1.0;
-    r.detail = "gain " + Number(g, 4) + " 1/s, uncontrolled " +
-               Number(uncontrolled_.iso7401_gain, 4) + " 1/s, neutral steer " + Number(neutral, 4) +
-               " 1/s";
-    add(r, true);
-  }
+}
+
+RequirementResult StandardsEvaluator::Iso7401Requirement(const StandardsFigures& f) const {
+  const DesignRequirements& q = spec_.requirements;
+  RequirementResult r;
+  r.name = "iso7401_yaw_gain";
+  r.limit = q.iso7401_yaw_gain_floor;
+  const double g = f.iso7401.yaw_rate.ok ? f.iso7401.yaw_rate.gain : NAN;
+  const VehicleParamsd& v = spec_.base.vehicle;
+  const double neutral =
+      iso7401_.speed_kmh / 3.6 / (v.wheelbase_m() * v.steering_ratio);  // (deg/s)/deg
+  const double of = q.iso7401_gain_of_neutral_steer ? neutral : uncontrolled_.iso7401_gain;
+  r.unit = q.iso7401_gain_of_neutral_steer ? "of neutral steer" : "of uncontrolled";
+  r.value = g / of;
+  r.constraint = std::isfinite(r.value) ? (r.limit - r.value) / r.limit : 1.0;
+  r.detail = "gain " + Number(g, 4) + " 1/s, uncontrolled " +
+             Number(uncontrolled_.iso7401_gain, 4) + " 1/s, neutral steer " + Number(neutral, 4) +
+             " 1/s";
+  return r;
 }
 
 TunePoint StandardsEvaluator::ToPoint(const StandardsFigures& f) const {

@@ -84,6 +84,9 @@ class StandardsEvaluator : public TuneEvaluator {
 
  private:
   void Requirements(StandardsFigures* f) const;
+  void Iso3888Requirements(const StandardsFigures& f, std::vector<RequirementResult>* out) const;
+  void ScenarioRequirements(const StandardsFigures& f, std::vector<RequirementResult>* out) const;
+  RequirementResult Iso7401Requirement(const StandardsFigures& f) const;
   // ISO 3888 case k: the entry speed to reach (the uncontrolled car's + the margin, at most the
   // search's maximum), and the figure of a car that passes no speed (the search's minimum less
   // one step): a limit at or below it is met by any car.
