@@ -128,6 +128,17 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   const double v2 = zeta2 - f.f2_radps2 - config_.k2_radps2 * t2;
 
   const double m_vx = p_.mass_kg * vx, izz = p_.yaw_inertia_kgm2, a = p_.cg_to_front_axle_m;
+  const double c_axle = 2.0 * p_.front_cornering_stiffness_N_per_rad;  // AFS steers the front
+  // The AFS's reaching term on the switching curve of its rate limit (header): at most the yaw
+  // acceleration it can take back, reversing at q*R (b*q*R rad/s^3), by the time S2 is zero.
+  const bool rate_curve = bounded && config_.afs_rate_share > 0.0;
+  double v2_afs = v2;
+  if (rate_curve) {
+    const double b = a * c_axle / izz;  // yaw acceleration per rad of AFS
+    const double cap = std::sqrt(2.0 * b * config_.afs_rate_share *
+                                 config_.limits.afs_rate_max_radps * std::abs(s2));
+    v2_afs = zeta2 - f.f2_radps2 - std::clamp(config_.k2_radps2 * t2, -cap, cap);
+  }
   const double chi =
       CoordinationConfig::Chi(config_.coordination.Coefficients(p_, mu, vx), beta, beta_dot);
   const double rho = config_.coordination.Rho(chi);
@@ -141,7 +152,6 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
       brakes_engaged_ = false;
     }
   }
-  const double c_axle = 2.0 * p_.front_cornering_stiffness_N_per_rad;  // AFS steers the front
   const double u1_max = dyc_only ? 0.0 : c_axle * config_.limits.afs_max_rad;
   const double u2_max =
       afs_only || !brakes_engaged_
@@ -158,13 +168,20 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
     q.g21 = a / izz;
     q.g22 = 1.0 / izz;
     q.v1 = v1;
-    q.v2 = v2;
+    q.v2 = v2_afs;
     q.wu1 = (rho + config_.allocation_epsilon) / c_axle;
     q.wu2 = (1.0 - rho + config_.allocation_epsilon) /
             (0.5 * p_.track_width_m * config_.dyc_reference_force_N);
     q.u1_max = u1_max;
     q.u2_max = u2_max;
     SolveAllocation(q, &u1, &u2);
+    if (v2_afs != v2) {
+      // The brakes answer the uncapped law, the AFS's share fixed: the exact 1-D optimum of the
+      // same weighted problem in U2, clamped to its box.
+      const double a21 = q.ws2 * q.g21, a22 = q.ws2 * q.g22;
+      const double h22 = a22 * a22 + q.wu2 * q.wu2;
+      u2 = h22 > 0.0 ? std::clamp(a22 * (q.ws2 * v2 - a21 * u1) / h22, -u2_max, u2_max) : 0.0;
+    }
     // Beyond the sideslip bound nothing yaws the car into the spin: a moment out of it has the
     // sign of S1 (Mz > 0 raises r, and beta_dot = ay/vx - r falls). The brakes' moment is cut to
     // zero, and the AFS's a*U1 to at most cancelling the brakes'.

@@ -93,6 +93,15 @@ struct MsmcConfig {
   // the boundary layer turns K2/phi2 into a high-gain loop that amplifies gyro noise into AFS and
   // brake chattering.
   double yaw_rate_filter_time_constant_s = 0.0;
+  // [decision] The AFS's reaching law on the switching curve of its rate limit (bounded_beta only;
+  // docs/controller.md, "The AFS's rate limit"). 0, the default, leaves the law as it is. With
+  // q > 0 the reaching term asked of the AFS, K2*tanh(S2/phi2) in rad/s^2, is capped at
+  // sqrt(2*b*q*R*|S2|), b = a*2*C_alpha/Izz (the yaw acceleration per rad of AFS), R the AFS's
+  // rate limit: from that curve the AFS, reversing at q*R, is back at its equivalent angle just as
+  // S2 reaches zero, so the rate limit adds no lag for the yaw loop (or the driver) to overshoot
+  // with. The equivalent control is not capped, and the brakes answer the uncapped law: their
+  // moment is solved again with the AFS's share fixed.
+  double afs_rate_share = 0.0;
   ActuatorLimits limits;  // for the allocation's bounds (the plant applies its own)
 };
 

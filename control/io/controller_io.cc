@@ -77,6 +77,7 @@ std::vector<SpecField> BuiltinNumericFields(ControllerSpec* s) {
         {"upper_layer.understeer_deadband_share", &m.understeer_deadband_share, 0.0, 2.0, ""});
     f.push_back({"upper_layer.brake_engage_radps", &m.brake_engage_radps, 0.0, 2.0, "rad/s"});
     f.push_back({"upper_layer.brake_release_ratio", &m.brake_release_ratio, 0.0, 1.0, ""});
+    f.push_back({"upper_layer.afs_rate_share", &m.afs_rate_share, 0.0, 1.0, ""});
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});
     f.push_back({"allocation.epsilon", &m.allocation_epsilon, 1e-12, 1.0, ""});
     f.push_back({"allocation.dyc_reference_force_N", &m.dyc_reference_force_N, 1.0, 1e6, "N"});

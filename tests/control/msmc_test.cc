@@ -212,6 +212,48 @@ TEST(Msmc, TheDeadbandLeavesSmallErrorsAloneAndTheBrakesEngageWithHysteresis) {
   EXPECT_EQ(d.mz_cmd_Nm, 0.0);
 }
 
+// afs_rate_share: the reaching term asked of the AFS lies on the switching curve of its rate
+// limit, |b*(delta - delta_eq)| <= sqrt(2*b*q*R*|S2|) with b = a*2*C_alpha/Izz, where delta_eq
+// is the command without reaching term (K2 = 0). Without the curve the same small yaw-rate error
+// (0.01 rad/s in a boundary layer of 0.003 rad/s) asks for the AFS's whole 5 deg, which at
+// 40 deg/s takes 0.125 s to take back: the lag with which the AFS and the driver cycle in
+// ISO 3888-1.
+TEST(Msmc, TheAfsRateShareKeepsTheReachingTermOnTheRateLimitsSwitchingCurve) {
+  const Scenario s = Shipped("jturn_slippery");
+  const VehicleParamsd& p = s.vehicle;
+  const auto afs_command = [&](double k2, double share, double* s2) {
+    MsmcConfig c;
+    c.use_true_beta = true;
+    c.friction.source = FrictionSource::kTrue;
+    c.coordination.rho_fixed = true;  // AFS only
+    c.coordination.rho_fixed_value = 0.0;
+    c.k2_radps2 = k2;
+    c.phi2_radps = 0.003;
+    c.afs_rate_share = share;
+    MsmcController ctl(c);
+    ctl.Reset(s);
+    const double r_d = 0.85 * 0.4 * 9.81 / 22.0;
+    const Measurement m = RightTurnOnMu04(r_d + 0.01, 3.0, -0.02);
+    ControllerDiagnostics d;
+    ActuatorCommand cmd;
+    for (int k = 0; k < 200; ++k) cmd = ctl.Step(m, 1e-3, &d);  // let the reference settle
+    *s2 = d.s2;
+    return cmd.afs_rad;
+  };
+  double s2 = 0.0;
+  const double delta_eq = afs_command(0.0, 0.0, &s2);
+  const double b =
+      p.cg_to_front_axle_m * 2.0 * p.front_cornering_stiffness_N_per_rad / p.yaw_inertia_kgm2;
+  const double rate = ActuatorLimits().afs_rate_max_radps;
+  const double without = afs_command(27.6, 0.0, &s2) - delta_eq;
+  ASSERT_GT(s2, 0.005);
+  const double curve = std::sqrt(2.0 * b * 0.5 * rate * s2) / b;  // rad of AFS
+  EXPECT_LT(without, -3.0 * curve);  // the whole 5 deg, less the equivalent angle
+  const double with = afs_command(27.6, 0.5, &s2) - delta_eq;
+  EXPECT_LT(with, -0.99 * curve);  // on the curve: less yaw, as the error asks
+  EXPECT_GT(with, -1.01 * curve);
+}
+
 // The vehicle boundary of eq. 50: beta_max is where the rear axle's parabola (eq. 28) peaks at its
 // static load, so its slope there is zero and just below it positive; it scales with mu.
 TEST(PhasePlane, TheVehicleBoundaryPassesThroughTheRearAxlesPeakSlipAngle) {

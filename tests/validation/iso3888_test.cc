@@ -350,7 +350,8 @@ TEST(Iso3888Run, WithTheLqDriverTheObstacleAvoidanceLimitIsTheCarsStability) {
 // linear response keeps the driver steering after ISO 3888-1 at 80 km/h on mu 1.0, a speed every
 // car passes: beyond x = 160 m, on the straight exit, the AFS swings at its 40 deg/s rate limit and
 // the driver by about +-100 deg (measured steering-wheel RMS 74 deg; the bare car 0.9 deg). With
-// an AFS ten times faster there is no cycle (1.1 deg): the rate limit's phase lag makes it.
+// an AFS ten times faster there is no cycle (1.1 deg): the rate limit's phase lag makes it; nor
+// with the AFS's reaching term on the switching curve of its rate limit (afs_rate_share 0.5).
 TEST(Iso3888Run, ARateLimitedAfsCyclesWithTheLqDriverAfterTheCourse) {
   const Scenario base = Base();
   const LaneChangeConfig c;
@@ -377,6 +378,11 @@ TEST(Iso3888Run, ARateLimitedAfsCyclesWithTheLqDriverAfterTheCourse) {
   ControllerSpec fast_afs = own_reference;
   fast_afs.limits.afs_rate_max_radps *= 10.0;
   EXPECT_LT(steering_rms_after_the_course(fast_afs), 5.0);
+  // The remedy in the controller, at the real 40 deg/s: the AFS's reaching term on the switching
+  // curve of its rate limit (upper_layer.afs_rate_share) leaves no cycle either.
+  ControllerSpec rate_curve = own_reference;
+  rate_curve.msmc.afs_rate_share = 0.5;
+  EXPECT_LT(steering_rms_after_the_course(rate_curve), 5.0);
 }
 
 }  // namespace
