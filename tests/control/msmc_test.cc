@@ -231,7 +231,7 @@ TEST(Msmc, TheAfsRateShareKeepsTheReachingTermOnTheRateLimitsSwitchingCurve) {
     c.phi2_radps = 0.003;
     c.afs_rate_share = share;
     MsmcController ctl(c);
-    ctl.Reset(s);
+    ctl.Reset(s.vehicle);
     const double r_d = 0.85 * 0.4 * 9.81 / 22.0;
     const Measurement m = RightTurnOnMu04(r_d + 0.01, 3.0, -0.02);
     ControllerDiagnostics d;
