@@ -8,6 +8,8 @@
 #include <memory>
 #include <sstream>
 
+#include "model/io/json_reader.h"  // NearestName
+
 namespace yawlab::cli {
 
 namespace {
@@ -73,36 +75,6 @@ std::string WrapUsage(const std::string& prefix, const std::string& synopsis, si
     column += g.size();
   }
   return out;
-}
-
-size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<size_t> row(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (size_t i = 1; i <= a.size(); ++i) {
-    size_t diagonal = row[0];
-    row[0] = i;
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
-// The option of `spec` nearest to `typed` (a misspelling: at most 2 edits, and fewer than half
-// its letters), or one that `typed` is the start of; "" when none is near.
-std::string Nearest(const std::string& typed, const VerbSpec& spec) {
-  std::string best;
-  size_t best_distance = 3;
-  for (const OptionSpec& o : spec.options) {
-    const size_t d = o.name.rfind(typed, 0) == 0 ? 1 : EditDistance(typed, o.name);
-    if (d < best_distance && 2 * d < o.name.size()) {
-      best = o.name;
-      best_distance = d;
-    }
-  }
-  return best;
 }
 
 // --help's layout: the usage lines, the description, the options, the footer; every paragraph
@@ -208,7 +180,9 @@ Args::Args(const std::vector<std::string>& argv, const VerbSpec& spec) {
     if (option == nullptr) {
       std::string valid;
       for (const OptionSpec& o : spec.options) valid += " --" + o.name;
-      const std::string nearest = Nearest(name, spec);
+      std::vector<std::string> names;
+      for (const OptionSpec& o : spec.options) names.push_back(o.name);
+      const std::string nearest = NearestName(name, names);
       throw UsageError("unknown option '" + a + "' (valid:" + valid + " --help)" +
                        (nearest.empty() ? "" : "; did you mean --" + nearest + "?"));
     }

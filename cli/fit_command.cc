@@ -1,8 +1,6 @@
 // yawlab fit: fit vehicle/tire parameters and the road friction to measured traces (Ceres), or,
 // with no --free, validate the model against them (tuning/fit.h has the method).
-#include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <map>
 #include <set>

@@ -1,6 +1,4 @@
 // `yawlab verify`: the sliding-condition gain bounds of an MSMC controller (tuning/verify.h).
-#include <cerrno>
-#include <cstdlib>
 #include <iostream>
 #include <limits>
 
