@@ -68,13 +68,14 @@ double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, doub
         0.0);
   }
   const DugoffParams<double> tire_front = AxleTire(p_, true), tire_rear = AxleTire(p_, false);
+  DugoffSlipTerms<double> slips[kNumWheels];  // the slips are fixed: only mu varies below
+  for (int i = 0; i < kNumWheels; ++i) {
+    slips[i] = DugoffSlips(IsFront(i) ? tire_front : tire_rear, lambda[i],
+                           IsFront(i) ? tan_front : tan_rear, vx);
+  }
   const auto total_force = [&](double mu) {
     double sum = 0.0;
-    for (int i = 0; i < kNumWheels; ++i) {
-      const double t = IsFront(i) ? tan_front : tan_rear;
-      sum += DugoffForces(IsFront(i) ? tire_front : tire_rear, lambda[i], t, load[i], mu, vx)
-                 .lateral_N;
-    }
+    for (int i = 0; i < kNumWheels; ++i) sum += DugoffForcesAt(slips[i], load[i], mu).lateral_N;
     return std::abs(sum);
   };
   // The lateral force grows with mu: bisection on [min_mu, max_mu].

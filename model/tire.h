@@ -50,29 +50,53 @@ DugoffParams<T> AxleTire(const VehicleParams<T>& p, bool front) {
                                p.rear_longitudinal_stiffness_N, p.road_adhesion_reduction_s_per_m};
 }
 
+// What the Dugoff forces of one tire need of its slips alone: a caller that solves for mu at fixed
+// slips (the friction estimator's bisection) computes it once.
+template <class T>
+struct DugoffSlipTerms {
+  T abs_lambda;  // |lambda|, lambda clamped to [-1, 1]
+  T c_lambda;    // C_lambda * lambda
+  T c_alpha;     // C_alpha * tan(alpha)
+  T combined_N;  // sqrt(c_lambda^2 + c_alpha^2), regularised
+  T reduction;   // the friction reduction factor 1 - e_r * vx * sqrt(lambda^2 + tan^2), >= 0
+};
+
+// The slip terms of one tire at slip ratio lambda (clamped to [-1, 1]), tan of the slip angle, with
+// vehicle speed vx_mps in the friction reduction factor.
+template <class T>
+DugoffSlipTerms<T> DugoffSlips(const DugoffParams<T>& tire, T lambda, const T& tan_alpha,
+                               const T& vx_mps) {
+  using std::abs;
+  using std::sqrt;
+  if (lambda > T(1.0)) lambda = T(1.0);
+  if (lambda < T(-1.0)) lambda = T(-1.0);
+  DugoffSlipTerms<T> s{abs(lambda), tire.longitudinal_stiffness_N * lambda,
+                       tire.cornering_stiffness_N_per_rad * tan_alpha, T(0.0), T(0.0)};
+  s.combined_N = sqrt(s.c_lambda * s.c_lambda + s.c_alpha * s.c_alpha +
+                      T(kDugoffForceEpsilon_N * kDugoffForceEpsilon_N));
+  s.reduction = T(1.0) - tire.road_adhesion_reduction_s_per_m * abs(vx_mps) *
+                             sqrt(lambda * lambda + tan_alpha * tan_alpha +
+                                  T(kDugoffSlipEpsilon * kDugoffSlipEpsilon));
+  if (s.reduction < T(0.0)) s.reduction = T(0.0);
+  return s;
+}
+
+// Forces of one tire with slip terms `slip` at normal load F_z >= 0 and friction mu.
+template <class T>
+TireForces<T> DugoffForcesAt(const DugoffSlipTerms<T>& slip, const T& normal_load_N, const T& mu) {
+  const T q = mu * normal_load_N * slip.reduction / (T(2.0) * slip.combined_N);  // s/(1-|lambda|)
+  const T s = q * (T(1.0) - slip.abs_lambda);
+  // factor = f(s) / (1 - |lambda|); in the saturated branch s >= 1 keeps 1 - |lambda| > 0.
+  const T factor = s < T(1.0) ? q * (T(2.0) - s) : T(1.0) / (T(1.0) - slip.abs_lambda);
+  return {slip.c_lambda * factor, slip.c_alpha * factor};
+}
+
 // Forces of one tire at slip ratio lambda (clamped to [-1, 1]), tan of the slip angle, normal load
 // F_z >= 0 and friction mu, with vehicle speed vx_mps in the friction reduction factor.
 template <class T>
 TireForces<T> DugoffForces(const DugoffParams<T>& tire, T lambda, const T& tan_alpha,
                            const T& normal_load_N, const T& mu, const T& vx_mps) {
-  using std::abs;
-  using std::sqrt;
-  if (lambda > T(1.0)) lambda = T(1.0);
-  if (lambda < T(-1.0)) lambda = T(-1.0);
-  const T abs_lambda = abs(lambda);
-  const T c_lambda = tire.longitudinal_stiffness_N * lambda;
-  const T c_alpha = tire.cornering_stiffness_N_per_rad * tan_alpha;
-  const T combined_N = sqrt(c_lambda * c_lambda + c_alpha * c_alpha +
-                            T(kDugoffForceEpsilon_N * kDugoffForceEpsilon_N));
-  T reduction = T(1.0) - tire.road_adhesion_reduction_s_per_m * abs(vx_mps) *
-                             sqrt(lambda * lambda + tan_alpha * tan_alpha +
-                                  T(kDugoffSlipEpsilon * kDugoffSlipEpsilon));
-  if (reduction < T(0.0)) reduction = T(0.0);
-  const T q = mu * normal_load_N * reduction / (T(2.0) * combined_N);  // s / (1 - |lambda|)
-  const T s = q * (T(1.0) - abs_lambda);
-  // factor = f(s) / (1 - |lambda|); in the saturated branch s >= 1 keeps 1 - |lambda| > 0.
-  const T factor = s < T(1.0) ? q * (T(2.0) - s) : T(1.0) / (T(1.0) - abs_lambda);
-  return {c_lambda * factor, c_alpha * factor};
+  return DugoffForcesAt(DugoffSlips(tire, lambda, tan_alpha, vx_mps), normal_load_N, mu);
 }
 
 }  // namespace yawlab
