@@ -31,6 +31,7 @@ add_library(yawlab_tuning
   fit_trace.cc
   tune.cc
   verify.cc
+  verify_point.cc
   verify_report.cc
 )
 yawlab_library_includes(yawlab_tuning)
