@@ -18,6 +18,7 @@ option(YAWLAB_MPI "Spread montecarlo, tune and suite runs over MPI ranks when MP
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+find_package(fmt 9 REQUIRED)
 set(YAWLAB_HAVE_MPI OFF)
 if(YAWLAB_MPI)
   find_package(MPI COMPONENTS CXX)  # tuning/parallel_map.cc; without it, threads only
@@ -52,6 +53,12 @@ endfunction()
 # A library's headers: the source tree when building, <prefix>/include when installed (each header
 # keeps its model/, control/, tuning/, validation/ path). Its exported name drops the prefix:
 # yawlab_control_io is yawlab::control_io in the installed package.
+# fmt, header-only and private: no installed library depends on it, and `yawlab simulate` loads no
+# further shared library for it.
+function(yawlab_uses_fmt target)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:fmt::fmt-header-only>)
+endfunction()
+
 function(yawlab_library_includes target)
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

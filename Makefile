@@ -9,7 +9,7 @@ CMAKE_ARGS ?=
 # Debian 12 packages yawlab needs to build, test and plot; the last two lines are the Python module's
 # (docs/python.md): pandas and matplotlib are optional to it, installed for its tests and examples.
 DEB_PACKAGES = cmake g++ make pkg-config libeigen3-dev libceres-dev libnlopt-cxx-dev libgtest-dev \
-               libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev gnuplot-nox \
+               libgmock-dev libbenchmark-dev nlohmann-json3-dev libcli11-dev libfmt-dev gnuplot-nox \
                python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-pandas \
                python3-matplotlib
 # MPI for montecarlo, tune and suite across ranks (docs/montecarlo.md; CMake YAWLAB_MPI).

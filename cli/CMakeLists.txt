@@ -23,6 +23,7 @@ file(RELATIVE_PATH data_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTAL
 target_compile_definitions(yawlab_commands_light PRIVATE YAWLAB_DATA_DIR="${YAWLAB_DATA_DIR}"
                                                          YAWLAB_DATA_DIR_FROM_BINARY="${data_from_binary}")
 yawlab_warnings(yawlab_commands_light)
+yawlab_uses_fmt(yawlab_commands_light)
 
 add_library(yawlab_commands STATIC
   fit_command.cc
@@ -37,6 +38,7 @@ target_link_libraries(yawlab_commands PUBLIC yawlab_commands_light yawlab_design
                                              yawlab_tuning yawlab_sim_io yawlab_sim yawlab_control_io
                                              yawlab_control yawlab_model_io)
 yawlab_warnings(yawlab_commands)
+yawlab_uses_fmt(yawlab_commands)
 
 # The verbs module: the static libraries' symbols stay inside it (only yawlab_verbs_main is seen).
 set(YAWLAB_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/yawlab")
@@ -73,3 +75,4 @@ target_compile_definitions(yawlab PRIVATE YAWLAB_VERBS_MODULE="$<TARGET_FILE_NAM
                                           YAWLAB_VERBS_MODULE_FROM_BINARY="${module_from_binary}")
 add_dependencies(yawlab yawlab_verbs)
 yawlab_warnings(yawlab)
+yawlab_uses_fmt(yawlab)

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -97,7 +99,7 @@ int RunCommandLine(const std::vector<std::string>& command_line, FindVerbFunctio
   const VerbOutcome outcome = RunAsVerb(verb, [&] { return function(args); });
   if (outcome.error == VerbOutcome::Error::kRankFailure) {
     // Rank-specific: printed by every rank that sees it (the others' std::cerr is quiet).
-    std::fprintf(stderr, "%s\n", outcome.message.c_str());
+    fmt::print(stderr, "{}\n", outcome.message);
   } else if (!outcome.message.empty()) {
     std::cerr << outcome.message << "\n";
   }

@@ -2,6 +2,7 @@
 // line to the verbs module, loaded only then, so that `yawlab simulate` loads no MPI, Ceres or
 // NLopt library.
 #include <dlfcn.h>
+#include <fmt/format.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -34,7 +35,7 @@ int RunInVerbsModule(int argc, char** argv) {
           ? nullptr
           : reinterpret_cast<int (*)(int, char**)>(dlsym(module, "yawlab_verbs_main"));
   if (entry == nullptr) {
-    std::fprintf(stderr, "yawlab: cannot load the verbs module %s: %s\n", path.c_str(), dlerror());
+    fmt::print(stderr, "yawlab: cannot load the verbs module {}: {}\n", path, dlerror());
     return 2;
   }
   return entry(argc, argv);  // the module stays loaded until the process ends

@@ -1,5 +1,7 @@
 // `yawlab montecarlo`: failure probabilities of a controller over sampled plants, roads and
 // sensors (validation/montecarlo.h, docs/montecarlo.md).
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -73,11 +75,10 @@ int MonteCarlo(const std::vector<std::string>& argv) {
   if (Ranks::root()) PrepareOutputFile(options.out_dir + "/montecarlo.json");
 
   if (options.progress && Ranks::root()) {
-    std::fprintf(stderr,
-                 "montecarlo: %llu samples x %zu scenario(s), %d thread(s) x %d rank(s); Ctrl-C "
-                 "stops and writes the finished samples\n",
-                 static_cast<unsigned long long>(options.samples), options.scenarios.size(),
-                 options.jobs, Ranks::size());
+    fmt::print(stderr,
+               "montecarlo: {} samples x {} scenario(s), {} thread(s) x {} rank(s); Ctrl-C "
+               "stops and writes the finished samples\n",
+               options.samples, options.scenarios.size(), options.jobs, Ranks::size());
   }
   const MonteCarloResult result = [&] {
     const InterruptScope interrupt;
@@ -92,13 +93,11 @@ int MonteCarlo(const std::vector<std::string>& argv) {
     const auto& f = s["failures"];
     const auto line = [&](const char* name) {
       const auto& e = f[name];
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "  %-22s %6llu of %6llu  p = %.4f  95 %% CI [%.4f, %.4f]\n",
-                    name, e["count"].get<unsigned long long>(),
-                    s["scored_runs"].get<unsigned long long>(),
-                    e["probability"].is_null() ? 0.0 : e["probability"].get<double>(),
-                    e["ci95_low"].get<double>(), e["ci95_high"].get<double>());
-      std::cout << buf;
+      std::cout << fmt::format("  {:<22} {:6} of {:6}  p = {:.4f}  95 % CI [{:.4f}, {:.4f}]\n",
+                               name, e["count"].get<unsigned long long>(),
+                               s["scored_runs"].get<unsigned long long>(),
+                               e["probability"].is_null() ? 0.0 : e["probability"].get<double>(),
+                               e["ci95_low"].get<double>(), e["ci95_high"].get<double>());
     };
     const auto& beta = s["metrics"]["peak_abs_beta_rad"];
     std::cout << s["scenario"].get<std::string>() << ": " << s["runs"] << " runs, " << s["faults"]
@@ -107,21 +106,17 @@ int MonteCarlo(const std::vector<std::string>& argv) {
     line("beta_bound_violation");
     line("wheel_lock");
     if (!beta["p50"].is_null()) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf,
-                    "  peak |beta| rad: p5 %.4f  p50 %.4f  p95 %.4f  max %.4f (sample %llu)\n",
-                    beta["p5"].get<double>(), beta["p50"].get<double>(), beta["p95"].get<double>(),
-                    beta["max"].get<double>(),
-                    s["worst"].empty() ? 0ull : s["worst"][0]["sample"].get<unsigned long long>());
-      std::cout << buf;
+      std::cout << fmt::format(
+          "  peak |beta| rad: p5 {:.4f}  p50 {:.4f}  p95 {:.4f}  max {:.4f} (sample {})\n",
+          beta["p5"].get<double>(), beta["p50"].get<double>(), beta["p95"].get<double>(),
+          beta["max"].get<double>(),
+          s["worst"].empty() ? 0ull : s["worst"][0]["sample"].get<unsigned long long>());
     }
   }
   for (const std::string& w : result.warnings) std::cerr << "yawlab: warning: " << w << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "wrote %s/montecarlo.json (%zu files)%s; wall time %.1f s\n",
-                options.out_dir.c_str(), result.files.size(),
-                result.interrupted ? ", INTERRUPTED" : "", wall_s);
-  std::cout << line;
+  std::cout << fmt::format("wrote {}/montecarlo.json ({} files){}; wall time {:.1f} s\n",
+                           options.out_dir, result.files.size(),
+                           result.interrupted ? ", INTERRUPTED" : "", wall_s);
   return result.interrupted || result.any_fault ? 1 : 0;
 }
 

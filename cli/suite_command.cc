@@ -1,5 +1,7 @@
 // `yawlab suite`: the paper's scenarios and the standard tests for one controller and for the
 // uncontrolled car, one Markdown report (validation/suite.h).
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -77,10 +79,8 @@ int Suite(const std::vector<std::string>& argv) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << SuiteSummary(result, options);
   for (const std::string& w : result.warnings) std::cerr << "yawlab: warning: " << w << "\n";
-  char line[256];
-  std::snprintf(line, sizeof line, "report: %s/report.md (%zu files); wall time %.1f s\n",
-                options.out_dir.c_str(), result.files.size(), wall_s);
-  std::cout << line;
+  std::cout << fmt::format("report: {}/report.md ({} files); wall time {:.1f} s\n", options.out_dir,
+                           result.files.size(), wall_s);
   return result.any_diverged ? 1 : 0;
 }
 

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -54,10 +56,8 @@ int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string&
     return Tune(start, &evaluator, options, &InterruptScope::flag());
   }();
 
-  char wall[32];
-  std::snprintf(wall, sizeof wall, "%.1f s", r.wall_time_s);
-  std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations ("
-            << evaluator.verifications() << " full checks), " << wall << "\n";
+  std::cout << fmt::format("tune: {} after {} evaluations ({} full checks), {:.1f} s\n",
+                           r.stop_reason, r.evaluations, evaluator.verifications(), r.wall_time_s);
   std::cout << "cost before " << r.start_cost.total << "  after " << r.best_cost.total << "\n";
   bool all_met = r.best_report.value("all_requirements_met", false);
   const auto print = [&](const char* title, const nlohmann::json& report) {
@@ -65,10 +65,7 @@ int TuneSpec(const Args& args, TuneOptions options, int jobs, const std::string&
     int failed = 0;
     for (const nlohmann::json& q : report.value("requirements", nlohmann::json::array())) {
       const auto num = [&](const char* key) {
-        char buf[32];
-        if (q[key].is_null()) return std::string("-");
-        std::snprintf(buf, sizeof buf, "%.4g", q[key].get<double>());
-        return std::string(buf);
+        return q[key].is_null() ? std::string("-") : fmt::format("{:.4g}", q[key].get<double>());
       };
       const bool met = q["met"].get<bool>();
       failed += met ? 0 : 1;
@@ -248,10 +245,8 @@ int Tune(const std::vector<std::string>& argv) {
     return Tune(start, cost, options, &InterruptScope::flag());
   }();
 
-  char wall[32];
-  std::snprintf(wall, sizeof wall, "%.1f s", r.wall_time_s);
-  std::cout << "tune: " << r.stop_reason << " after " << r.evaluations << " evaluations, " << wall
-            << "\n";
+  std::cout << fmt::format("tune: {} after {} evaluations, {:.1f} s\n", r.stop_reason,
+                           r.evaluations, r.wall_time_s);
   std::cout << "cost before " << r.start_cost.total << "  after " << r.best_cost.total
             << (r.best_feasible ? "" : "  (INFEASIBLE: a constraint is violated)") << "\n";
   r.start_cost.VisitTerms([&](const char* name, double before) {

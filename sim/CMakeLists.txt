@@ -11,5 +11,6 @@ add_library(yawlab_sim
 yawlab_library_includes(yawlab_sim)
 target_link_libraries(yawlab_sim PUBLIC yawlab_control yawlab_model)
 yawlab_warnings(yawlab_sim)
+yawlab_uses_fmt(yawlab_sim)
 
 add_subdirectory(io)

@@ -1,8 +1,9 @@
 #include "sim/simulator.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "model/dynamics.h"
@@ -139,10 +140,8 @@ bool Diverged(double t, const Stated& x, const Stated& derivative, SimulationRes
   const int bad = FirstNonFinite(x) >= 0 ? FirstNonFinite(x) : FirstNonFinite(derivative);
   if (bad < 0) return false;
   result->status = RunStatus::kDiverged;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "diverged at t = %.4f s: %s of %s is not finite", t,
-                FirstNonFinite(x) >= 0 ? "state" : "derivative", kStateNames[bad]);
-  result->message = buf;
+  result->message = fmt::format("diverged at t = {:.4f} s: {} of {} is not finite", t,
+                                FirstNonFinite(x) >= 0 ? "state" : "derivative", kStateNames[bad]);
   return true;
 }
 
@@ -152,20 +151,17 @@ bool Diverged(double t, const Stated& x, const Stated& derivative, SimulationRes
 // a large total speed; it has not stopped, and once |beta| passes terminate_beta it has spun.
 bool Ended(double t, double beta, double speed, double terminate_beta, double terminate_beta_deg,
            SimulationResult* result) {
-  char buf[160];
   if (speed >= kStopSpeed_mps && std::abs(beta) > terminate_beta) {
     result->status = RunStatus::kSpun;
-    std::snprintf(buf, sizeof buf,
-                  "spun at t = %.4f s: |beta| = %.1f deg > %.1f deg (speed %.2f m/s)", t,
-                  std::abs(beta) * 180.0 / kPi, terminate_beta_deg, speed);
-    result->message = buf;
+    result->message =
+        fmt::format("spun at t = {:.4f} s: |beta| = {:.1f} deg > {:.1f} deg (speed {:.2f} m/s)", t,
+                    std::abs(beta) * 180.0 / kPi, terminate_beta_deg, speed);
     return true;
   }
   if (speed < kStopSpeed_mps) {
     result->status = RunStatus::kStopped;
-    std::snprintf(buf, sizeof buf, "stopped at t = %.4f s: speed = %.3f m/s < %.1f m/s", t, speed,
-                  kStopSpeed_mps);
-    result->message = buf;
+    result->message = fmt::format("stopped at t = {:.4f} s: speed = {:.3f} m/s < {:.1f} m/s", t,
+                                  speed, kStopSpeed_mps);
     return true;
   }
   return false;

@@ -8,6 +8,7 @@ add_library(yawlab_uncertainty uncertainty.cc distributions.cc)
 yawlab_library_includes(yawlab_uncertainty)
 target_link_libraries(yawlab_uncertainty PUBLIC yawlab_sim yawlab_model_io yawlab_model)
 yawlab_warnings(yawlab_uncertainty)
+yawlab_uses_fmt(yawlab_uncertainty)
 
 # Runs spread over threads and MPI ranks (parallel_map.h); MPI stays inside parallel_map.cc.
 add_library(yawlab_parallel parallel_map.cc)
@@ -19,6 +20,7 @@ if(YAWLAB_HAVE_MPI)
   target_link_libraries(yawlab_parallel PRIVATE MPI::MPI_CXX)
 endif()
 yawlab_warnings(yawlab_parallel)
+yawlab_uses_fmt(yawlab_parallel)
 
 add_library(yawlab_tuning
   cost.cc
@@ -39,6 +41,7 @@ target_link_libraries(yawlab_tuning PUBLIC yawlab_parallel yawlab_uncertainty ya
                                            yawlab_control_io yawlab_control yawlab_model_io yawlab_model
                                            Ceres::ceres NLopt::nlopt)
 yawlab_warnings(yawlab_tuning)
+yawlab_uses_fmt(yawlab_tuning)
 
 # Requirement-driven design (`yawlab tune --spec`): the spec loader and the standards evaluation.
 # A target of its own because it runs the standard tests of yawlab_validation, which itself
@@ -47,3 +50,4 @@ add_library(yawlab_design design_spec.cc standards_evaluation.cc)
 yawlab_library_includes(yawlab_design)
 target_link_libraries(yawlab_design PUBLIC yawlab_validation yawlab_tuning)
 yawlab_warnings(yawlab_design)
+yawlab_uses_fmt(yawlab_design)

@@ -1,8 +1,9 @@
 #include "tuning/distributions.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <random>
 
 #include "model/io/errors.h"
@@ -216,10 +217,8 @@ UncertaintyDistribution ReadDistribution(JsonObjectReader& d, std::vector<std::s
     double sum = 0.0;
     for (double p : out.probabilities) sum += p;
     if (!(std::abs(sum - 1.0) <= kProbabilityTolerance)) {
-      char text[96];
-      std::snprintf(text, sizeof text, "the probabilities sum to %.12g, expected 1 (within 1e-9)",
-                    sum);
-      d.Fail("probabilities", text);
+      d.Fail("probabilities",
+             fmt::format("the probabilities sum to {:.12g}, expected 1 (within 1e-9)", sum));
     }
   }
   d.Finish();

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 #include <ceres/dynamic_autodiff_cost_function.h>
 #include <ceres/normal_prior.h>
+#include <fmt/format.h>
 #include <glog/logging.h>
 
 #include <Eigen/Dense>
@@ -654,8 +655,8 @@ FitResult FitProblem::Solve() {
         const double elapsed =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (enabled && elapsed > 1.0) {
-          std::fprintf(stderr, "yawlab fit: iteration %d, cost %.6g, elapsed %.1f s\n",
-                       *done_before + it.iteration, it.cost, elapsed);
+          fmt::print(stderr, "yawlab fit: iteration {}, cost {:.6g}, elapsed {:.1f} s\n",
+                     *done_before + it.iteration, it.cost, elapsed);
         }
         return ceres::SOLVER_CONTINUE;
       }
@@ -674,7 +675,7 @@ FitResult FitProblem::Solve() {
     if (has_continuity) {
       m.model.continuity_tolerance = kContinuityTolerance1;
       ceres::Solve(so, m.problem.get(), &summary);
-      if (m.options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+      if (m.options.verbose) fmt::print("{}\n", summary.FullReport());
       result.iterations += static_cast<int>(summary.iterations.size()) - 1;
       result.solve_time_s += summary.total_time_in_seconds;
     }
@@ -682,7 +683,7 @@ FitResult FitProblem::Solve() {
     m.model.continuity_tolerance = kContinuityTolerance;  // the problem the report describes
     if (!stop_callback.fired) {
       ceres::Solve(so, m.problem.get(), &summary);
-      if (m.options.verbose) std::printf("%s\n", summary.FullReport().c_str());
+      if (m.options.verbose) fmt::print("{}\n", summary.FullReport());
       result.iterations += static_cast<int>(summary.iterations.size()) - 1;
       result.solve_time_s += summary.total_time_in_seconds;
     }

@@ -1,4 +1,6 @@
 // The fit's reports: fit.json, report.md, the summary on stdout, the curves CSV.
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -85,14 +87,12 @@ namespace {
 
 std::string ParameterTable(const FitResult& r, bool markdown) {
   std::ostringstream s;
-  char line[320];
+  constexpr const char* kRow = "  {:<32} {:>12} {:>12} {:>12} {:>9}  {}{}\n";
   if (markdown) {
     s << "| parameter | unit | start | estimate | std dev | change | bounds |\n"
          "|---|---|---|---|---|---|---|\n";
   } else {
-    std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s %9s  %s\n", "parameter", "start",
-                  "estimate", "std dev", "change", "unit");
-    s << line;
+    s << fmt::format(kRow, "parameter", "start", "estimate", "std dev", "change", "unit", "");
   }
   for (const FitParameterReport& p : r.parameters) {
     const std::string change =
@@ -103,10 +103,8 @@ std::string ParameterTable(const FitResult& r, bool markdown) {
         << Format(p.estimate) << " | " << std_dev << " | " << change << " | [" << Format(p.lower)
         << ", " << Format(p.upper) << "]" << (p.at_bound ? " (at bound)" : "") << " |\n";
     } else {
-      std::snprintf(line, sizeof line, "  %-32s %12s %12s %12s %9s  %s%s\n", p.name.c_str(),
-                    Format(p.start).c_str(), Format(p.estimate).c_str(), std_dev.c_str(),
-                    change.c_str(), p.unit.c_str(), p.at_bound ? " (at bound)" : "");
-      s << line;
+      s << fmt::format(kRow, p.name, Format(p.start), Format(p.estimate), std_dev, change, p.unit,
+                       p.at_bound ? " (at bound)" : "");
     }
   }
   return s.str();
@@ -126,14 +124,9 @@ std::string CorrelationTable(const FitResult& r, bool markdown) {
     s << (markdown ? "| " + std::to_string(i + 1) + " " + r.parameters[i].name + " |"
                    : "  " + std::to_string(i + 1) + " ");
     for (size_t j = 0; j < r.parameters.size(); ++j) {
-      char cell[32];
       const double c = r.correlation.empty() ? kNaN : r.correlation[i][j];
-      if (std::isfinite(c)) {
-        std::snprintf(cell, sizeof cell, " %+6.3f", c);
-      } else {
-        std::snprintf(cell, sizeof cell, " %6s", "n/a");
-      }
-      s << cell << (markdown ? " |" : "");
+      s << (std::isfinite(c) ? fmt::format(" {:+6.3f}", c) : fmt::format(" {:>6}", "n/a"))
+        << (markdown ? " |" : "");
     }
     s << (markdown ? "\n" : "  " + r.parameters[i].name + "\n");
   }
@@ -143,7 +136,7 @@ std::string CorrelationTable(const FitResult& r, bool markdown) {
 // Per channel: sigma and RMS, NRMSE, R^2 before -> after (or, for a validation, once).
 std::string ChannelTable(const FitResult& r, bool markdown) {
   std::ostringstream s;
-  char line[400];
+  constexpr const char* kAfterRow = "  {:<20} {:<16} {:<12} {:>9} {:>8} {:>7}\n";
   const bool both = r.solved;
   if (markdown) {
     s << (both
@@ -151,13 +144,10 @@ std::string ChannelTable(const FitResult& r, bool markdown) {
                 "R^2 before | R^2 after |\n|---|---|---|---|---|---|---|---|---|\n"
               : "| trace | channel | sigma | RMS | NRMSE | R^2 |\n|---|---|---|---|---|---|\n");
   } else if (both) {
-    std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %-23s %-21s %s\n", "trace", "channel",
-                  "sigma", "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
-    s << line;
+    s << fmt::format("  {:<20} {:<16} {:<12} {:<23} {:<21} {}\n", "trace", "channel", "sigma",
+                     "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
   } else {
-    std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s %8s %7s\n", "trace", "channel",
-                  "sigma", "RMS", "NRMSE", "R^2");
-    s << line;
+    s << fmt::format(kAfterRow, "trace", "channel", "sigma", "RMS", "NRMSE", "R^2");
   }
   for (const FitChannelReport& c : r.channels) {
     const std::string trace = FileStem(r.trace_files[c.trace]);
@@ -175,17 +165,13 @@ std::string ChannelTable(const FitResult& r, bool markdown) {
           << Format(c.after.r2, 4) << " |\n";
       }
     } else if (both) {
-      std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s -> %-9s %8s -> %-8s %7s -> %s\n",
-                    trace.c_str(), column, sigma.c_str(), Format(c.before.rms, 4).c_str(),
-                    Format(c.after.rms, 4).c_str(), Format(c.before.nrmse, 3).c_str(),
-                    Format(c.after.nrmse, 3).c_str(), Format(c.before.r2, 4).c_str(),
-                    Format(c.after.r2, 4).c_str());
-      s << line;
+      s << fmt::format("  {:<20} {:<16} {:<12} {:>9} -> {:<9} {:>8} -> {:<8} {:>7} -> {}\n", trace,
+                       column, sigma, Format(c.before.rms, 4), Format(c.after.rms, 4),
+                       Format(c.before.nrmse, 3), Format(c.after.nrmse, 3), Format(c.before.r2, 4),
+                       Format(c.after.r2, 4));
     } else {
-      std::snprintf(line, sizeof line, "  %-20s %-16s %-12s %9s %8s %7s\n", trace.c_str(), column,
-                    sigma.c_str(), Format(c.after.rms, 4).c_str(), Format(c.after.nrmse, 3).c_str(),
-                    Format(c.after.r2, 4).c_str());
-      s << line;
+      s << fmt::format(kAfterRow, trace, column, sigma, Format(c.after.rms, 4),
+                       Format(c.after.nrmse, 3), Format(c.after.r2, 4));
     }
   }
   return s.str();

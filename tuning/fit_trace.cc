@@ -1,7 +1,8 @@
 // Reading a trace for the fit: columns, checks with the file and line, the noise estimate.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <utility>
 
@@ -14,10 +15,7 @@ namespace yawlab {
 namespace fit_internal {
 
 std::string Format(double value, int digits) {
-  if (!std::isfinite(value)) return "n/a";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, value);
-  return buf;
+  return std::isfinite(value) ? fmt::format("{:.{}g}", value, digits) : "n/a";
 }
 
 std::vector<std::string> ChannelColumns() {

@@ -18,6 +18,7 @@
 // The C API only: the deprecated C++ bindings would come along otherwise.
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
+#include <fmt/format.h>
 #include <mpi.h>
 #endif
 
@@ -137,7 +138,7 @@ MpiSession::MpiSession(int* argc, char*** argv) {
   setenv("OMPI_MCA_mpi_yield_when_idle", "1", 0);
   int provided = 0;
   if (MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
-    std::fprintf(stderr, "yawlab: MPI_Init_thread failed\n");
+    fmt::print(stderr, "yawlab: MPI_Init_thread failed\n");
     std::exit(2);
   }
   g_initialized = true;

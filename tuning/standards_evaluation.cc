@@ -1,8 +1,9 @@
 #include "tuning/standards_evaluation.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <functional>
 
 #include "model/units.h"
@@ -22,10 +23,7 @@ Iso3888Part Part(const Iso3888Case& c) {
 }
 
 std::string Number(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
 }
 
 std::string CaseName(const Iso3888Case& c) {
@@ -142,12 +140,9 @@ nlohmann::json RequirementsJson(const std::vector<RequirementResult>& requiremen
 std::string RequirementsText(const std::vector<RequirementResult>& requirements) {
   std::string out;
   for (const RequirementResult& r : requirements) {
-    char line[512];
-    std::snprintf(line, sizeof line, "  %-6s %-34s value %10s  limit %10s  margin %10s %s%s%s\n",
-                  r.met ? "met" : "FAILED", r.name.c_str(), Number(r.value, 4).c_str(),
-                  Number(r.limit, 4).c_str(), Number(r.margin, 4).c_str(), r.unit.c_str(),
-                  r.detail.empty() ? "" : "  ", r.detail.c_str());
-    out += line;
+    out += fmt::format("  {:<6} {:<34} value {:>10}  limit {:>10}  margin {:>10} {}{}{}\n",
+                       r.met ? "met" : "FAILED", r.name, Number(r.value, 4), Number(r.limit, 4),
+                       Number(r.margin, 4), r.unit, r.detail.empty() ? "" : "  ", r.detail);
   }
   return out;
 }

@@ -1,5 +1,6 @@
 #include "tuning/tune.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -355,17 +356,17 @@ class Search {
     if (options_.progress && (better || Seconds() - last_print_s_ > 2.0)) {
       last_print_s_ = Seconds();
       const double per_eval = evaluations_ > 0 ? Seconds() / evaluations_ : 0.0;
-      char violation[64] = "";
+      std::string violation;
       if (!result_->best_feasible && evaluator_->RanksInfeasibleByViolation()) {
-        std::snprintf(violation, sizeof violation, " violation %.3f", best_.violation());
+        violation = fmt::format(" violation {:.3f}", best_.violation());
       }
-      std::fprintf(stderr,
-                   "tune: eval %d/%d  cost %.5f  best %.5f%s%s (start %.5f)  elapsed %.1f s  "
-                   "remaining ~%.0f s\n",
-                   evaluations_, options_.max_evaluations, c.point.objective, best_.objective,
-                   result_->best_feasible ? "" : " (infeasible)", violation,
-                   result_->start_cost.total, Seconds(),
-                   per_eval * std::max(0, options_.max_evaluations - evaluations_));
+      fmt::print(stderr,
+                 "tune: eval {}/{}  cost {:.5f}  best {:.5f}{}{} (start {:.5f})  elapsed {:.1f} s  "
+                 "remaining ~{:.0f} s\n",
+                 evaluations_, options_.max_evaluations, c.point.objective, best_.objective,
+                 result_->best_feasible ? "" : " (infeasible)", violation,
+                 result_->start_cost.total, Seconds(),
+                 per_eval * std::max(0, options_.max_evaluations - evaluations_));
     }
     last_ = std::move(c);
     have_last_ = true;

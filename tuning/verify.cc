@@ -1,9 +1,10 @@
 #include "tuning/verify.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
@@ -524,10 +525,8 @@ void AnnotateFrictionStep(const std::vector<Scenario>& scenarios, VerifyPoint* p
     if (s.name != p->scenario || f.kind != FrictionMap::Kind::kTimeStep) continue;
     const double since = p->t_s - f.switch_time_s;
     if (since >= 0.0 && since < 0.2) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, "%.3f s after the road's friction step %g -> %g (+ offset)",
-                    since, f.mu, f.mu_after);
-      p->note = buf;
+      p->note = fmt::format("{:.3f} s after the road's friction step {:g} -> {:g} (+ offset)",
+                            since, f.mu, f.mu_after);
     }
   }
 }

@@ -1,7 +1,8 @@
 // The reports of `yawlab verify` (tuning/verify.h): the text the command prints and the JSON it
 // writes, from a VerifyReport.
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <string>
 
 #include "tuning/verify.h"
@@ -15,16 +16,11 @@ constexpr int kS3 = 2;  // the slip surface, the third of VerifyReport::surfaces
 std::string Num(double v, int digits = 4) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "-";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-  return buf;
+  return fmt::format("{:.{}g}", v, digits);
 }
 
 std::string Fixed(double v, int decimals) {
-  if (!std::isfinite(v)) return Num(v);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, decimals) : Num(v);
 }
 
 std::string Percent(double part, double whole) {
@@ -151,20 +147,16 @@ std::string VerifyReportText(const VerifyReport& r) {
        "offset; quasi-steady), " +
        std::to_string(r.sampled_braked) + " with a braked wheel\n\n";
 
-  char line[256];
-  std::snprintf(line, sizeof line, "%-14s %-26s %10s %10s %11s %11s  %s\n", "surface", "gain", "K",
-                "K_min", "K/K_min-1", "K-K_min", "verdict");
-  t += line;
+  constexpr const char* kRow = "{:<14} {:<26} {:>10} {:>10} {:>11} {:>11}  {}\n";
+  t += fmt::format(kRow, "surface", "gain", "K", "K_min", "K/K_min-1", "K-K_min", "verdict");
   for (const SurfaceBound& s : r.surfaces) {
-    std::snprintf(line, sizeof line, "%-14s %-26s %10s %10s %11s %11s  %s\n", s.name.c_str(),
-                  s.gain_path.c_str(), Num(s.k_configured).c_str(), Num(s.k_min).c_str(),
-                  std::isfinite(s.margin_ratio) ? (Fixed(100.0 * s.margin_ratio, 1) + " %").c_str()
-                                                : Num(s.margin_ratio).c_str(),
-                  Num(s.margin_abs).c_str(),
-                  s.points == 0 ? "FAIL (no states)"
-                  : s.pass      ? "PASS"
-                                : "FAIL");
-    t += line;
+    t += fmt::format(kRow, s.name, s.gain_path, Num(s.k_configured), Num(s.k_min),
+                     std::isfinite(s.margin_ratio) ? Fixed(100.0 * s.margin_ratio, 1) + " %"
+                                                   : Num(s.margin_ratio),
+                     Num(s.margin_abs),
+                     s.points == 0 ? "FAIL (no states)"
+                     : s.pass      ? "PASS"
+                                   : "FAIL");
   }
   t += "(K in rad/s, rad/s^2, 1/s. K_min = sup over the states of the gain each needs, "
        "(|f_j - f_hat_j| + |Delta_jj| |zeta_dj - f_hat_j| + coupling) / (1 + Delta_jj - margin))\n";

@@ -26,3 +26,4 @@ target_link_libraries(yawlab_validation PUBLIC yawlab_parallel yawlab_uncertaint
                                                yawlab_control_io yawlab_control yawlab_model_io
                                                nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_validation)
+yawlab_uses_fmt(yawlab_validation)

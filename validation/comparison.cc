@@ -1,8 +1,9 @@
 #include "validation/comparison.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 #include "model/io/atomic_file.h"
@@ -78,25 +79,23 @@ std::string ComparisonTable(const ComparisonResult& result) {
     sw = std::max(sw, static_cast<int>(r.scenario.size()));
     cw = std::max(cw, static_cast<int>(r.controller.size()));
   }
-  const char* format = "%-*s %-*s %-9s %-8s %9s %10s %8s %10s %8s %7s\n";
-  std::string out;
-  char line[512];
-  std::snprintf(line, sizeof line, format, sw, "scenario", cw, "controller", "status", "verdict",
-                "peak|b|", "r RMS err", "peak ay", "brake N*m*s", "AFS r*s", "dv m/s");
-  out += line;
-  std::snprintf(line, sizeof line, format, sw, "", cw, "", "", "", "rad", "rad/s", "m/s^2", "", "",
-                "");
-  out += line;
+  const auto row = [&](const std::string& scenario, const std::string& controller,
+                       const char* status, const std::string& verdict, const std::string& beta,
+                       const std::string& rms, const std::string& ay, const std::string& brake,
+                       const std::string& afs, const std::string& dv) {
+    return fmt::format("{:<{}} {:<{}} {:<9} {:<8} {:>9} {:>10} {:>8} {:>10} {:>8} {:>7}\n",
+                       scenario, sw, controller, cw, status, verdict, beta, rms, ay, brake, afs,
+                       dv);
+  };
+  std::string out = row("scenario", "controller", "status", "verdict", "peak|b|", "r RMS err",
+                        "peak ay", "brake N*m*s", "AFS r*s", "dv m/s");
+  out += row("", "", "", "", "rad", "rad/s", "m/s^2", "", "", "");
   for (const ComparisonRun& r : result.runs) {
     const Metrics& m = r.metrics;
-    std::snprintf(
-        line, sizeof line, format, sw, r.scenario.substr(0, 200).c_str(), cw,
-        r.controller.substr(0, 200).c_str(), RunStatusName(r.status), Verdict(r).c_str(),
-        FixedOrDash(m.peak_abs_beta_rad, 4).c_str(),
-        FixedOrDash(m.yaw_rate_rms_error_radps, 4).c_str(),
-        FixedOrDash(m.peak_abs_ay_mps2, 2).c_str(), FixedOrDash(m.brake_effort_Nms, 0).c_str(),
-        FixedOrDash(m.afs_effort_rad_s, 4).c_str(), FixedOrDash(m.speed_loss_mps, 2).c_str());
-    out += line;
+    out += row(r.scenario, r.controller, RunStatusName(r.status), Verdict(r),
+               FixedOrDash(m.peak_abs_beta_rad, 4), FixedOrDash(m.yaw_rate_rms_error_radps, 4),
+               FixedOrDash(m.peak_abs_ay_mps2, 2), FixedOrDash(m.brake_effort_Nms, 0),
+               FixedOrDash(m.afs_effort_rad_s, 4), FixedOrDash(m.speed_loss_mps, 2));
   }
   return out;
 }

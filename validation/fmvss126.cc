@@ -1,8 +1,9 @@
 #include "validation/fmvss126.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <stdexcept>
 
@@ -49,10 +50,8 @@ void Judge(const Fmvss126Config& config, Fmvss126Figures* f) {
 std::string SpinNote(const Fmvss126Figures& f, const Fmvss126Config& config) {
   if (!std::isfinite(f.peak_abs_beta_rad))
     return "no sideslip record: the spin check cannot be made";
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "spun: peak |beta| = %.1f deg >= %.0f deg",
-                f.peak_abs_beta_rad * kRadToDeg, config.spin_beta_deg);
-  return buf;
+  return fmt::format("spun: peak |beta| = {:.1f} deg >= {:.0f} deg",
+                     f.peak_abs_beta_rad * kRadToDeg, config.spin_beta_deg);
 }
 
 }  // namespace
@@ -382,10 +381,9 @@ Scenario SlowlyIncreasingSteerScenario(const Scenario& base, int direction,
 Scenario SineWithDwellScenario(const Scenario& base, double signed_amplitude_deg,
                                const Fmvss126Config& config) {
   Scenario s = base;
-  char name[96];
-  std::snprintf(name, sizeof name, "fmvss126_swd_%s_%.1fdeg",
-                DirectionName(signed_amplitude_deg < 0 ? -1 : 1), std::abs(signed_amplitude_deg));
-  s.name = name;
+  s.name =
+      fmt::format("fmvss126_swd_{}_{:.1f}deg", DirectionName(signed_amplitude_deg < 0 ? -1 : 1),
+                  std::abs(signed_amplitude_deg));
   s.description = "FMVSS 126 sine with dwell, coasting";
   s.initial_speed_mps = config.speed_kmh / 3.6;
   s.steering = SteeringProfile();
@@ -468,7 +466,6 @@ std::string SwdFailureReason(const SwdRun& run, const Fmvss126Config& config) {
   const Fmvss126Figures& f = run.figures;
   if (f.pass && run.status == RunStatus::kCompleted) return "";
   std::vector<std::string> reasons;
-  char buf[160];
   if (run.status != RunStatus::kCompleted) {
     reasons.push_back(std::string(RunStatusName(run.status)) +
                       (run.message.empty() ? "" : ": " + run.message));
@@ -479,11 +476,9 @@ std::string SwdFailureReason(const SwdRun& run, const Fmvss126Config& config) {
     if (!f.pass_spin) reasons.push_back(SpinNote(f, config));
     if (!f.pass_peak) {
       if (f.peak.found) {
-        std::snprintf(
-            buf, sizeof buf,
-            "no yaw-rate peak in the reversed direction (largest %.2g deg/s < %.1f deg/s)",
-            f.peak.value, config.min_peak_degps);
-        reasons.push_back(buf);
+        reasons.push_back(fmt::format(
+            "no yaw-rate peak in the reversed direction (largest {:.2g} deg/s < {:.1f} deg/s)",
+            f.peak.value, config.min_peak_degps));
       } else {
         reasons.push_back("no yaw-rate peak in the reversed direction");
       }
@@ -496,19 +491,16 @@ std::string SwdFailureReason(const SwdRun& run, const Fmvss126Config& config) {
                     {f.pass_1750, f.ratio_1750, config.ratio_1750_max, "1.750"}};
       for (const auto& r : ratios) {
         if (r.pass) continue;
-        if (std::isfinite(r.ratio)) {
-          std::snprintf(buf, sizeof buf, "|r(COS+%s)| = %.1f %% > %.0f %%", r.at,
-                        100.0 * std::abs(r.ratio), 100.0 * r.limit);
-        } else {
-          std::snprintf(buf, sizeof buf, "no yaw rate at COS+%s", r.at);
-        }
-        reasons.push_back(buf);
+        reasons.push_back(std::isfinite(r.ratio)
+                              ? fmt::format("|r(COS+{})| = {:.1f} % > {:.0f} %", r.at,
+                                            100.0 * std::abs(r.ratio), 100.0 * r.limit)
+                              : fmt::format("no yaw rate at COS+{}", r.at));
       }
     }
     if (!f.pass_displacement) {
-      std::snprintf(buf, sizeof buf, "lateral displacement %s m < %.2f m",
-                    FixedOrDash(f.lateral_displacement_m, 2).c_str(), config.displacement_min_m);
-      reasons.push_back(buf);
+      reasons.push_back(fmt::format("lateral displacement {} m < {:.2f} m",
+                                    FixedOrDash(f.lateral_displacement_m, 2),
+                                    config.displacement_min_m));
     }
   }
   std::string out;
@@ -559,10 +551,8 @@ std::string Fmvss126VerdictText(const Fmvss126Result& res) {
   const Fmvss126Failure f = res.first_failure();
   if (!f.any) return "COMPLIANT";
   if (f.direction == 0) return "NOT COMPLIANT (" + f.reason + ")";
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "NOT COMPLIANT (first failure: %.2fA %s, %.1f deg: ", f.multiple,
-                DirectionName(f.direction), f.amplitude_deg);
-  return buf + f.reason + ")";
+  return fmt::format("NOT COMPLIANT (first failure: {:.2f}A {}, {:.1f} deg: {})", f.multiple,
+                     DirectionName(f.direction), f.amplitude_deg, f.reason);
 }
 
 double CombineA(const SisRun& left, const SisRun& right, std::string* error) {
@@ -634,17 +624,14 @@ std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config
            FixedOrDash(f.peak_abs_beta_rad * kRadToDeg, 1) + (f.pass_spin ? "" : " **x**") + " | " +
            (f.pass ? "PASS" : "**FAIL**") + " | " + MarkdownCell(f.note) + " |\n";
   }
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "\n%d runs: %d PASS, %d FAIL (criteria: |r(COS+1.000)| <= %.0f %%, |r(COS+1.750)| "
-                "<= %.0f %% of the first peak after the reversal, which must exist; displacement "
-                ">= %.2f m at BOS + %.2f s from %.0fA, parenthesised displacements are not "
-                "assessed; no spin: peak |beta| < %.0f deg).\n",
-                static_cast<int>(res.runs.size()), res.passed(), res.failed(),
-                100.0 * config.ratio_1000_max, 100.0 * config.ratio_1750_max,
-                config.displacement_min_m, config.displacement_time_s,
-                config.displacement_from_multiple, config.spin_beta_deg);
-  out += line;
+  out += fmt::format(
+      "\n{} runs: {} PASS, {} FAIL (criteria: |r(COS+1.000)| <= {:.0f} %, |r(COS+1.750)| "
+      "<= {:.0f} % of the first peak after the reversal, which must exist; displacement "
+      ">= {:.2f} m at BOS + {:.2f} s from {:.0f}A, parenthesised displacements are not "
+      "assessed; no spin: peak |beta| < {:.0f} deg).\n",
+      res.runs.size(), res.passed(), res.failed(), 100.0 * config.ratio_1000_max,
+      100.0 * config.ratio_1750_max, config.displacement_min_m, config.displacement_time_s,
+      config.displacement_from_multiple, config.spin_beta_deg);
   out += "\nVerdict: **" + Fmvss126VerdictText(res) +
          "** (every run from 1.5A in 0.5A steps up to the larger of 6.5A and 270 deg, 300 deg "
          "cap, in both directions, must exist and pass).\n";

@@ -1,8 +1,9 @@
 #include "validation/iso3888.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -311,9 +312,7 @@ void LaneChangeConfig::UseDriver(LaneChangeDriver d) {
 Scenario LaneChangeScenario(const Scenario& base, const Track& track, double speed_kmh,
                             const LaneChangeConfig& config) {
   Scenario s = base;
-  char name[64];
-  std::snprintf(name, sizeof name, "%s_%.0fkmh", track.name.c_str(), speed_kmh);
-  s.name = name;
+  s.name = fmt::format("{}_{:.0f}kmh", track.name, speed_kmh);
   s.description = Iso3888PartName(track.part);
   s.initial_speed_mps = speed_kmh / 3.6;
   s.steering = SteeringProfile();  // the driver steers
@@ -469,12 +468,11 @@ SpeedSearch SearchHighestPassedSpeed(const Scenario& base, const ControllerSpec&
 }
 
 std::string TrackMarkdown(const Track& track) {
-  char head[256];
-  std::snprintf(head, sizeof head, "%s, vehicle width W = %.3f m, lane offset convention: %s\n\n",
-                Iso3888PartName(track.part), track.vehicle_width_m,
-                track.convention == LaneOffsetConvention::kRightBoundaries ? "right-hand boundaries"
-                                                                           : "centrelines");
-  std::string out = head;
+  std::string out = fmt::format("{}, vehicle width W = {:.3f} m, lane offset convention: {}\n\n",
+                                Iso3888PartName(track.part), track.vehicle_width_m,
+                                track.convention == LaneOffsetConvention::kRightBoundaries
+                                    ? "right-hand boundaries"
+                                    : "centrelines");
   out +=
       "| section | x from (m) | x to (m) | length (m) | lane width (m) | left boundary y (m) | "
       "right boundary y (m) | centre y (m) |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";

@@ -1,8 +1,9 @@
 #include "validation/iso7401.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 
 #include "model/units.h"
@@ -75,9 +76,7 @@ StepResponseMetrics ComputeStepResponse(const std::vector<double>& t_s,
 Scenario StepSteerScenario(const Scenario& base, double signed_amplitude_deg,
                            const Iso7401Config& config) {
   Scenario s = base;
-  char name[64];
-  std::snprintf(name, sizeof name, "iso7401_step_%.1fdeg", signed_amplitude_deg);
-  s.name = name;
+  s.name = fmt::format("iso7401_step_{:.1f}deg", signed_amplitude_deg);
   s.description = "ISO 7401 step steer, speed held";
   s.initial_speed_mps = config.speed_kmh / 3.6;
   s.steering = SteeringProfile();

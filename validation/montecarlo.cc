@@ -1,5 +1,7 @@
 #include "validation/montecarlo.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -26,17 +28,12 @@ SampleStatus FromRunStatus(RunStatus status) {
 }
 
 std::string Duration(double s) {
-  char buf[48];
-  if (s < 60.0) {
-    std::snprintf(buf, sizeof buf, "%.0f s", s);
-  } else if (s < 3600.0) {
-    std::snprintf(buf, sizeof buf, "%d min %02d s", static_cast<int>(s / 60.0),
-                  static_cast<int>(s) % 60);
-  } else {
-    std::snprintf(buf, sizeof buf, "%d h %02d min", static_cast<int>(s / 3600.0),
-                  static_cast<int>(s / 60.0) % 60);
+  if (s < 60.0) return fmt::format("{:.0f} s", s);
+  if (s < 3600.0) {
+    return fmt::format("{} min {:02d} s", static_cast<int>(s / 60.0), static_cast<int>(s) % 60);
   }
-  return buf;
+  return fmt::format("{} h {:02d} min", static_cast<int>(s / 3600.0),
+                     static_cast<int>(s / 60.0) % 60);
 }
 
 // Prints "montecarlo: DONE/N samples (P %), T elapsed, ETA E" at most every second (and at the
@@ -50,10 +47,9 @@ class Progress {
     if (!last && (t - printed_ < 1.0 || done == total_)) return;
     printed_ = t;
     const double eta = done > 0 ? t * static_cast<double>(total_ - done) / done : 0.0;
-    std::fprintf(stderr, "montecarlo: %llu/%llu samples (%.1f %%), %s elapsed%s%s\n",
-                 static_cast<unsigned long long>(done), static_cast<unsigned long long>(total_),
-                 100.0 * static_cast<double>(done) / static_cast<double>(total_),
-                 Duration(t).c_str(), last ? "" : ", ETA ", last ? "" : Duration(eta).c_str());
+    fmt::print(stderr, "montecarlo: {}/{} samples ({:.1f} %), {} elapsed{}{}\n", done, total_,
+               100.0 * static_cast<double>(done) / static_cast<double>(total_), Duration(t),
+               last ? "" : ", ETA ", last ? std::string() : Duration(eta));
   }
 
  private:

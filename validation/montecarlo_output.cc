@@ -1,8 +1,9 @@
 // montecarlo.json, samples.csv, the worst samples' scenario files and the plots of `yawlab
 // montecarlo` (validation/montecarlo.h).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <set>
 
@@ -23,12 +24,12 @@ using Json = nlohmann::ordered_json;
 // The shortest "%.Ng" that reads back as `v` (exact); "" when not finite.
 std::string ExactNumber(double v) {
   if (!std::isfinite(v)) return "";
-  char buf[40];
+  std::string text;
   for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
+    text = fmt::format("{:.{}g}", v, digits);
+    if (std::strtod(text.c_str(), nullptr) == v) break;
   }
-  return buf;
+  return text;
 }
 
 // The failure events, each a function of one scored run's metrics.
@@ -230,16 +231,14 @@ void ScenarioPlots(const MonteCarloOptions& options, const MonteCarloResult& res
     p.spec.x_label = h.axis;
     p.spec.y_label = "runs";
     p.spec.series.push_back({csv, "bin_centre", "count", "runs per bin", 1.0, "boxes"});
-    char boxwidth[64];
-    std::snprintf(boxwidth, sizeof boxwidth, "set boxwidth %.12g absolute", width);
-    p.spec.extra_commands = {boxwidth, "set style fill solid 0.6 border -1", "set yrange [0:*]"};
+    p.spec.extra_commands = {fmt::format("set boxwidth {:.12g} absolute", width),
+                             "set style fill solid 0.6 border -1", "set yrange [0:*]"};
     plots->push_back(p);
   }
-  char spin[160];
-  std::snprintf(spin, sizeof spin,
-                "set arrow from graph 0, first %.12g to graph 1, first %.12g nohead dt 2 lc rgb "
-                "'black'",
-                options.scenarios[s].spin_beta_deg, options.scenarios[s].spin_beta_deg);
+  const std::string spin = fmt::format(
+      "set arrow from graph 0, first {0:.12g} to graph 1, first {0:.12g} nohead dt 2 lc rgb "
+      "'black'",
+      options.scenarios[s].spin_beta_deg);
   // The y range reaches the spin threshold, so that its line is always in view.
   double top_deg = options.scenarios[s].spin_beta_deg;
   for (const MonteCarloSample& sample : result.samples) {
@@ -247,8 +246,7 @@ void ScenarioPlots(const MonteCarloOptions& options, const MonteCarloResult& res
       top_deg = std::max(top_deg, sample.runs[s].metrics.peak_abs_beta_rad * kRadToDeg);
     }
   }
-  char range[64];
-  std::snprintf(range, sizeof range, "set yrange [0:%.12g]", 1.05 * top_deg);
+  const std::string range = fmt::format("set yrange [0:{:.12g}]", 1.05 * top_deg);
   for (const UncertaintyDistribution& d : options.uncertainty.distributions) {
     PlotToDraw p;
     p.png = dir + "/" + label + "_peak_beta_vs_" + d.name + ".png";

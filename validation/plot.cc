@@ -1,5 +1,6 @@
 #include "validation/plot.h"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -63,9 +64,9 @@ std::vector<std::string> SeriesColours(size_t n) {
     }
     long rgb = (std::lround(255.0 * (r + m)) << 16) | (std::lround(255.0 * (g + m)) << 8) |
                std::lround(255.0 * (b + m));
-    char hex[8];
+    std::string hex;
     for (;;) {  // quantised to 8 bits a channel, two hues could meet: step to the next free one
-      std::snprintf(hex, sizeof hex, "#%06lx", rgb & 0xffffff);
+      hex = fmt::format("#{:06x}", rgb & 0xffffff);
       if (used.insert(hex).second) break;
       rgb = (rgb + 1) & 0xffffff;
     }
@@ -109,8 +110,7 @@ std::string PlotScript(const PlotSpec& spec, const std::string& png_path) {
   for (size_t i = 0; i < spec.series.size(); ++i) {
     const PlotSeries& s = spec.series[i];
     if (i > 0) script += ", \\\n     ";
-    char scale[32];
-    std::snprintf(scale, sizeof scale, "%.12g", s.y_scale);
+    const std::string scale = fmt::format("{:.12g}", s.y_scale);
     script += Quote(s.csv_file) + " using (column(" + Quote(s.x_column) + ")):(column(" +
               Quote(s.y_column) + ")*" + scale + ") with " + s.style + " title " + Quote(s.label);
   }
@@ -220,13 +220,11 @@ std::vector<std::string> RenderStandardPlots(
     phase.series.push_back({csv, "beta_rad", "beta_dot_radps", label, 1.0});
   }
   // The two boundary lines beta_dot = (+-1 - c_b*beta)/c_bd, drawn as arrows over the range.
-  char f1[128], f2[128];
-  std::snprintf(f1, sizeof f1, "f1(x) = (1 - %.6g*x)/%.6g", boundary.beta_coefficient,
-                boundary.beta_dot_coefficient_s);
-  std::snprintf(f2, sizeof f2, "f2(x) = (-1 - %.6g*x)/%.6g", boundary.beta_coefficient,
-                boundary.beta_dot_coefficient_s);
-  phase.extra_commands.push_back(f1);
-  phase.extra_commands.push_back(f2);
+  phase.extra_commands.push_back(fmt::format(
+      "f1(x) = (1 - {:.6g}*x)/{:.6g}", boundary.beta_coefficient, boundary.beta_dot_coefficient_s));
+  phase.extra_commands.push_back(fmt::format("f2(x) = (-1 - {:.6g}*x)/{:.6g}",
+                                             boundary.beta_coefficient,
+                                             boundary.beta_dot_coefficient_s));
   phase.extra_commands.push_back(
       "set arrow from -0.3,f1(-0.3) to 0.3,f1(0.3) nohead dt 2 lc rgb 'black'");
   phase.extra_commands.push_back(

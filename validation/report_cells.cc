@@ -1,15 +1,13 @@
 #include "validation/report_cells.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 
 namespace yawlab {
 
 std::string FixedOrDash(double v, int digits) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
 }
 
 std::string MarkdownCell(const std::string& text) {

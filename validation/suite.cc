@@ -1,7 +1,8 @@
 #include "validation/suite.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <cstdio>
 #include <thread>
 
 #include "model/io/atomic_file.h"
@@ -56,36 +57,28 @@ SuiteResult RunSuite(const SuiteOptions& options) {
 
 std::string SuiteSummary(const SuiteResult& result, const SuiteOptions& options) {
   std::string s;
-  char line[256];
   for (const SuiteControllerResult& c : result.controllers) {
-    std::snprintf(line, sizeof line,
-                  "FMVSS 126   %-16s A = %5.1f deg  %2d runs: %2d PASS, %2d FAIL, %s%s\n",
-                  c.label.c_str(), c.fmvss126.a_deg, static_cast<int>(c.fmvss126.runs.size()),
-                  c.fmvss126.passed(), c.fmvss126.failed(),
-                  c.fmvss126.compliant() ? "COMPLIANT" : "NOT COMPLIANT",
-                  c.fmvss126.error.empty() ? "" : ("  (" + c.fmvss126.error + ")").c_str());
-    s += line;
+    s += fmt::format(
+        "FMVSS 126   {:<16} A = {:5.1f} deg  {:2d} runs: {:2d} PASS, {:2d} FAIL, {}{}\n", c.label,
+        c.fmvss126.a_deg, static_cast<int>(c.fmvss126.runs.size()), c.fmvss126.passed(),
+        c.fmvss126.failed(), c.fmvss126.compliant() ? "COMPLIANT" : "NOT COMPLIANT",
+        c.fmvss126.error.empty() ? "" : "  (" + c.fmvss126.error + ")");
   }
   const size_t n_mu = options.lane_change_mu.size();
   ForEachLaneChangeSearch(
       result, n_mu, [&](const SuiteControllerResult& c, const SpeedSearch& r, size_t part) {
-        std::snprintf(
-            line, sizeof line, "%-11s %-16s mu = %.2f  highest entry speed passed %s km/h\n",
-            PartShort(r.part), c.label.c_str(), r.mu, SpeedText(r, options.lane_change).c_str());
-        s += line;
+        s += fmt::format("{:<11} {:<16} mu = {:.2f}  highest entry speed passed {} km/h\n",
+                         PartShort(r.part), c.label, r.mu, SpeedText(r, options.lane_change));
       });
   for (const SuiteControllerResult& c : result.controllers) {
-    std::snprintf(line, sizeof line,
-                  "ISO 4138    %-16s understeer gradient %+.3f deg/g (right), %+.3f deg/g (left)\n",
-                  c.label.c_str(), c.iso4138[1].understeer_gradient_deg_per_g,
-                  c.iso4138[0].understeer_gradient_deg_per_g);
-    s += line;
-    std::snprintf(
-        line, sizeof line,
-        "ISO 7401    %-16s yaw-rate response time %.3f s, overshoot %.1f %%, gain %.4f 1/s\n",
-        c.label.c_str(), c.iso7401.yaw_rate.response_time_s, 100.0 * c.iso7401.yaw_rate.overshoot,
+    s += fmt::format(
+        "ISO 4138    {:<16} understeer gradient {:+.3f} deg/g (right), {:+.3f} deg/g (left)\n",
+        c.label, c.iso4138[1].understeer_gradient_deg_per_g,
+        c.iso4138[0].understeer_gradient_deg_per_g);
+    s += fmt::format(
+        "ISO 7401    {:<16} yaw-rate response time {:.3f} s, overshoot {:.1f} %, gain {:.4f} 1/s\n",
+        c.label, c.iso7401.yaw_rate.response_time_s, 100.0 * c.iso7401.yaw_rate.overshoot,
         c.iso7401.yaw_rate.gain);
-    s += line;
   }
   return s;
 }

@@ -1,5 +1,6 @@
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
@@ -151,10 +152,10 @@ std::string SwdPlotDataPath(const std::string& dir, const std::string& label, in
 }
 
 std::string SwdTracePath(const std::string& dir, const std::string& label, const SwdRun& run) {
-  char name[96];
-  std::snprintf(name, sizeof name, "%s_%s_%.1fdeg", label.c_str(),
-                run.direction < 0 ? "left" : "right", run.amplitude_deg);
-  return dir + "/traces/" + name + ".csv";
+  return dir + "/traces/" +
+         fmt::format("{}_{}_{:.1f}deg", label, run.direction < 0 ? "left" : "right",
+                     run.amplitude_deg) +
+         ".csv";
 }
 
 std::string ConesPath(const std::string& dir, Iso3888Part part) {
@@ -162,9 +163,7 @@ std::string ConesPath(const std::string& dir, Iso3888Part part) {
 }
 
 std::string LaneChangeStem(const SpeedSearch& s, const std::string& label) {
-  char mu[32];
-  std::snprintf(mu, sizeof mu, "mu%.2f", s.mu);
-  std::string mu_tag = mu;
+  std::string mu_tag = fmt::format("mu{:.2f}", s.mu);
   while (mu_tag.back() == '0') mu_tag.pop_back();
   if (mu_tag.back() == '.') mu_tag.pop_back();
   return std::string(PartTag(s.part)) + "_" + mu_tag + "_" + label;

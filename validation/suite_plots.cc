@@ -1,4 +1,4 @@
-#include <cstdio>
+#include <fmt/format.h>
 
 #include "model/units.h"
 #include "tuning/parallel_map.h"
@@ -59,9 +59,8 @@ void AddFmvss126Plots(const SuiteResult& result, const std::string& dir, SuitePl
     for (const SwdRun& r : c.fmvss126.runs) {
       if (r.trace.empty()) continue;
       const std::string path = SwdTracePath(dir, c.label, r);
-      char label[96];
-      std::snprintf(label, sizeof label, "%s %.2fA (%.0f deg)", c.label.c_str(), r.multiple,
-                    r.amplitude_deg);
+      const std::string label =
+          fmt::format("{} {:.2f}A ({:.0f} deg)", c.label, r.multiple, r.amplitude_deg);
       swd_yaw_plot.spec.series.push_back({path, "t_s", "yaw_rate_radps", label, kRadToDeg});
       swd_steer_plot.spec.series.push_back({path, "t_s", "steer_sw_deg", label, 1.0});
     }

@@ -11,3 +11,4 @@ add_library(yawlab_model_io
 yawlab_library_includes(yawlab_model_io)
 target_link_libraries(yawlab_model_io PUBLIC yawlab_model nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_model_io)
+yawlab_uses_fmt(yawlab_model_io)

@@ -1,5 +1,7 @@
 #include "model/io/json_reader.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -278,11 +280,11 @@ std::string NearestName(const std::string& name, const std::vector<std::string>&
 }
 
 std::string FormatNumberForMessage(double value) {
-  char buffer[64];
+  std::string text;
   int digits = 1;
   for (; digits < 12; ++digits) {
-    std::snprintf(buffer, sizeof(buffer), "%.*g", digits, value);
-    if (std::strtod(buffer, nullptr) == value) break;
+    text = fmt::format("{:.{}g}", value, digits);
+    if (std::strtod(text.c_str(), nullptr) == value) break;
   }
   // %g switches to an exponent once the exponent reaches the precision (600 -> 6e+02 at one
   // digit); keep plain notation for integers up to 15 digits.
@@ -290,8 +292,7 @@ std::string FormatNumberForMessage(double value) {
                            ? 0
                            : static_cast<int>(std::floor(std::log10(std::abs(value))));
   const int precision = exponent >= digits && exponent < 15 ? exponent + 1 : digits;
-  std::snprintf(buffer, sizeof(buffer), "%.*g", precision, value);
-  return buffer;
+  return fmt::format("{:.{}g}", value, precision);
 }
 
 JsonObjectReader::JsonObjectReader(const nlohmann::json& value, std::string file,

@@ -7,3 +7,4 @@ add_library(yawlab_sim_io
 yawlab_library_includes(yawlab_sim_io)
 target_link_libraries(yawlab_sim_io PUBLIC yawlab_sim yawlab_model_io nlohmann_json::nlohmann_json)
 yawlab_warnings(yawlab_sim_io)
+yawlab_uses_fmt(yawlab_sim_io)

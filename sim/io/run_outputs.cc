@@ -1,7 +1,8 @@
 #include "sim/io/run_outputs.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include "model/io/atomic_file.h"
@@ -93,33 +94,28 @@ nlohmann::json MetricsJson(const SimulationResult& result, const Scenario& scena
 
 std::string SummaryText(const SimulationResult& result, const Scenario& scenario) {
   const Metrics& m = result.metrics;
-  char buf[1024];
-  std::snprintf(buf, sizeof buf,
-                "scenario   %s (%s)\n"
-                "controller %s\n"
-                "status     %s%s%s\n"
-                "verdict    %s%s\n"
-                "peak |beta|            %.4f rad (%.2f deg)\n"
-                "yaw-rate RMS error     %.4f rad/s (t >= %.2f s, vs the saturated reference)\n"
-                "peak |ay|              %.3f m/s^2\n"
-                "peak |yaw rate|        %.4f rad/s\n"
-                "peak |roll|            %.4f rad\n"
-                "sideslip violation     %.4f rad*s\n"
-                "brake effort           %.1f N*m*s\n"
-                "AFS effort             %.4f rad*s\n"
-                "speed loss             %.3f m/s\n",
-                scenario.name.c_str(), scenario.source_file.c_str(), result.controller_name.c_str(),
-                RunStatusName(result.status), result.message.empty() ? "" : ": ",
-                result.message.c_str(), m.spun ? "spun" : "stable",
-                m.spun ? (" (|beta| > " + std::to_string(scenario.spin_beta_deg).substr(0, 4) +
-                          " deg at t = " + std::to_string(m.spin_time_s).substr(0, 5) + " s)")
-                             .c_str()
-                       : "",
-                m.peak_abs_beta_rad, m.peak_abs_beta_rad * kRadToDeg, m.yaw_rate_rms_error_radps,
-                scenario.score_from_s, m.peak_abs_ay_mps2, m.peak_abs_yaw_rate_radps,
-                m.peak_abs_roll_rad, m.beta_bound_violation_rad_s, m.brake_effort_Nms,
-                m.afs_effort_rad_s, m.speed_loss_mps);
-  return buf;
+  return fmt::format(
+      "scenario   {} ({})\n"
+      "controller {}\n"
+      "status     {}{}{}\n"
+      "verdict    {}{}\n"
+      "peak |beta|            {:.4f} rad ({:.2f} deg)\n"
+      "yaw-rate RMS error     {:.4f} rad/s (t >= {:.2f} s, vs the saturated reference)\n"
+      "peak |ay|              {:.3f} m/s^2\n"
+      "peak |yaw rate|        {:.4f} rad/s\n"
+      "peak |roll|            {:.4f} rad\n"
+      "sideslip violation     {:.4f} rad*s\n"
+      "brake effort           {:.1f} N*m*s\n"
+      "AFS effort             {:.4f} rad*s\n"
+      "speed loss             {:.3f} m/s\n",
+      scenario.name, scenario.source_file, result.controller_name, RunStatusName(result.status),
+      result.message.empty() ? "" : ": ", result.message, m.spun ? "spun" : "stable",
+      m.spun ? " (|beta| > " + std::to_string(scenario.spin_beta_deg).substr(0, 4) +
+                   " deg at t = " + std::to_string(m.spin_time_s).substr(0, 5) + " s)"
+             : std::string(),
+      m.peak_abs_beta_rad, m.peak_abs_beta_rad * kRadToDeg, m.yaw_rate_rms_error_radps,
+      scenario.score_from_s, m.peak_abs_ay_mps2, m.peak_abs_yaw_rate_radps, m.peak_abs_roll_rad,
+      m.beta_bound_violation_rad_s, m.brake_effort_Nms, m.afs_effort_rad_s, m.speed_loss_mps);
 }
 
 void WriteMetricsFile(const std::string& dir, const SimulationResult& result,

@@ -1,7 +1,8 @@
 #include "sim/io/scenario_io.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <vector>
 
@@ -370,11 +371,8 @@ nlohmann::json ScenarioToJson(const Scenario& scenario, const std::string& table
 
 std::string SteeringTableCsv(const SteeringProfile& steering) {
   std::string csv = "t_s,steer_sw_deg\n";
-  char line[64];
   for (size_t i = 0; i < steering.table_time_s.size(); ++i) {
-    std::snprintf(line, sizeof line, "%.17g,%.17g\n", steering.table_time_s[i],
-                  steering.table_steer_deg[i]);
-    csv += line;
+    csv += fmt::format("{:.17g},{:.17g}\n", steering.table_time_s[i], steering.table_steer_deg[i]);
   }
   return csv;
 }
