@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "model/io/csv.h"
+#include "model/io/table.h"
 #include "tuning/fit.h"
 #include "tuning/fit_internal.h"
 #include "tuning/fit_quality.h"
@@ -86,28 +87,23 @@ nlohmann::json FitResultJson(const FitResult& r) {
 namespace {
 
 std::string ParameterTable(const FitResult& r, bool markdown) {
-  std::ostringstream s;
-  constexpr const char* kRow = "  {:<32} {:>12} {:>12} {:>12} {:>9}  {}{}\n";
-  if (markdown) {
-    s << "| parameter | unit | start | estimate | std dev | change | bounds |\n"
-         "|---|---|---|---|---|---|---|\n";
-  } else {
-    s << fmt::format(kRow, "parameter", "start", "estimate", "std dev", "change", "unit", "");
-  }
+  Table text({{"parameter", Align::kLeft, 32, 2},
+              {"start", Align::kRight, 12},
+              {"estimate", Align::kRight, 12},
+              {"std dev", Align::kRight, 12},
+              {"change", Align::kRight, 9},
+              {"unit", Align::kLeft, 0, 2}});
+  Table md({{"parameter"}, {"unit"}, {"start"}, {"estimate"}, {"std dev"}, {"change"}, {"bounds"}});
   for (const FitParameterReport& p : r.parameters) {
     const std::string change =
         p.start != 0 ? Format(100.0 * (p.estimate / p.start - 1.0), 3) + " %" : "n/a";
     const std::string std_dev = std::isfinite(p.std_dev) ? Format(p.std_dev, 3) : "undetermined";
-    if (markdown) {
-      s << "| " << p.name << " | " << p.unit << " | " << Format(p.start) << " | "
-        << Format(p.estimate) << " | " << std_dev << " | " << change << " | [" << Format(p.lower)
-        << ", " << Format(p.upper) << "]" << (p.at_bound ? " (at bound)" : "") << " |\n";
-    } else {
-      s << fmt::format(kRow, p.name, Format(p.start), Format(p.estimate), std_dev, change, p.unit,
-                       p.at_bound ? " (at bound)" : "");
-    }
+    const std::string at_bound = p.at_bound ? " (at bound)" : "";
+    text.Row({p.name, Format(p.start), Format(p.estimate), std_dev, change, p.unit + at_bound});
+    md.Row({p.name, p.unit, Format(p.start), Format(p.estimate), std_dev, change,
+            "[" + Format(p.lower) + ", " + Format(p.upper) + "]" + at_bound});
   }
-  return s.str();
+  return markdown ? md.Markdown() : text.Text();
 }
 
 std::string CorrelationTable(const FitResult& r, bool markdown) {
@@ -133,48 +129,52 @@ std::string CorrelationTable(const FitResult& r, bool markdown) {
   return s.str();
 }
 
-// Per channel: sigma and RMS, NRMSE, R^2 before -> after (or, for a validation, once).
+// Per channel: sigma and RMS, NRMSE, R^2 before -> after (or, for a validation, once). The text
+// of a fit pairs each figure's two values under one title, "RMS before -> after".
 std::string ChannelTable(const FitResult& r, bool markdown) {
-  std::ostringstream s;
-  constexpr const char* kAfterRow = "  {:<20} {:<16} {:<12} {:>9} {:>8} {:>7}\n";
   const bool both = r.solved;
-  if (markdown) {
-    s << (both
-              ? "| trace | channel | sigma | RMS before | RMS after | NRMSE before | NRMSE after | "
-                "R^2 before | R^2 after |\n|---|---|---|---|---|---|---|---|---|\n"
-              : "| trace | channel | sigma | RMS | NRMSE | R^2 |\n|---|---|---|---|---|---|\n");
-  } else if (both) {
-    s << fmt::format("  {:<20} {:<16} {:<12} {:<23} {:<21} {}\n", "trace", "channel", "sigma",
-                     "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
-  } else {
-    s << fmt::format(kAfterRow, "trace", "channel", "sigma", "RMS", "NRMSE", "R^2");
-  }
+  Table md(both ? std::vector<TableColumn>{{"trace"},
+                                           {"channel"},
+                                           {"sigma"},
+                                           {"RMS before"},
+                                           {"RMS after"},
+                                           {"NRMSE before"},
+                                           {"NRMSE after"},
+                                           {"R^2 before"},
+                                           {"R^2 after"}}
+                : std::vector<TableColumn>{
+                      {"trace"}, {"channel"}, {"sigma"}, {"RMS"}, {"NRMSE"}, {"R^2"}});
+  Table after({{"trace", Align::kLeft, 20, 2},
+               {"channel", Align::kLeft, 16},
+               {"sigma", Align::kLeft, 12},
+               {"RMS", Align::kRight, 9},
+               {"NRMSE", Align::kRight, 8},
+               {"R^2", Align::kRight, 7}});
+  std::string paired =
+      fmt::format("  {:<20} {:<16} {:<12} {:<23} {:<21} {}\n", "trace", "channel", "sigma",
+                  "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
   for (const FitChannelReport& c : r.channels) {
     const std::string trace = FileStem(r.trace_files[c.trace]);
     const std::string sigma = Format(c.sigma, 3) + (c.sigma_given ? "" : " est");
-    const std::string unit = FitChannelUnit(c.channel);
-    const char* column = FitChannelColumn(c.channel);
-    if (markdown) {
-      s << "| " << trace << " | " << column << " | " << sigma << " " << unit << " | ";
-      if (both) {
-        s << Format(c.before.rms, 4) << " | " << Format(c.after.rms, 4) << " | "
-          << Format(c.before.nrmse, 3) << " | " << Format(c.after.nrmse, 3) << " | "
-          << Format(c.before.r2, 4) << " | " << Format(c.after.r2, 4) << " |\n";
-      } else {
-        s << Format(c.after.rms, 4) << " | " << Format(c.after.nrmse, 3) << " | "
-          << Format(c.after.r2, 4) << " |\n";
-      }
-    } else if (both) {
-      s << fmt::format("  {:<20} {:<16} {:<12} {:>9} -> {:<9} {:>8} -> {:<8} {:>7} -> {}\n", trace,
-                       column, sigma, Format(c.before.rms, 4), Format(c.after.rms, 4),
-                       Format(c.before.nrmse, 3), Format(c.after.nrmse, 3), Format(c.before.r2, 4),
-                       Format(c.after.r2, 4));
+    const std::string column = FitChannelColumn(c.channel);
+    const std::string sigma_unit = sigma + " " + FitChannelUnit(c.channel);
+    if (both) {
+      md.Row({trace, column, sigma_unit, Format(c.before.rms, 4), Format(c.after.rms, 4),
+              Format(c.before.nrmse, 3), Format(c.after.nrmse, 3), Format(c.before.r2, 4),
+              Format(c.after.r2, 4)});
+      paired += fmt::format("  {:<20} {:<16} {:<12} {:>9} -> {:<9} {:>8} -> {:<8} {:>7} -> {}\n",
+                            trace, column, sigma, Format(c.before.rms, 4), Format(c.after.rms, 4),
+                            Format(c.before.nrmse, 3), Format(c.after.nrmse, 3),
+                            Format(c.before.r2, 4), Format(c.after.r2, 4));
     } else {
-      s << fmt::format(kAfterRow, trace, column, sigma, Format(c.after.rms, 4),
-                       Format(c.after.nrmse, 3), Format(c.after.r2, 4));
+      md.Row({trace, column, sigma_unit, Format(c.after.rms, 4), Format(c.after.nrmse, 3),
+              Format(c.after.r2, 4)});
+      after.Row({trace, column, sigma, Format(c.after.rms, 4), Format(c.after.nrmse, 3),
+                 Format(c.after.r2, 4)});
     }
   }
-  return s.str();
+  if (markdown) return md.Markdown();
+  return both ? paired : after.Text();
 }
 
 }  // namespace

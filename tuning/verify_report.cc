@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "model/io/table.h"
 #include "tuning/verify.h"
 
 namespace yawlab {
@@ -147,17 +148,23 @@ std::string VerifyReportText(const VerifyReport& r) {
        "offset; quasi-steady), " +
        std::to_string(r.sampled_braked) + " with a braked wheel\n\n";
 
-  constexpr const char* kRow = "{:<14} {:<26} {:>10} {:>10} {:>11} {:>11}  {}\n";
-  t += fmt::format(kRow, "surface", "gain", "K", "K_min", "K/K_min-1", "K-K_min", "verdict");
+  Table surfaces({{"surface", Align::kLeft, 14, 0},
+                  {"gain", Align::kLeft, 26},
+                  {"K", Align::kRight, 10},
+                  {"K_min", Align::kRight, 10},
+                  {"K/K_min-1", Align::kRight, 11},
+                  {"K-K_min", Align::kRight, 11},
+                  {"verdict", Align::kLeft, 0, 2}});
   for (const SurfaceBound& s : r.surfaces) {
-    t += fmt::format(kRow, s.name, s.gain_path, Num(s.k_configured), Num(s.k_min),
-                     std::isfinite(s.margin_ratio) ? Fixed(100.0 * s.margin_ratio, 1) + " %"
-                                                   : Num(s.margin_ratio),
-                     Num(s.margin_abs),
-                     s.points == 0 ? "FAIL (no states)"
-                     : s.pass      ? "PASS"
-                                   : "FAIL");
+    surfaces.Row({s.name, s.gain_path, Num(s.k_configured), Num(s.k_min),
+                  std::isfinite(s.margin_ratio) ? Fixed(100.0 * s.margin_ratio, 1) + " %"
+                                                : Num(s.margin_ratio),
+                  Num(s.margin_abs),
+                  s.points == 0 ? "FAIL (no states)"
+                  : s.pass      ? "PASS"
+                                : "FAIL"});
   }
+  t += surfaces.Text();
   t += "(K in rad/s, rad/s^2, 1/s. K_min = sup over the states of the gain each needs, "
        "(|f_j - f_hat_j| + |Delta_jj| |zeta_dj - f_hat_j| + coupling) / (1 + Delta_jj - margin))\n";
 

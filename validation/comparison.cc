@@ -8,6 +8,7 @@
 
 #include "model/io/atomic_file.h"
 #include "model/io/csv.h"
+#include "model/io/table.h"
 #include "sim/io/run_outputs.h"
 #include "validation/plot.h"
 #include "validation/report_cells.h"
@@ -79,60 +80,58 @@ std::string ComparisonTable(const ComparisonResult& result) {
     sw = std::max(sw, static_cast<int>(r.scenario.size()));
     cw = std::max(cw, static_cast<int>(r.controller.size()));
   }
-  const auto row = [&](const std::string& scenario, const std::string& controller,
-                       const char* status, const std::string& verdict, const std::string& beta,
-                       const std::string& rms, const std::string& ay, const std::string& brake,
-                       const std::string& afs, const std::string& dv) {
-    return fmt::format("{:<{}} {:<{}} {:<9} {:<8} {:>9} {:>10} {:>8} {:>10} {:>8} {:>7}\n",
-                       scenario, sw, controller, cw, status, verdict, beta, rms, ay, brake, afs,
-                       dv);
-  };
-  std::string out = row("scenario", "controller", "status", "verdict", "peak|b|", "r RMS err",
-                        "peak ay", "brake N*m*s", "AFS r*s", "dv m/s");
-  out += row("", "", "", "", "rad", "rad/s", "m/s^2", "", "", "");
+  Table table({{"scenario", Align::kLeft, sw, 0},
+               {"controller", Align::kLeft, cw},
+               {"status", Align::kLeft, 9},
+               {"verdict", Align::kLeft, 8},
+               {"peak|b|", Align::kRight, 9},
+               {"r RMS err", Align::kRight, 10},
+               {"peak ay", Align::kRight, 8},
+               {"brake N*m*s", Align::kRight, 10},
+               {"AFS r*s", Align::kRight, 8},
+               {"dv m/s", Align::kRight, 7}});
+  table.Row({"", "", "", "", "rad", "rad/s", "m/s^2", "", "", ""});
   for (const ComparisonRun& r : result.runs) {
     const Metrics& m = r.metrics;
-    out += row(r.scenario, r.controller, RunStatusName(r.status), Verdict(r),
+    table.Row({r.scenario, r.controller, RunStatusName(r.status), Verdict(r),
                FixedOrDash(m.peak_abs_beta_rad, 4), FixedOrDash(m.yaw_rate_rms_error_radps, 4),
                FixedOrDash(m.peak_abs_ay_mps2, 2), FixedOrDash(m.brake_effort_Nms, 0),
-               FixedOrDash(m.afs_effort_rad_s, 4), FixedOrDash(m.speed_loss_mps, 2));
+               FixedOrDash(m.afs_effort_rad_s, 4), FixedOrDash(m.speed_loss_mps, 2)});
   }
-  return out;
+  return table.Text();
 }
 
-std::string ComparisonMarkdown(const ComparisonResult& result) {
-  std::string out = "| scenario | controller | status | verdict |";
-  std::string rule = "|---|---|---|---|";
-  if (result.runs.empty()) return out + "\n" + rule + "\n";
-  result.runs.front().metrics.VisitNumbers([&](const char* name, double) {
-    out += std::string(" ") + name + " |";
-    rule += "---:|";
-  });
-  out += "\n" + rule + "\n";
-  for (const ComparisonRun& r : result.runs) {
-    out += "| " + r.scenario + " | " + r.controller + " | " + RunStatusName(r.status) + " | " +
-           Verdict(r) + " |";
-    r.metrics.VisitNumbers([&](const char*, double v) {
-      out += " " + (std::isfinite(v) ? FormatCsvNumber(v) : std::string("-")) + " |";
+namespace {
+
+// The runs with every metric: the cells of comparison.md (a non-finite metric as "-") and of
+// comparison.csv (every metric as FormatCsvNumber writes it).
+Table AllMetrics(const ComparisonResult& result, bool markdown) {
+  std::vector<TableColumn> columns = {{"scenario"}, {"controller"}, {"status"}, {"verdict"}};
+  if (!result.runs.empty()) {
+    result.runs.front().metrics.VisitNumbers([&](const char* name, double) {
+      columns.push_back({name, Align::kRight});
     });
-    out += "\n";
   }
-  return out;
+  Table table(columns);
+  for (const ComparisonRun& r : result.runs) {
+    std::vector<std::string> cells = {r.scenario, r.controller, RunStatusName(r.status),
+                                      Verdict(r)};
+    r.metrics.VisitNumbers([&](const char*, double v) {
+      cells.push_back(markdown && !std::isfinite(v) ? std::string("-") : FormatCsvNumber(v));
+    });
+    table.Row(cells);
+  }
+  return table;
+}
+
+}  // namespace
+
+std::string ComparisonMarkdown(const ComparisonResult& result) {
+  return AllMetrics(result, true).Markdown();
 }
 
 std::string ComparisonCsv(const ComparisonResult& result) {
-  std::string out = "scenario,controller,status,verdict";
-  if (!result.runs.empty()) {
-    result.runs.front().metrics.VisitNumbers(
-        [&](const char* name, double) { out += std::string(",") + name; });
-  }
-  out += "\n";
-  for (const ComparisonRun& r : result.runs) {
-    out += r.scenario + "," + r.controller + "," + RunStatusName(r.status) + "," + Verdict(r);
-    r.metrics.VisitNumbers([&](const char*, double v) { out += "," + FormatCsvNumber(v); });
-    out += "\n";
-  }
-  return out;
+  return AllMetrics(result, false).Csv();
 }
 
 }  // namespace yawlab

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "model/io/csv.h"
+#include "model/io/table.h"
 #include "model/units.h"
 #include "validation/driver_model.h"
 #include "validation/report_cells.h"
@@ -601,12 +602,20 @@ std::string Fmvss126RunsCsv(const std::vector<Fmvss126Result>& results) {
 }
 
 std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config& config) {
-  std::string out =
-      "| direction | amplitude (xA) | amplitude (deg) | status | BOS (s) | COS (s) | peak r "
-      "(deg/s) "
-      "| r(COS+1.000) % | r(COS+1.750) % | lat. disp. (m) | ground Y (m) | peak abs beta (deg) "
-      "| verdict | note |\n"
-      "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---|\n";
+  Table runs({{"direction"},
+              {"amplitude (xA)", Align::kRight},
+              {"amplitude (deg)", Align::kRight},
+              {"status"},
+              {"BOS (s)", Align::kRight},
+              {"COS (s)", Align::kRight},
+              {"peak r (deg/s)", Align::kRight},
+              {"r(COS+1.000) %", Align::kRight},
+              {"r(COS+1.750) %", Align::kRight},
+              {"lat. disp. (m)", Align::kRight},
+              {"ground Y (m)", Align::kRight},
+              {"peak abs beta (deg)", Align::kRight},
+              {"verdict"},
+              {"note"}});
   for (const SwdRun& r : res.runs) {
     const Fmvss126Figures& f = r.figures;
     const std::string mark_1000 = f.pass_1000 ? "" : " **x**";
@@ -615,15 +624,16 @@ std::string Fmvss126RunsMarkdown(const Fmvss126Result& res, const Fmvss126Config
         f.displacement_applies
             ? FixedOrDash(f.lateral_displacement_m, 2) + (f.pass_displacement ? "" : " **x**")
             : "(" + FixedOrDash(f.lateral_displacement_m, 2) + ")";
-    out += std::string("| ") + DirectionName(r.direction) + " | " + FixedOrDash(r.multiple, 2) +
-           " | " + FixedOrDash(r.amplitude_deg, 1) + " | " + RunStatusName(r.status) + " | " +
-           FixedOrDash(f.events.bos_s, 3) + " | " + FixedOrDash(f.events.cos_s, 3) + " | " +
-           FixedOrDash(f.peak.value, 2) + " | " + FixedOrDash(100.0 * f.ratio_1000, 1) + mark_1000 +
-           " | " + FixedOrDash(100.0 * f.ratio_1750, 1) + mark_1750 + " | " + disp + " | " +
-           FixedOrDash(f.ground_lateral_displacement_m, 2) + " | " +
-           FixedOrDash(f.peak_abs_beta_rad * kRadToDeg, 1) + (f.pass_spin ? "" : " **x**") + " | " +
-           (f.pass ? "PASS" : "**FAIL**") + " | " + MarkdownCell(f.note) + " |\n";
+    runs.Row({DirectionName(r.direction), FixedOrDash(r.multiple, 2),
+              FixedOrDash(r.amplitude_deg, 1), RunStatusName(r.status),
+              FixedOrDash(f.events.bos_s, 3), FixedOrDash(f.events.cos_s, 3),
+              FixedOrDash(f.peak.value, 2), FixedOrDash(100.0 * f.ratio_1000, 1) + mark_1000,
+              FixedOrDash(100.0 * f.ratio_1750, 1) + mark_1750, disp,
+              FixedOrDash(f.ground_lateral_displacement_m, 2),
+              FixedOrDash(f.peak_abs_beta_rad * kRadToDeg, 1) + (f.pass_spin ? "" : " **x**"),
+              f.pass ? "PASS" : "**FAIL**", MarkdownCell(f.note)});
   }
+  std::string out = runs.Markdown();
   out += fmt::format(
       "\n{} runs: {} PASS, {} FAIL (criteria: |r(COS+1.000)| <= {:.0f} %, |r(COS+1.750)| "
       "<= {:.0f} % of the first peak after the reversal, which must exist; displacement "

@@ -9,6 +9,7 @@
 #include <mutex>
 
 #include "model/io/csv.h"
+#include "model/io/table.h"
 #include "model/units.h"
 #include "validation/report_cells.h"
 #include "validation/signal.h"
@@ -473,17 +474,20 @@ std::string TrackMarkdown(const Track& track) {
                                 track.convention == LaneOffsetConvention::kRightBoundaries
                                     ? "right-hand boundaries"
                                     : "centrelines");
-  out +=
-      "| section | x from (m) | x to (m) | length (m) | lane width (m) | left boundary y (m) | "
-      "right boundary y (m) | centre y (m) |\n|---:|---:|---:|---:|---:|---:|---:|---:|\n";
-  for (const TrackSection& s : track.sections) {
-    out += "| " + std::to_string(s.number) + " | " + FixedOrDash(s.start_x_m, 2) + " | " +
-           FixedOrDash(s.end_x_m(), 2) + " | " + FixedOrDash(s.length_m, 2) + " | " +
-           (s.gated ? FixedOrDash(s.width_m(), 3) : "(free)") + " | " +
-           (s.gated ? FixedOrDash(s.left_y_m, 3) : "") + " | " +
-           (s.gated ? FixedOrDash(s.right_y_m, 3) : "") + " | " +
-           (s.gated ? FixedOrDash(s.centre_y_m(), 3) : "") + " |\n";
+  std::vector<TableColumn> columns;
+  for (const char* title : {"section", "x from (m)", "x to (m)", "length (m)", "lane width (m)",
+                            "left boundary y (m)", "right boundary y (m)", "centre y (m)"}) {
+    columns.push_back({title, Align::kRight});
   }
+  Table sections(columns);
+  for (const TrackSection& s : track.sections) {
+    sections.Row(
+        {std::to_string(s.number), FixedOrDash(s.start_x_m, 2), FixedOrDash(s.end_x_m(), 2),
+         FixedOrDash(s.length_m, 2), s.gated ? FixedOrDash(s.width_m(), 3) : "(free)",
+         s.gated ? FixedOrDash(s.left_y_m, 3) : "", s.gated ? FixedOrDash(s.right_y_m, 3) : "",
+         s.gated ? FixedOrDash(s.centre_y_m(), 3) : ""});
+  }
+  out += sections.Markdown();
   out += "\n(y is SAE ground y, positive to the right; the lane change goes to the left.)\n";
   return out;
 }

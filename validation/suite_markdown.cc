@@ -1,4 +1,5 @@
 #include "model/io/csv.h"
+#include "model/io/table.h"
 #include "validation/report_cells.h"
 #include "validation/suite_writers.h"
 
@@ -125,9 +126,14 @@ std::string Fmvss126Section(const ReportContext& ctx) {
         "acceleration at the CG, so no roll correction is needed; "
         "sensor offsets are zero in simulation.\n\n";
   md += Fmvss126SisMarkdown(fmvss) + "\n";
-  md +=
-      "| controller | A (deg) | runs | PASS | FAIL | verdict | first failure | amplitudes failing "
-      "|\n|---|---:|---:|---:|---:|---|---|---|\n";
+  Table summary({{"controller"},
+                 {"A (deg)", Align::kRight},
+                 {"runs", Align::kRight},
+                 {"PASS", Align::kRight},
+                 {"FAIL", Align::kRight},
+                 {"verdict"},
+                 {"first failure"},
+                 {"amplitudes failing"}});
   for (const SuiteControllerResult& c : result.controllers) {
     std::string failing;
     for (const SwdRun& r : c.fmvss126.runs) {
@@ -135,13 +141,13 @@ std::string Fmvss126Section(const ReportContext& ctx) {
       failing += (failing.empty() ? "" : ", ") + FixedOrDash(r.multiple, 2) + "A " +
                  (r.direction < 0 ? "L" : "R");
     }
-    md += "| " + c.label + " | " + FixedOrDash(c.fmvss126.a_deg, 1) + " | " +
-          std::to_string(c.fmvss126.runs.size()) + " | " + std::to_string(c.fmvss126.passed()) +
-          " | " + std::to_string(c.fmvss126.failed()) + " | " +
-          (c.fmvss126.compliant() ? "**COMPLIANT**" : "**NOT COMPLIANT**") + " | " +
-          MarkdownCell(FirstFailureText(c.fmvss126.first_failure())) + " | " +
-          MarkdownCell(c.fmvss126.error.empty() ? failing : c.fmvss126.error) + " |\n";
+    summary.Row({c.label, FixedOrDash(c.fmvss126.a_deg, 1), std::to_string(c.fmvss126.runs.size()),
+                 std::to_string(c.fmvss126.passed()), std::to_string(c.fmvss126.failed()),
+                 c.fmvss126.compliant() ? "**COMPLIANT**" : "**NOT COMPLIANT**",
+                 MarkdownCell(FirstFailureText(c.fmvss126.first_failure())),
+                 MarkdownCell(c.fmvss126.error.empty() ? failing : c.fmvss126.error)});
   }
+  md += summary.Markdown();
   md +=
       "\nVerdict: COMPLIANT iff A was determined and every run from 1.5A in 0.5A steps up to the "
       "larger of 6.5A and 270 deg (300 deg cap) exists in both directions and passes; a run "
@@ -216,9 +222,11 @@ std::string Iso3888Section(const ReportContext& ctx) {
         "fail). The numbers rate the car, its controller and this one "
         "fixed driver together; they are not a professional driver's figures.\n\n";
   for (const Track& t : tracks) md += TrackMarkdown(t) + "\n";
-  md +=
-      "| test | mu | controller | highest entry speed passed (km/h) | speeds tried |\n"
-      "|---|---:|---|---:|---|\n";
+  Table searches({{"test"},
+                  {"mu", Align::kRight},
+                  {"controller"},
+                  {"highest entry speed passed (km/h)", Align::kRight},
+                  {"speeds tried"}});
   ForEachLaneChangeSearch(
       result, n_mu, [&](const SuiteControllerResult& c, const SpeedSearch& s, size_t part) {
         std::string tried;
@@ -231,9 +239,10 @@ std::string Iso3888Section(const ReportContext& ctx) {
                                         : std::string(", ") + RunStatusName(r.status)) +
                                    ")");
         }
-        md += std::string("| ") + PartShort(s.part) + " | " + FixedOrDash(s.mu, 2) + " | " +
-              c.label + " | **" + SpeedText(s, lc) + "** | " + tried + " |\n";
+        searches.Row({PartShort(s.part), FixedOrDash(s.mu, 2), c.label,
+                      "**" + SpeedText(s, lc) + "**", tried});
       });
+  md += searches.Markdown();
   md +=
       "\nEvery run: [iso3888/iso3888_runs.csv](iso3888/iso3888_runs.csv); summary: "
       "[iso3888/iso3888_searches.csv](iso3888/iso3888_searches.csv).\n\n";
@@ -267,41 +276,51 @@ std::string Iso7401Section(const ReportContext& ctx) {
         " s; times from the instant the steering "
         "reaches 50 % (response time: to 90 % of the steady state; peak time: to the first peak "
         "above it); drift = change of the response across the steady window, in % of it.\n\n";
-  md +=
-      "| controller | direction | U (deg/g) | steering gradient (deg/g) | Ackermann (deg/g) | "
-      "R^2 | speed (km/h) | max ay (m/s^2) |\n|---|---|---:|---:|---:|---:|---:|---:|\n";
+  Table gradients({{"controller"},
+                   {"direction"},
+                   {"U (deg/g)", Align::kRight},
+                   {"steering gradient (deg/g)", Align::kRight},
+                   {"Ackermann (deg/g)", Align::kRight},
+                   {"R^2", Align::kRight},
+                   {"speed (km/h)", Align::kRight},
+                   {"max ay (m/s^2)", Align::kRight}});
   for (const SuiteControllerResult& c : result.controllers) {
     for (const Iso4138Result& r : c.iso4138) {
-      md += "| " + c.label + " | " + (r.direction < 0 ? "left" : "right") + " | " +
-            (r.ok ? FixedOrDash(r.understeer_gradient_deg_per_g, 3) : "- (" + r.error + ")") +
-            " | " + FixedOrDash(r.steer_gradient_deg_per_g, 2) + " | " +
-            FixedOrDash(r.ackermann_gradient_deg_per_g, 2) + " | " +
-            FixedOrDash(r.fit.r_squared, 5) + " | " + FixedOrDash(r.mean_speed_mps * 3.6, 1) +
-            " | " + FixedOrDash(r.max_ay_mps2, 2) + " |\n";
+      gradients.Row({c.label, r.direction < 0 ? "left" : "right",
+                     r.ok ? FixedOrDash(r.understeer_gradient_deg_per_g, 3) : "- (" + r.error + ")",
+                     FixedOrDash(r.steer_gradient_deg_per_g, 2),
+                     FixedOrDash(r.ackermann_gradient_deg_per_g, 2),
+                     FixedOrDash(r.fit.r_squared, 5), FixedOrDash(r.mean_speed_mps * 3.6, 1),
+                     FixedOrDash(r.max_ay_mps2, 2)});
     }
   }
-  md +=
-      "\n| controller | steering (deg) | runs | r_ss (deg/s) | r gain (1/s) | r response time (s) "
-      "| "
-      "r peak time (s) | r overshoot (%) | r drift (%) | ay_ss (m/s^2) | ay gain "
-      "((m/s^2)/deg) | ay response time (s) | ay peak time (s) | ay overshoot (%) | ay drift "
-      "(%) |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  md += gradients.Markdown();
+  std::vector<TableColumn> step_columns = {{"controller"}};
+  for (const char* title :
+       {"steering (deg)", "runs", "r_ss (deg/s)", "r gain (1/s)", "r response time (s)",
+        "r peak time (s)", "r overshoot (%)", "r drift (%)", "ay_ss (m/s^2)",
+        "ay gain ((m/s^2)/deg)", "ay response time (s)", "ay peak time (s)", "ay overshoot (%)",
+        "ay drift (%)"}) {
+    step_columns.push_back({title, Align::kRight});
+  }
+  Table steps(step_columns);
   for (const SuiteControllerResult& c : result.controllers) {
     const Iso7401Result& s = c.iso7401;
-    md += "| " + c.label + " | " + FixedOrDash(s.amplitude_deg, 2) + " | " +
-          std::to_string(s.runs) + " | " + FixedOrDash(s.yaw_rate.steady_value, 3) + " | " +
-          FixedOrDash(s.yaw_rate.gain, 4) + " | " + FixedOrDash(s.yaw_rate.response_time_s, 3) +
-          " | " + FixedOrDash(s.yaw_rate.peak_time_s, 3) + " | " +
-          FixedOrDash(100.0 * s.yaw_rate.overshoot, 1) + " | " +
-          FixedOrDash(100.0 * s.yaw_rate.steady_drift, 2) + " | " +
-          FixedOrDash(s.ay.steady_value, 3) + " | " + FixedOrDash(s.ay.gain, 4) + " | " +
-          FixedOrDash(s.ay.response_time_s, 3) + " | " + FixedOrDash(s.ay.peak_time_s, 3) + " | " +
-          FixedOrDash(100.0 * s.ay.overshoot, 1) + " | " +
-          FixedOrDash(100.0 * s.ay.steady_drift, 2) + " |\n";
+    steps.Row({c.label, FixedOrDash(s.amplitude_deg, 2), std::to_string(s.runs),
+               FixedOrDash(s.yaw_rate.steady_value, 3), FixedOrDash(s.yaw_rate.gain, 4),
+               FixedOrDash(s.yaw_rate.response_time_s, 3), FixedOrDash(s.yaw_rate.peak_time_s, 3),
+               FixedOrDash(100.0 * s.yaw_rate.overshoot, 1),
+               FixedOrDash(100.0 * s.yaw_rate.steady_drift, 2), FixedOrDash(s.ay.steady_value, 3),
+               FixedOrDash(s.ay.gain, 4), FixedOrDash(s.ay.response_time_s, 3),
+               FixedOrDash(s.ay.peak_time_s, 3), FixedOrDash(100.0 * s.ay.overshoot, 1),
+               FixedOrDash(100.0 * s.ay.steady_drift, 2)});
     if (!s.yaw_rate.ok && !s.yaw_rate.error.empty()) {
-      md += "| " + c.label + ": " + s.yaw_rate.error + " | | | | | | | | | | | | | | |\n";
+      std::vector<std::string> error_row(step_columns.size());
+      error_row[0] = c.label + ": " + s.yaw_rate.error;
+      steps.Row(error_row);
     }
   }
+  md += "\n" + steps.Markdown();
   md +=
       "\nTables: [iso7401/iso7401_step.csv](iso7401/iso7401_step.csv), "
       "[iso7401/iso4138.csv](iso7401/iso4138.csv).\n\n";

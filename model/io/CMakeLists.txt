@@ -5,6 +5,7 @@ add_library(yawlab_model_io
   csv.cc
   csv_cells.cc
   json_reader.cc
+  table.cc
   read_file.cc
   vehicle_io.cc
 )
