@@ -98,21 +98,8 @@ struct SnapshotSource {
   double delta_driver_rad, beta_used_rad, yaw_rate_radps, vx_mps, ax_mps2, mu, u1_N, u2_Nm;
 
   UpperSnapshot Take() const {
-    UpperSnapshot s;
-    s.valid = true;
-    s.x = *x;
-    s.u = *u;
-    s.plant = *plant;
-    s.nominal = *nominal;
-    s.delta_driver_rad = delta_driver_rad;
-    s.beta_used_rad = beta_used_rad;
-    s.yaw_rate_radps = yaw_rate_radps;
-    s.vx_mps = vx_mps;
-    s.ax_mps2 = ax_mps2;
-    s.mu = mu;
-    s.u1_N = u1_N;
-    s.u2_Nm = u2_Nm;
-    return s;
+    return {true,   *x,      *u, *plant, *nominal, delta_driver_rad, beta_used_rad, yaw_rate_radps,
+            vx_mps, ax_mps2, mu, u1_N,   u2_Nm};
   }
 };
 
