@@ -53,10 +53,10 @@ endfunction()
 # A library's headers: the source tree when building, <prefix>/include when installed (each header
 # keeps its model/, control/, tuning/, validation/ path). Its exported name drops the prefix:
 # yawlab_control_io is yawlab::control_io in the installed package.
-# fmt, header-only and private: no installed library depends on it, and `yawlab simulate` loads no
-# further shared library for it.
+# fmt: its headers (Debian's libfmt-dev) and its implementation compiled once, yawlab_fmt
+# (model/io/fmt_implementation.cc), private to each library that formats.
 function(yawlab_uses_fmt target)
-  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:fmt::fmt-header-only>)
+  target_link_libraries(${target} PRIVATE yawlab_fmt)
 endfunction()
 
 function(yawlab_library_includes target)
@@ -89,7 +89,7 @@ if(YAWLAB_SANITIZE)
 endif()
 
 # Install: `cmake --install build --prefix P` (docs/install.md).
-set(YAWLAB_LIBRARIES yawlab_model yawlab_model_io yawlab_control yawlab_control_io yawlab_sim yawlab_sim_io
+set(YAWLAB_LIBRARIES yawlab_fmt yawlab_model yawlab_model_io yawlab_control yawlab_control_io yawlab_sim yawlab_sim_io
                      yawlab_parallel
                      yawlab_uncertainty yawlab_tuning yawlab_validation yawlab_design)
 set(YAWLAB_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/yawlab")

@@ -1,7 +1,5 @@
 #include "validation/comparison.h"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <cmath>
 #include <set>
