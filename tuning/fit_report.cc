@@ -150,26 +150,25 @@ std::string ChannelTable(const FitResult& r, bool markdown) {
                {"NRMSE", Align::kRight, 8},
                {"R^2", Align::kRight, 7}});
   std::string paired =
-      fmt::format("  {:<20} {:<16} {:<12} {:<23} {:<21} {}\n", "trace", "channel", "sigma",
-                  "RMS before -> after", "NRMSE before -> after", "R^2 before -> after");
+      both ? fmt::format("  {:<20} {:<16} {:<12} {:<23} {:<21} {}\n", "trace", "channel", "sigma",
+                         "RMS before -> after", "NRMSE before -> after", "R^2 before -> after")
+           : "";
   for (const FitChannelReport& c : r.channels) {
     const std::string trace = FileStem(r.trace_files[c.trace]);
     const std::string sigma = Format(c.sigma, 3) + (c.sigma_given ? "" : " est");
     const std::string column = FitChannelColumn(c.channel);
     const std::string sigma_unit = sigma + " " + FitChannelUnit(c.channel);
+    const std::string rms = Format(c.after.rms, 4), nrmse = Format(c.after.nrmse, 3),
+                      r2 = Format(c.after.r2, 4);
     if (both) {
-      md.Row({trace, column, sigma_unit, Format(c.before.rms, 4), Format(c.after.rms, 4),
-              Format(c.before.nrmse, 3), Format(c.after.nrmse, 3), Format(c.before.r2, 4),
-              Format(c.after.r2, 4)});
+      const std::string rms0 = Format(c.before.rms, 4), nrmse0 = Format(c.before.nrmse, 3),
+                        r20 = Format(c.before.r2, 4);
+      md.Row({trace, column, sigma_unit, rms0, rms, nrmse0, nrmse, r20, r2});
       paired += fmt::format("  {:<20} {:<16} {:<12} {:>9} -> {:<9} {:>8} -> {:<8} {:>7} -> {}\n",
-                            trace, column, sigma, Format(c.before.rms, 4), Format(c.after.rms, 4),
-                            Format(c.before.nrmse, 3), Format(c.after.nrmse, 3),
-                            Format(c.before.r2, 4), Format(c.after.r2, 4));
+                            trace, column, sigma, rms0, rms, nrmse0, nrmse, r20, r2);
     } else {
-      md.Row({trace, column, sigma_unit, Format(c.after.rms, 4), Format(c.after.nrmse, 3),
-              Format(c.after.r2, 4)});
-      after.Row({trace, column, sigma, Format(c.after.rms, 4), Format(c.after.nrmse, 3),
-                 Format(c.after.r2, 4)});
+      md.Row({trace, column, sigma_unit, rms, nrmse, r2});
+      after.Row({trace, column, sigma, rms, nrmse, r2});
     }
   }
   if (markdown) return md.Markdown();

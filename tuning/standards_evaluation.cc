@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "model/units.h"
+#include "validation/report_cells.h"
 #include "validation/result_codec.h"
 #include "validation/suite.h"
 
@@ -22,15 +23,8 @@ Iso3888Part Part(const Iso3888Case& c) {
   return c.part == 1 ? Iso3888Part::kDoubleLaneChange : Iso3888Part::kObstacleAvoidance;
 }
 
-std::string Number(double v, int digits) {
-  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
-}
-
 std::string CaseName(const Iso3888Case& c) {
-  std::string mu = Number(c.mu, 2);
-  while (mu.back() == '0') mu.pop_back();
-  if (mu.back() == '.') mu.pop_back();
-  return "iso3888_" + std::to_string(c.part) + "_mu" + mu;
+  return "iso3888_" + std::to_string(c.part) + "_mu" + TrimmedFixed(c.mu, 2);
 }
 
 Scenario LaneBase(const Scenario& base, double mu) {
@@ -97,12 +91,12 @@ RequirementResult FmvssRequirement(const StandardsFigures& f, const Fmvss126Conf
     const SwdRun& w = f.swd[worst_i];
     r.detail = std::to_string(f.swd.size() - failed) + " of " + std::to_string(f.swd.size()) +
                " runs pass" + (f.full ? "" : " (critical runs only)") + "; worst " +
-               Number(w.multiple, 2) + "A = " + Number(w.amplitude_deg, 1) + " deg " +
+               FixedOrDash(w.multiple, 2) + "A = " + FixedOrDash(w.amplitude_deg, 1) + " deg " +
                (w.direction < 0 ? "left" : "right") + ": ratio COS+1 s " +
-               Number(100.0 * w.figures.ratio_1000, 1) + " %, COS+1.75 s " +
-               Number(100.0 * w.figures.ratio_1750, 1) + " %, peak |beta| " +
-               Number(w.metrics.peak_abs_beta_rad * kRadToDeg, 1) + " deg";
-    if (f.full) r.detail += ", A = " + Number(f.a_deg, 1) + " deg";
+               FixedOrDash(100.0 * w.figures.ratio_1000, 1) + " %, COS+1.75 s " +
+               FixedOrDash(100.0 * w.figures.ratio_1750, 1) + " %, peak |beta| " +
+               FixedOrDash(w.metrics.peak_abs_beta_rad * kRadToDeg, 1) + " deg";
+    if (f.full) r.detail += ", A = " + FixedOrDash(f.a_deg, 1) + " deg";
   }
   return r;
 }
@@ -141,8 +135,9 @@ std::string RequirementsText(const std::vector<RequirementResult>& requirements)
   std::string out;
   for (const RequirementResult& r : requirements) {
     out += fmt::format("  {:<6} {:<34} value {:>10}  limit {:>10}  margin {:>10} {}{}{}\n",
-                       r.met ? "met" : "FAILED", r.name, Number(r.value, 4), Number(r.limit, 4),
-                       Number(r.margin, 4), r.unit, r.detail.empty() ? "" : "  ", r.detail);
+                       r.met ? "met" : "FAILED", r.name, FixedOrDash(r.value, 4),
+                       FixedOrDash(r.limit, 4), FixedOrDash(r.margin, 4), r.unit,
+                       r.detail.empty() ? "" : "  ", r.detail);
   }
   return out;
 }
@@ -355,8 +350,8 @@ void StandardsEvaluator::Iso3888Requirements(const StandardsFigures& f,
     const double floor_kmh = Iso3888FloorKmh();
     const double margin = q.Iso3888MarginKmh(spec_.iso3888[k].part);
     r.limit = Iso3888LimitKmh(k);
-    r.detail = "uncontrolled " + (std::isfinite(u) ? Number(u, 0) : std::string("< 40")) +
-               " km/h + " + Number(margin, 1);
+    r.detail = "uncontrolled " + (std::isfinite(u) ? FixedOrDash(u, 0) : std::string("< 40")) +
+               " km/h + " + FixedOrDash(margin, 1);
     if (f.full) {
       const double v = f.iso3888_kmh[k];
       r.value = std::isfinite(v) ? v : floor_kmh;
@@ -482,9 +477,9 @@ RequirementResult StandardsEvaluator::Iso7401Requirement(const StandardsFigures&
   r.unit = q.iso7401_gain_of_neutral_steer ? "of neutral steer" : "of uncontrolled";
   r.value = g / of;
   r.constraint = std::isfinite(r.value) ? (r.limit - r.value) / r.limit : 1.0;
-  r.detail = "gain " + Number(g, 4) + " 1/s, uncontrolled " +
-             Number(uncontrolled_.iso7401_gain, 4) + " 1/s, neutral steer " + Number(neutral, 4) +
-             " 1/s";
+  r.detail = "gain " + FixedOrDash(g, 4) + " 1/s, uncontrolled " +
+             FixedOrDash(uncontrolled_.iso7401_gain, 4) + " 1/s, neutral steer " +
+             FixedOrDash(neutral, 4) + " 1/s";
   return r;
 }
 

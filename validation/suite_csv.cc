@@ -163,10 +163,7 @@ std::string ConesPath(const std::string& dir, Iso3888Part part) {
 }
 
 std::string LaneChangeStem(const SpeedSearch& s, const std::string& label) {
-  std::string mu_tag = fmt::format("mu{:.2f}", s.mu);
-  while (mu_tag.back() == '0') mu_tag.pop_back();
-  if (mu_tag.back() == '.') mu_tag.pop_back();
-  return std::string(PartTag(s.part)) + "_" + mu_tag + "_" + label;
+  return std::string(PartTag(s.part)) + "_mu" + TrimmedFixed(s.mu, 2) + "_" + label;
 }
 
 std::string LaneChangePathCsv(const std::string& dir, const std::string& stem,
