@@ -77,10 +77,12 @@ def test_ctrl_c_stops_a_tune_and_keeps_the_best_so_far(tmp_path):
 
 def test_ctrl_c_stops_a_fit_and_writes_the_best_iterate(tmp_path):
     report = str(tmp_path / "report")
-    # Two traces, four free parameters: about 2 s an iteration, 10 s in all on this machine.
+    # Two traces, four free parameters, a 0.25 ms RK4 step: about 1.2 s an iteration, 9 s in all on
+    # the 2-core machine, so the SIGINT at 2 s comes mid-solve (at the default 1 ms step the whole
+    # fit took 2.3 s and sometimes ended before it).
     traces = [os.path.join(DATA, "traces", t) for t in ("chirp_20mps_limit.csv",
                                                          "chirp_20mps_linear.csv")]
-    options = dict(trace=traces, report=report,
+    options = dict(trace=traces, report=report, max_step_s=0.00025,
                    free=["cornering_stiffness_N_per_rad", "yaw_inertia_kgm2", "mass_kg",
                          "friction_coefficient"])
     took, code, lines, output = interrupt("fit", options, after_s=2.0, tmp_path=tmp_path)
