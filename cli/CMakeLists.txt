@@ -2,8 +2,9 @@
 # that the Python module (python/) runs the very code the command runs:
 #   yawlab_commands_light  simulate and compare (no MPI, Ceres or NLopt) and the command-line driver
 #   yawlab_commands        every verb
-# The command links only the first; the others reach it through the module yawlab_verbs, which it
-# loads (dlopen) for them alone, so that `yawlab simulate` loads none of their shared libraries.
+# The command links only the first; the others run in the program yawlab-verbs, by which the
+# command replaces itself (exec) for them alone, so that `yawlab simulate` loads none of their
+# shared libraries.
 add_library(yawlab_commands_light STATIC
   args.cc
   command_line.cc
@@ -40,39 +41,33 @@ target_link_libraries(yawlab_commands PUBLIC yawlab_commands_light yawlab_design
 yawlab_warnings(yawlab_commands)
 yawlab_uses_fmt(yawlab_commands)
 
-# The verbs module: the static libraries' symbols stay inside it (only yawlab_verbs_main is seen).
-set(YAWLAB_INSTALL_MODULEDIR "${CMAKE_INSTALL_LIBDIR}/yawlab")
-add_library(yawlab_verbs MODULE verbs_module.cc)
+# The verbs program: installed in PREFIX/libexec/yawlab, off the PATH.
+set(YAWLAB_INSTALL_VERBSDIR "${CMAKE_INSTALL_LIBEXECDIR}/yawlab")
+add_executable(yawlab_verbs verbs_main.cc)
+set_target_properties(yawlab_verbs PROPERTIES OUTPUT_NAME yawlab-verbs)
 target_link_libraries(yawlab_verbs PRIVATE yawlab_commands)
-target_link_options(yawlab_verbs PRIVATE -Wl,--exclude-libs,ALL)
-set_target_properties(yawlab_verbs PROPERTIES CXX_VISIBILITY_PRESET hidden)
 yawlab_warnings(yawlab_verbs)
-install(TARGETS yawlab_verbs LIBRARY DESTINATION ${YAWLAB_INSTALL_MODULEDIR})
+install(TARGETS yawlab_verbs RUNTIME DESTINATION ${YAWLAB_INSTALL_VERBSDIR})
 
 add_executable(yawlab main.cc)
-# --as-needed: the shared libraries the light verbs' objects do not call (MPI's, Ceres's) are not
-# recorded, so they are not loaded.
-target_link_libraries(yawlab PRIVATE yawlab_commands_light ${CMAKE_DL_LIBS})
-target_link_options(yawlab PRIVATE -Wl,--as-needed)
-# The C++ runtime linked in: loading and relocating libstdc++.so and libgcc_s.so was ~2 ms of the
-# whole `yawlab simulate` (docs/model.md, "Speed"). The command exports none of its
-# symbols, so the verbs module, when loaded, uses the shared libstdc++ its libraries need and
-# everything C++ stays on its side of yawlab_verbs_main(argc, argv). Not with the sanitizers,
-# whose runtimes expect the shared C++ runtime.
+target_link_libraries(yawlab PRIVATE yawlab_commands_light)
+# Linked statically, with the C++ and C runtimes: loading and relocating libstdc++ and libgcc_s
+# was ~2 ms of the whole `yawlab simulate`, libc and libm with the dynamic loader's own work
+# another ~0.9 ms (docs/model.md, "Speed"). Its objects call no MPI function (simulate and compare
+# run on threads), so it links none (tuning/CMakeLists.txt, YAWLAB_WITHOUT_MPI). Not with the
+# sanitizers, whose runtimes need a dynamic executable: then --as-needed keeps the shared libraries
+# the light verbs do not call (Ceres's) unrecorded, so they are not loaded either.
+set_target_properties(yawlab PROPERTIES YAWLAB_WITHOUT_MPI ON)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT YAWLAB_SANITIZE)
-  target_link_options(yawlab PRIVATE -static-libstdc++ -static-libgcc)
-  # ... and not position-independent: as a PIE, each start relocated the runtime's vtables and
-  # tables (3 500 relocations, every page of them copied on write), 0.7 ms of it. The libraries
-  # and the verbs module keep their addresses randomised; the command's own code does not.
-  target_link_options(yawlab PRIVATE -no-pie)
+  target_link_options(yawlab PRIVATE -static)
+else()
+  target_link_options(yawlab PRIVATE -Wl,--as-needed)
 endif()
-# No build-tree RUNPATH: the libraries it names (MPI's folder, and an empty entry, the current
-# folder) are those of libraries --as-needed dropped, and the loader would search them for libc
-# and libm first. The verbs module has its own.
+file(RELATIVE_PATH verbs_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_VERBSDIR}")
+target_compile_definitions(yawlab PRIVATE YAWLAB_VERBS_PROGRAM="$<TARGET_FILE_NAME:yawlab_verbs>"
+                                          YAWLAB_VERBS_PROGRAM_FROM_BINARY="${verbs_from_binary}")
+# No build-tree RUNPATH (the dynamic, sanitized build): every yawlab library is a static archive.
 set_target_properties(yawlab PROPERTIES SKIP_BUILD_RPATH ON)
-file(RELATIVE_PATH module_from_binary "/${CMAKE_INSTALL_BINDIR}" "/${YAWLAB_INSTALL_MODULEDIR}")
-target_compile_definitions(yawlab PRIVATE YAWLAB_VERBS_MODULE="$<TARGET_FILE_NAME:yawlab_verbs>"
-                                          YAWLAB_VERBS_MODULE_FROM_BINARY="${module_from_binary}")
 add_dependencies(yawlab yawlab_verbs)
 yawlab_warnings(yawlab)
 yawlab_uses_fmt(yawlab)

@@ -52,7 +52,7 @@ bool FindLightVerb(const std::string& verb, VerbFunction* function, const VerbSp
   return FindVerbIn(kVerbs, verb, function, spec);
 }
 
-bool NeedsVerbsModule(const std::vector<std::string>& command_line) {
+bool NeedsVerbsProgram(const std::vector<std::string>& command_line) {
   if (LaunchedByMpi()) return true;
   if (command_line.empty() || IsUsageOrVersion(command_line[0])) return false;
   return !FindLightVerb(command_line[0], nullptr, nullptr);

@@ -3,8 +3,9 @@
 //
 // Two libraries: yawlab_commands_light holds the verbs that need neither MPI, Ceres nor NLopt
 // (simulate, compare) and the command-line driver; yawlab_commands adds every other verb. The
-// command (cli/main.cc) links only the first and loads the second, as the module yawlab_verbs
-// (cli/verbs_module.cc), for the other verbs; the Python module (python/) links both.
+// command (cli/main.cc) links only the first, and runs the program yawlab-verbs
+// (cli/verbs_main.cc), which links the second, for the other verbs; the Python module (python/)
+// links both.
 #pragma once
 
 #include <functional>
@@ -69,8 +70,8 @@ VerbOutcome RunVerb(const std::string& verb, const std::vector<std::string>& arg
 using FindVerbFunction = bool (*)(const std::string&, VerbFunction*, const VerbSpec**);
 int RunCommandLine(const std::vector<std::string>& args, FindVerbFunction find);
 
-// True when `yawlab ARGS...` needs the verbs module: a verb other than the light ones, or any
-// command line under an MPI launcher (the module holds the MPI session).
-bool NeedsVerbsModule(const std::vector<std::string>& args);
+// True when `yawlab ARGS...` needs the verbs program: a verb other than the light ones, or any
+// command line under an MPI launcher (the program holds the MPI session).
+bool NeedsVerbsProgram(const std::vector<std::string>& args);
 
 }  // namespace yawlab::cli

@@ -17,7 +17,10 @@ find_package(Threads REQUIRED)
 target_link_libraries(yawlab_parallel PUBLIC Threads::Threads)
 if(YAWLAB_HAVE_MPI)
   target_compile_definitions(yawlab_parallel PRIVATE YAWLAB_HAVE_MPI)
-  target_link_libraries(yawlab_parallel PRIVATE MPI::MPI_CXX)
+  # Not for a target whose property YAWLAB_WITHOUT_MPI is set: the statically linked command
+  # (cli/), whose verbs never call parallel_map.cc and could not link Open MPI's shared libraries.
+  target_link_libraries(yawlab_parallel
+                        PRIVATE $<$<NOT:$<BOOL:$<TARGET_PROPERTY:YAWLAB_WITHOUT_MPI>>>:MPI::MPI_CXX>)
 endif()
 yawlab_warnings(yawlab_parallel)
 yawlab_uses_fmt(yawlab_parallel)

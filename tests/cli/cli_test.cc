@@ -1,11 +1,13 @@
 // The yawlab command as a user meets it: the README's examples reproduce their printed output,
 // malformed inputs exit 2 with the message and leave no output behind, usage errors exit 2.
+#include <elf.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -168,18 +170,39 @@ TEST(Cli, OptionsFollowOneSchemeAndMistakesNameTheFix) {
   }
 }
 
-// The command loads MPI, Ceres and NLopt only with the verbs module, for the verbs that need them
-// (cli/main.cc): the libraries the loader gives the command itself are none of theirs, and a verb
-// of the module still runs.
+// Whether the ELF file at `path` names a program interpreter (the dynamic loader): false for a
+// statically linked program, which loads no shared library.
+bool IsDynamicallyLinked(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  Elf64_Ehdr header{};
+  in.read(reinterpret_cast<char*>(&header), sizeof header);
+  EXPECT_TRUE(in && std::memcmp(header.e_ident, ELFMAG, SELFMAG) == 0) << path << ": not ELF";
+  for (int i = 0; i < header.e_phnum; ++i) {
+    Elf64_Phdr segment{};
+    in.seekg(static_cast<std::streamoff>(header.e_phoff + i * header.e_phentsize));
+    in.read(reinterpret_cast<char*>(&segment), sizeof segment);
+    if (in && segment.p_type == PT_INTERP) return true;
+  }
+  return false;
+}
+
+// The command loads MPI, Ceres and NLopt only in the verbs program, for the verbs that need them
+// (cli/main.cc): it is linked statically (then it loads no library at all), or, in a sanitized
+// build, the libraries the loader gives it are none of theirs; and a verb of the program still
+// runs.
 TEST(Cli, TheCommandItselfLoadsNoMpiCeresOrNloptLibrary) {
   const std::string dir = Scratch("libraries");
-  const YawlabRun loaded = RunYawlab("", dir, "LD_TRACE_LOADED_OBJECTS=1");
-  ASSERT_EQ(loaded.exit_code, 0) << loaded.err;
-  EXPECT_NE(loaded.out.find("libc.so"), std::string::npos) << loaded.out;
-  for (const char* library : {"libmpi", "libceres", "libnlopt", "libglog", "libcholmod"}) {
-    EXPECT_EQ(loaded.out.find(library), std::string::npos) << library << " in\n" << loaded.out;
+  if (IsDynamicallyLinked(YAWLAB_BINARY)) {
+    const YawlabRun loaded = RunYawlab("", dir, "LD_TRACE_LOADED_OBJECTS=1");
+    ASSERT_EQ(loaded.exit_code, 0) << loaded.err;
+    EXPECT_NE(loaded.out.find("libc.so"), std::string::npos) << loaded.out;
+    for (const char* library : {"libmpi", "libceres", "libnlopt", "libglog", "libcholmod"}) {
+      EXPECT_EQ(loaded.out.find(library), std::string::npos) << library << " in\n" << loaded.out;
+    }
   }
-  EXPECT_EQ(RunYawlab("verify --help", dir).exit_code, 0);
+  const YawlabRun verb = RunYawlab("verify --help", dir);
+  EXPECT_EQ(verb.exit_code, 0) << verb.err;
+  EXPECT_EQ(verb.out.rfind("usage: yawlab verify ", 0), 0u) << verb.out;
 }
 
 TEST(Cli, AnUnwritableOutputFolderIsAClearErrorAndLeavesNoFile) {

@@ -30,7 +30,7 @@ run(install ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 set(data "${prefix}/share/yawlab/data")
 foreach(file include/control/io/controller_io.h include/sim/io/scenario_io.h
              lib/cmake/yawlab/yawlabConfig.cmake lib/cmake/yawlab/yawlabConfigVersion.cmake
-             lib/libyawlab_control.a bin/yawlab lib/yawlab/libyawlab_verbs.so
+             lib/libyawlab_control.a bin/yawlab libexec/yawlab/yawlab-verbs
              share/yawlab/data/scenarios/jturn_slippery.json)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "cmake --install did not install ${file}")
@@ -47,8 +47,8 @@ if(NOT consumer_out MATCHES "peak \\|beta\\| ([^ ]+) rad")
 endif()
 set(consumer_peak "${CMAKE_MATCH_1}")
 
-# The installed command finds its verbs module (the verbs other than simulate and compare).
-run(verbs_module "${prefix}/bin/yawlab" verify --help)
+# The installed command finds its verbs program (the verbs other than simulate and compare).
+run(verbs_program "${prefix}/bin/yawlab" verify --help)
 
 # The installed command, no --scenario: its default scenario must come from the installed data.
 set(controller "${data}/controllers/msmc_default.json")
