@@ -57,8 +57,9 @@ python: configure
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
-# Line tables only (-g1) are enough for the sanitizers' stack traces, and no benchmarks: the build
-# takes 6.5 instead of 8.5 minutes on two cores. Without MPI: Open MPI's own allocations and
+# Line tables only (-g1) are enough for the sanitizers' stack traces, -O1 (AddressSanitizer's
+# advice) and no benchmarks: on two cores the build takes 6.8 minutes and the tests 2.5 (at -O2
+# 8.9 and 2.6). Without MPI: Open MPI's own allocations and
 # uninstrumented buffers are not ours to judge (the threads-only path is the one every command
 # takes with one rank; the MPI tests skip).
 # Not run under the sanitizers (they run in `make test`): the longest Ceres fits, 6-20 times
@@ -71,7 +72,7 @@ SANITIZE_SKIP = ^(Av21\..*|FitThrottle\..*|Determinism\.FitTwiceWritesTheSameByt
 
 test-sanitize: deps
 	cmake -S . -B $(BUILD_SAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DYAWLAB_SANITIZE=ON \
-	  -DYAWLAB_BUILD_BENCH=OFF -DYAWLAB_MPI=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" \
+	  -DYAWLAB_BUILD_BENCH=OFF -DYAWLAB_MPI=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
 	  $(CMAKE_ARGS)
 	cmake --build $(BUILD_SAN) -j $(JOBS)
 	cd $(BUILD_SAN) && ctest --output-on-failure -j $(JOBS) -E '$(SANITIZE_SKIP)'
