@@ -331,8 +331,12 @@ const nlohmann::json* JsonObjectReader::Find(const std::string& key) {
 const nlohmann::json& JsonObjectReader::Require(const std::string& key,
                                                 const std::string& expected) {
   const json* value = Find(key);
-  if (value != nullptr) return *value;
-  // A required key is missing: if an unknown key looks like a typo of it, say that instead.
+  if (value == nullptr) FailMissing(key, expected);
+  return *value;
+}
+
+void JsonObjectReader::FailMissing(const std::string& key, const std::string& expected) const {
+  // If an unknown key looks like a typo of the missing one, say that instead.
   for (const auto& item : object_->items()) {
     if (std::find(known_.begin(), known_.end(), item.key()) != known_.end()) continue;
     if (!NearestName(item.key(), {key}).empty()) {
@@ -343,30 +347,31 @@ const nlohmann::json& JsonObjectReader::Require(const std::string& key,
   throw InputError(file_ + ": missing required key '" + KeyPath(key) + "' (" + expected + ")");
 }
 
+// The range texts of the messages below are formatted only for a message: formatting them for
+// every key read was a quarter of the instructions of loading a scenario and a controller.
 double JsonObjectReader::CheckNumber(const std::string& key, const nlohmann::json& value,
                                      double min, double max, const std::string& unit) const {
-  const std::string expected = WithUnit(RangeText(min, max), unit);
-  if (!value.is_number()) FailType(key, expected, value);
-  const double x = value.get<double>();
-  if (!std::isfinite(x) || x < min || x > max) FailType(key, expected, value);
+  const double x = value.is_number() ? value.get<double>() : 0.0;
+  if (!value.is_number() || !std::isfinite(x) || x < min || x > max) {
+    FailType(key, WithUnit(RangeText(min, max), unit), value);
+  }
   return x;
 }
 
 int JsonObjectReader::CheckInteger(const std::string& key, const nlohmann::json& value, int min,
                                    int max, const std::string& unit) const {
-  const std::string expected = WithUnit(IntegerRangeText(min, max), unit);
-  if (!value.is_number()) FailType(key, expected, value);
-  const double x = value.get<double>();
-  if (!std::isfinite(x) || x != std::floor(x) || x < min || x > max) {
-    FailType(key, expected, value);
+  const double x = value.is_number() ? value.get<double>() : 0.0;
+  if (!value.is_number() || !std::isfinite(x) || x != std::floor(x) || x < min || x > max) {
+    FailType(key, WithUnit(IntegerRangeText(min, max), unit), value);
   }
   return static_cast<int>(x);
 }
 
 double JsonObjectReader::Number(const std::string& key, double min, double max,
                                 const std::string& unit) {
-  const json& value = Require(key, WithUnitComma(RangeText(min, max), unit));
-  return CheckNumber(key, value, min, max, unit);
+  const json* value = Find(key);
+  if (value == nullptr) FailMissing(key, WithUnitComma(RangeText(min, max), unit));
+  return CheckNumber(key, *value, min, max, unit);
 }
 
 double JsonObjectReader::NumberOr(const std::string& key, double default_value, double min,
@@ -376,8 +381,9 @@ double JsonObjectReader::NumberOr(const std::string& key, double default_value, 
 }
 
 int JsonObjectReader::Integer(const std::string& key, int min, int max, const std::string& unit) {
-  const json& value = Require(key, WithUnitComma(IntegerRangeText(min, max), unit));
-  return CheckInteger(key, value, min, max, unit);
+  const json* value = Find(key);
+  if (value == nullptr) FailMissing(key, WithUnitComma(IntegerRangeText(min, max), unit));
+  return CheckInteger(key, *value, min, max, unit);
 }
 
 int JsonObjectReader::IntegerOr(const std::string& key, int default_value, int min, int max,
@@ -450,9 +456,11 @@ std::vector<JsonObjectReader> JsonObjectReader::ObjectArray(const std::string& k
 
 std::vector<double> JsonObjectReader::NumberArray(const std::string& key, double min, double max,
                                                   const std::string& unit, size_t min_size) {
-  const std::string expected = RangeText(min, max, "an array of numbers");
-  const json& value = Require(key, WithUnitComma(expected, unit));
-  if (!value.is_array()) FailType(key, WithUnit(expected, unit), value);
+  const auto expected = [&] { return RangeText(min, max, "an array of numbers"); };
+  const json* found = Find(key);
+  if (found == nullptr) FailMissing(key, WithUnitComma(expected(), unit));
+  const json& value = *found;
+  if (!value.is_array()) FailType(key, WithUnit(expected(), unit), value);
   if (value.size() < min_size) {
     Fail(key, "expected an array of at least " + std::to_string(min_size) + " number" +
                   (min_size == 1 ? "" : "s") + ", got " + std::to_string(value.size()));

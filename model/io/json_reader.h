@@ -103,6 +103,8 @@ class JsonObjectReader {
   const nlohmann::json* Find(const std::string& key);
   // The value of a required key; throws a missing-key error whose parenthesis is `expected`.
   const nlohmann::json& Require(const std::string& key, const std::string& expected);
+  // That error (an unknown key that looks like a typo of `key` is named instead).
+  [[noreturn]] void FailMissing(const std::string& key, const std::string& expected) const;
   double CheckNumber(const std::string& key, const nlohmann::json& value, double min, double max,
                      const std::string& unit) const;
   int CheckInteger(const std::string& key, const nlohmann::json& value, int min, int max,
