@@ -277,8 +277,8 @@ TEST(PhasePlane, TheVehicleBoundaryPassesThroughTheRearAxlesPeakSlipAngle) {
 
 // The default (the standards tune) on the shipped paper scenarios, whose plant is the paper's
 // perturbed one, with its friction estimated: the standards problem's sideslip limits (0.08 and
-// 0.075 rad), and no spin when the road turns to ice mid-turn (15 deg). Measured 0.053, 0.060 and
-// 0.253 rad; the uncontrolled car spins in all three.
+// 0.075 rad), and no spin when the road turns to ice mid-turn (15 deg). Measured 0.047, 0.058 and
+// 0.227 rad; the uncontrolled car spins in all three.
 TEST(MsmcDefault, KeepsThePaperScenariosSideslipLimitsWithoutReadingTheRoadsFriction) {
   const ControllerSpec spec =
       LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/msmc_default.json");
