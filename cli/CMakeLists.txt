@@ -55,8 +55,9 @@ target_link_libraries(yawlab PRIVATE yawlab_commands_light)
 # was ~2 ms of the whole `yawlab simulate`, libc and libm with the dynamic loader's own work
 # another ~0.9 ms (docs/model.md, "Speed"). Its objects call no MPI function (simulate and compare
 # run on threads), so it links none (tuning/CMakeLists.txt, YAWLAB_WITHOUT_MPI). Not with the
-# sanitizers, whose runtimes need a dynamic executable: then --as-needed keeps the shared libraries
-# the light verbs do not call (Ceres's) unrecorded, so they are not loaded either.
+# sanitizers, whose runtimes need a dynamic executable, nor with a compiler other than GCC: then
+# --as-needed keeps the shared libraries the light verbs do not call (Ceres's) unrecorded, so they
+# are not loaded either.
 set_target_properties(yawlab PROPERTIES YAWLAB_WITHOUT_MPI ON)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT YAWLAB_SANITIZE)
   target_link_options(yawlab PRIVATE -static)

@@ -335,6 +335,13 @@ const nlohmann::json& JsonObjectReader::Require(const std::string& key,
   return *value;
 }
 
+const nlohmann::json& JsonObjectReader::Require(const std::string& key,
+                                                const std::function<std::string()>& expected) {
+  const json* value = Find(key);
+  if (value == nullptr) FailMissing(key, expected());
+  return *value;
+}
+
 void JsonObjectReader::FailMissing(const std::string& key, const std::string& expected) const {
   // If an unknown key looks like a typo of the missing one, say that instead.
   for (const auto& item : object_->items()) {
@@ -369,9 +376,8 @@ int JsonObjectReader::CheckInteger(const std::string& key, const nlohmann::json&
 
 double JsonObjectReader::Number(const std::string& key, double min, double max,
                                 const std::string& unit) {
-  const json* value = Find(key);
-  if (value == nullptr) FailMissing(key, WithUnitComma(RangeText(min, max), unit));
-  return CheckNumber(key, *value, min, max, unit);
+  const json& value = Require(key, [&] { return WithUnitComma(RangeText(min, max), unit); });
+  return CheckNumber(key, value, min, max, unit);
 }
 
 double JsonObjectReader::NumberOr(const std::string& key, double default_value, double min,
@@ -381,9 +387,8 @@ double JsonObjectReader::NumberOr(const std::string& key, double default_value, 
 }
 
 int JsonObjectReader::Integer(const std::string& key, int min, int max, const std::string& unit) {
-  const json* value = Find(key);
-  if (value == nullptr) FailMissing(key, WithUnitComma(IntegerRangeText(min, max), unit));
-  return CheckInteger(key, *value, min, max, unit);
+  const json& value = Require(key, [&] { return WithUnitComma(IntegerRangeText(min, max), unit); });
+  return CheckInteger(key, value, min, max, unit);
 }
 
 int JsonObjectReader::IntegerOr(const std::string& key, int default_value, int min, int max,
@@ -457,9 +462,7 @@ std::vector<JsonObjectReader> JsonObjectReader::ObjectArray(const std::string& k
 std::vector<double> JsonObjectReader::NumberArray(const std::string& key, double min, double max,
                                                   const std::string& unit, size_t min_size) {
   const auto expected = [&] { return RangeText(min, max, "an array of numbers"); };
-  const json* found = Find(key);
-  if (found == nullptr) FailMissing(key, WithUnitComma(expected(), unit));
-  const json& value = *found;
+  const json& value = Require(key, [&] { return WithUnitComma(expected(), unit); });
   if (!value.is_array()) FailType(key, WithUnit(expected(), unit), value);
   if (value.size() < min_size) {
     Fail(key, "expected an array of at least " + std::to_string(min_size) + " number" +

@@ -17,6 +17,7 @@
 // Each reader checks only its own keys: call Finish() on every reader, sub-objects included.
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -101,8 +102,11 @@ class JsonObjectReader {
  private:
   // The value of `key`, marked consumed; nullptr if absent (the key still becomes valid).
   const nlohmann::json* Find(const std::string& key);
-  // The value of a required key; throws a missing-key error whose parenthesis is `expected`.
+  // The value of a required key; throws a missing-key error whose parenthesis is `expected`, or,
+  // for a text that costs formatting (a range), the text `expected()` returns, called only then.
   const nlohmann::json& Require(const std::string& key, const std::string& expected);
+  const nlohmann::json& Require(const std::string& key,
+                                const std::function<std::string()>& expected);
   // That error (an unknown key that looks like a typo of `key` is named instead).
   [[noreturn]] void FailMissing(const std::string& key, const std::string& expected) const;
   double CheckNumber(const std::string& key, const nlohmann::json& value, double min, double max,
