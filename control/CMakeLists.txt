@@ -4,6 +4,7 @@
 add_library(yawlab_control
   actuators.cc
   friction_estimator.cc
+  mu_from_lateral_force.cc
   mac.cc
   msmc.cc
   nominal_model.cc

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "control/mu_from_lateral_force.h"
 #include "control/nominal_model.h"
 #include "model/tire.h"
 
@@ -57,37 +58,22 @@ double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, doub
   // Wheel loads: static, longitudinal and lateral transfer (roll stiffness shares), as the plant.
   const AxleLoads axle = NominalAxleLoads(p_, m.ax_mps2);
   const double transfer = p_.mass_kg * m.ay_mps2 * p_.cg_height_m / p_.track_width_m;
-  double load[kNumWheels];
+  FourTireLateral tires;  // the slips are fixed: only mu varies
   for (int i = 0; i < kNumWheels; ++i) {
     const bool front = IsFront(i);
     const double share =
         front ? p_.front_roll_stiffness_ratio : 1.0 - p_.front_roll_stiffness_ratio;
     // SAE: ay > 0 (a right turn) loads the left wheels.
-    load[i] = std::max(
+    tires.load_N[i] = std::max(
         0.5 * (front ? axle.front_N : axle.rear_N) + (IsLeft(i) ? 1.0 : -1.0) * share * transfer,
         0.0);
   }
   const DugoffParams<double> tire_front = AxleTire(p_, true), tire_rear = AxleTire(p_, false);
-  DugoffSlipTerms<double> slips[kNumWheels];  // the slips are fixed: only mu varies below
   for (int i = 0; i < kNumWheels; ++i) {
-    slips[i] = DugoffSlips(IsFront(i) ? tire_front : tire_rear, lambda[i],
-                           IsFront(i) ? tan_front : tan_rear, vx);
+    tires.slips[i] = DugoffSlips(IsFront(i) ? tire_front : tire_rear, lambda[i],
+                                 IsFront(i) ? tan_front : tan_rear, vx);
   }
-  const auto total_force = [&](double mu) {
-    double sum = 0.0;
-    for (int i = 0; i < kNumWheels; ++i) sum += DugoffForcesAt(slips[i], load[i], mu).lateral_N;
-    return std::abs(sum);
-  };
-  // The lateral force grows with mu: bisection on [min_mu, max_mu].
-  double lo = config_.min_mu, hi = config_.max_mu;
-  const double target = std::abs(force);
-  if (total_force(lo) >= target) return lo;
-  if (total_force(hi) <= target) return hi;
-  for (int it = 0; it < 24 && hi - lo > 1e-4; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (total_force(mid) < target ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
+  return MuForLateralForce(tires, std::abs(force), config_.min_mu, config_.max_mu);
 }
 
 double FrictionEstimator::Update(const Measurement& m, const FrictionEvidence& e, double dt_s) {

@@ -12,10 +12,10 @@
 // Where q < saturation_share the tires are clearly non-linear (nominal stiffness and mass may be
 // 15-20 % off, which alone moves q by that much) and mu is observable: it is the mu at which the
 // nominal Dugoff tires (wheel loads with longitudinal and lateral transfer, measured slip ratios)
-// give m*ay, found by bisection. The estimate tracks that value with tracking_time_constant_s;
-// without evidence it returns toward max_mu with rise_time_constant_s (a car driven below its
-// limit says nothing about the limit). It is never below the friction the car is measurably
-// using, sqrt(ax^2 + ay^2)/g, filtered.
+// give m*ay, the answer of a bisection (control/mu_from_lateral_force.h). The estimate tracks that
+// value with tracking_time_constant_s; without evidence it returns toward max_mu with
+// rise_time_constant_s (a car driven below its limit says nothing about the limit). It is never
+// below the friction the car is measurably using, sqrt(ax^2 + ay^2)/g, filtered.
 #pragma once
 
 #include "control/controller.h"

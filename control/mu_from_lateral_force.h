@@ -1,0 +1,35 @@
+// The friction coefficient at which four Dugoff tires, at fixed slips and wheel loads, give a
+// lateral force: the inversion at the heart of the friction estimator
+// (control/friction_estimator.h).
+//
+// Contract. MuForLateralForce returns the answer of this bisection, to the bit:
+//   lo when |F(lo)| >= target; hi when |F(hi)| <= target; otherwise [lo, hi] halved, keeping the
+//   half whose lower end has |F| < target, at most 24 times and while wider than 1e-4, and the
+//   midpoint of what is left;
+// where F(mu) = sum over the wheels of DugoffForcesAt(slips[i], load[i], mu).lateral_N.
+//
+// How. Below its saturation point mu_i = 1 / (k_i (1 - |lambda_i|)), with k_i = F_z,i * reduction_i
+// / (2 * combined_i), a tire's lateral force is c_alpha,i * k_i * mu * (2 - k_i (1 - |lambda_i|)
+// mu); above it, c_alpha,i / (1 - |lambda_i|). Where every tire pushes the same way, |F| is
+// therefore non-decreasing and piecewise quadratic, and its crossing of the target is solved in
+// closed form. Each halving is then decided by comparing its midpoint with that root; a midpoint
+// too close to the root to tell is decided by evaluating F, as the bisection does. Tires pushing
+// both ways (|F| need not be monotonic): every midpoint is evaluated.
+#pragma once
+
+#include <array>
+
+#include "model/tire.h"
+
+namespace yawlab {
+
+struct FourTireLateral {
+  std::array<DugoffSlipTerms<double>, 4> slips;
+  std::array<double, 4> load_N{};
+  // |sum of the four lateral forces| on friction mu.
+  double Force(double mu) const;
+};
+
+double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi);
+
+}  // namespace yawlab
