@@ -125,6 +125,15 @@ struct DerivativeConstants {
   T inv_filter_tau;  // 1 / accel_filter_time_constant_s
 };
 
+// omega_dot of wheel i under longitudinal tire force F_t (the only rate the torques enter).
+template <class T>
+inline T WheelSpinRate(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
+                       const T& inv_wheel_inertia, const T& longitudinal_N, int i) {
+  const T net_torque =
+      u.drive_torque_Nm[i] - u.brake_torque_Nm[i] - p.wheel_radius_m * longitudinal_N;
+  return (x[kOmega + i] <= T(0.0) && net_torque < T(0.0)) ? T(0.0) : net_torque * inv_wheel_inertia;
+}
+
 // xdot = f(x, u, params), the parameters' constants `c` computed beforehand (from the same `p`).
 // When `outputs` is not null it also receives the per-wheel forces and the instantaneous
 // accelerations at this state. With `position_rates` false the rates of X, Y and psi are not
@@ -214,10 +223,7 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
 
     (*xdot)[kFs + i] = (f.lateral_N - fs) * speed * inv_relaxation_length;
 
-    const T net_torque =
-        u.drive_torque_Nm[i] - u.brake_torque_Nm[i] - p.wheel_radius_m * f.longitudinal_N;
-    (*xdot)[kOmega + i] =
-        (x[kOmega + i] <= T(0.0) && net_torque < T(0.0)) ? T(0.0) : net_torque * inv_wheel_inertia;
+    (*xdot)[kOmega + i] = WheelSpinRate(x, u, p, inv_wheel_inertia, f.longitudinal_N, i);
     if (outputs != nullptr) {
       WheelForces<T>& w = outputs->wheel[i];
       w.normal_load_N = load[i];
@@ -264,6 +270,19 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
     outputs->ax_mps2 = ax;
     outputs->ay_mps2 = ay;
     outputs->yaw_moment_from_x_forces_Nm = mz_x;
+  }
+}
+
+// xdot and outputs of Derivative at the same state and steer and friction, after only the drive or
+// brake torques changed: every other rate and output depends on the state, the steer and mu alone,
+// so only the wheel-spin rates are recomputed (from the tire forces in `outputs`), to the bit.
+template <class T>
+void UpdateWheelSpinRates(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
+                          const DerivativeConstants<T>& c, const VehicleOutputs<T>& outputs,
+                          State<T>* xdot) {
+  for (int i = 0; i < kNumWheels; ++i) {
+    (*xdot)[kOmega + i] =
+        WheelSpinRate(x, u, p, c.inv_wheel_inertia, outputs.wheel[i].longitudinal_force_N, i);
   }
 }
 

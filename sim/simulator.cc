@@ -301,11 +301,14 @@ SimulationResult Simulate(const Scenario& scenario, Controller* controller,
       if (delay > 0.0) afs_history.Push(t, actuators.applied().afs_rad);
       const double new_delta =
           delay > 0.0 ? command_at(t, 0.0) : delta_driver + actuators.applied().afs_rad;
-      if (new_delta != u.delta_rw_rad || actuators.applied().brake_torque_Nm != u.brake_torque_Nm) {
+      if (new_delta != u.delta_rw_rad) {
         u.delta_rw_rad = new_delta;
         u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
         // The same state: k1's rates of X, Y and psi stand.
         Derivative(x, u, plant, constants, &k1, &out, /*position_rates=*/false);
+      } else if (actuators.applied().brake_torque_Nm != u.brake_torque_Nm) {
+        u.brake_torque_Nm = actuators.applied().brake_torque_Nm;
+        UpdateWheelSpinRates(x, u, plant, constants, out, &k1);  // the brakes alone moved
       }
     }
 
