@@ -55,11 +55,6 @@
 
 namespace yawlab {
 
-template <class T>
-inline T MaxOf(const T& a, const T& b) {
-  return a > b ? a : b;
-}
-
 // sin and cos of an angle that is small in practice (roll, roll steer, road-wheel steer). Below
 // kSmallAngle_rad a Taylor polynomial (terms to x^13, x^14; truncation error < 1e-15 at 0.5 rad)
 // replaces the library calls, which dominate the cost of the right-hand side; it is polynomial,
@@ -125,13 +120,15 @@ struct DerivativeConstants {
   T inv_filter_tau;  // 1 / accel_filter_time_constant_s
 };
 
-// omega_dot of wheel i under longitudinal tire force F_t (the only rate the torques enter).
-template <class T>
-inline T WheelSpinRate(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
-                       const T& inv_wheel_inertia, const T& longitudinal_N, int i) {
-  const T net_torque =
-      u.drive_torque_Nm[i] - u.brake_torque_Nm[i] - p.wheel_radius_m * longitudinal_N;
-  return (x[kOmega + i] <= T(0.0) && net_torque < T(0.0)) ? T(0.0) : net_torque * inv_wheel_inertia;
+// omega_dot of a wheel (a lane of wheels) under longitudinal tire force F_t: the only rate the
+// torques enter. A wheel does not spin backwards.
+template <class L, class T>
+inline L WheelSpinRates(const L& omega, const L& drive_Nm, const L& brake_Nm,
+                        const L& longitudinal_N, const T& wheel_radius_m,
+                        const T& inv_wheel_inertia) {
+  const L net_torque = drive_Nm - brake_Nm - wheel_radius_m * longitudinal_N;
+  return Choose((omega <= T(0.0)) & (net_torque < T(0.0)), [] { return L{}; },
+                [&] { return L(net_torque * inv_wheel_inertia); });
 }
 
 // xdot = f(x, u, params), the parameters' constants `c` computed beforehand (from the same `p`).
@@ -185,57 +182,71 @@ void Derivative(const State<T>& x, const Input<T>& u, const VehicleParams<T>& p,
   SinCosSmall(delta_front, &sin_front, &cos_front);
   SinCosSmall(delta_rear, &sin_rear, &cos_rear);
 
-  const DugoffParams<T>& tire_front = c.tire_front;
-  const DugoffParams<T>& tire_rear = c.tire_rear;
-  const T& inv_relaxation_length = c.inv_relaxation_length;
-  const T& inv_wheel_inertia = c.inv_wheel_inertia;
-  T sum_fx = T(0.0), sum_fy = T(0.0);
-  T fy_front = T(0.0), fy_rear = T(0.0), fx_left = T(0.0), fx_right = T(0.0);
-  for (int i = 0; i < kNumWheels; ++i) {
+  // The wheels, an axle's at once where the scalar has lanes (model/lanes.h): wheels i, ..., i +
+  // kLanes - 1 of one axle, left to right. Each wheel's values are the same to the bit either way.
+  using Lane = typename TireLanes<T>::Lane;
+  constexpr int kLanes = TireLanes<T>::kCount;
+  const T side_y[kNumWheels] = {-half_track, half_track, -half_track, half_track};
+  T fx[kNumWheels], fy[kNumWheels];
+  for (int i = 0; i < kNumWheels; i += kLanes) {
     const bool front = IsFront(i);
     const T& sd = front ? sin_front : sin_rear;
     const T& cd = front ? cos_front : cos_rear;
     const T xi = front ? a : -b;
-    const T yi = IsLeft(i) ? -half_track : half_track;
-    const T u_i = vx - r * yi;  // wheel-centre velocity in body axes
+    const Lane u_i = vx - r * LoadLanes<Lane>(side_y, i);  // wheel-centre velocity in body axes
     const T v_i = vy + r * xi;
-    const T v_xw = u_i * cd + v_i * sd;  // eq. 17
-    const T v_yw = -u_i * sd + v_i * cd;
-    const T speed = MaxOf(abs(v_xw), v_min);
-    const T inv_speed = T(1.0) / speed;
-    const T tan_alpha = -v_yw * inv_speed;  // tan of eq. 16
+    const Lane v_xw = u_i * cd + v_i * sd;  // eq. 17
+    const Lane v_yw = -u_i * sd + v_i * cd;
+    const Lane speed = LaneMax(LaneAbs(v_xw), v_min);
+    const Lane inv_speed = T(1.0) / speed;
+    const Lane tan_alpha = -v_yw * inv_speed;  // tan of eq. 16
 
     // Slip ratio, eq. 15.
-    const T rim_speed = p.wheel_radius_m * x[kOmega + i];
-    const T lambda = rim_speed < speed ? rim_speed * inv_speed - T(1.0)
-                                       : T(1.0) - speed / MaxOf(rim_speed, v_min);
+    const Lane omega = LoadLanes<Lane>(x.data() + kOmega, i);
+    const Lane rim_speed = p.wheel_radius_m * omega;
+    const Lane lambda = Choose(
+        rim_speed < speed, [&] { return Lane(rim_speed * inv_speed - T(1.0)); },
+        [&] { return Lane(T(1.0) - speed / LaneMax(rim_speed, v_min)); });
 
-    if (load[i] < T(0.0)) load[i] = T(0.0);
-    const TireForces<T> f =
-        DugoffForces(front ? tire_front : tire_rear, lambda, tan_alpha, load[i], u.mu[i], vx);
-    const T& fs = x[kFs + i];                        // lagged lateral force (eq. 19)
-    const T fx_i = f.longitudinal_N * cd - fs * sd;  // eq. 8
-    const T fy_i = f.longitudinal_N * sd + fs * cd;  // eq. 9
-    sum_fx += fx_i;
-    sum_fy += fy_i;
-    (front ? fy_front : fy_rear) += fy_i;
-    (IsLeft(i) ? fx_left : fx_right) += fx_i;
-
-    (*xdot)[kFs + i] = (f.lateral_N - fs) * speed * inv_relaxation_length;
-
-    (*xdot)[kOmega + i] = WheelSpinRate(x, u, p, inv_wheel_inertia, f.longitudinal_N, i);
+    Lane wheel_load = LoadLanes<Lane>(load, i);
+    wheel_load = Choose(
+        wheel_load < T(0.0), [] { return Lane{}; }, [&] { return wheel_load; });
+    StoreLanes(wheel_load, i, load);
+    const TireForces<Lane> f = DugoffForces(front ? c.tire_front : c.tire_rear, lambda, tan_alpha,
+                                            wheel_load, LoadLanes<Lane>(u.mu.data(), i), vx);
+    const Lane fs = LoadLanes<Lane>(x.data() + kFs, i);  // lagged lateral force (eq. 19)
+    const Lane fx_i = f.longitudinal_N * cd - fs * sd;   // eq. 8
+    const Lane fy_i = f.longitudinal_N * sd + fs * cd;   // eq. 9
+    StoreLanes(fx_i, i, fx);
+    StoreLanes(fy_i, i, fy);
+    StoreLanes(Lane((f.lateral_N - fs) * speed * c.inv_relaxation_length), i, xdot->data() + kFs);
+    StoreLanes(WheelSpinRates(omega, LoadLanes<Lane>(u.drive_torque_Nm.data(), i),
+                              LoadLanes<Lane>(u.brake_torque_Nm.data(), i), f.longitudinal_N,
+                              p.wheel_radius_m, c.inv_wheel_inertia),
+               i, xdot->data() + kOmega);
     if (outputs != nullptr) {
-      WheelForces<T>& w = outputs->wheel[i];
-      w.normal_load_N = load[i];
-      w.slip_ratio = lambda;
-      w.tan_slip_angle = tan_alpha;
-      w.steer_rad = front ? delta_front : delta_rear;
-      w.wheel_speed_mps = v_xw;
-      w.longitudinal_force_N = f.longitudinal_N;
-      w.lateral_force_ss_N = f.lateral_N;
-      w.force_x_N = fx_i;
-      w.force_y_N = fy_i;
+      for (int k = 0; k < kLanes; ++k) {
+        WheelForces<T>& w = outputs->wheel[i + k];
+        w.normal_load_N = load[i + k];
+        w.slip_ratio = LaneAt(lambda, k);
+        w.tan_slip_angle = LaneAt(tan_alpha, k);
+        w.steer_rad = front ? delta_front : delta_rear;
+        w.wheel_speed_mps = LaneAt(v_xw, k);
+        w.longitudinal_force_N = LaneAt(f.longitudinal_N, k);
+        w.lateral_force_ss_N = LaneAt(f.lateral_N, k);
+        w.force_x_N = fx[i + k];
+        w.force_y_N = fy[i + k];
+      }
     }
+  }
+  // The sums, in wheel order.
+  T sum_fx = T(0.0), sum_fy = T(0.0);
+  T fy_front = T(0.0), fy_rear = T(0.0), fx_left = T(0.0), fx_right = T(0.0);
+  for (int i = 0; i < kNumWheels; ++i) {
+    sum_fx += fx[i];
+    sum_fy += fy[i];
+    (IsFront(i) ? fy_front : fy_rear) += fy[i];
+    (IsLeft(i) ? fx_left : fx_right) += fx[i];
   }
 
   const T aero_N = c.aero * vx * abs(vx);
@@ -281,8 +292,9 @@ void UpdateWheelSpinRates(const State<T>& x, const Input<T>& u, const VehiclePar
                           const DerivativeConstants<T>& c, const VehicleOutputs<T>& outputs,
                           State<T>* xdot) {
   for (int i = 0; i < kNumWheels; ++i) {
-    (*xdot)[kOmega + i] =
-        WheelSpinRate(x, u, p, c.inv_wheel_inertia, outputs.wheel[i].longitudinal_force_N, i);
+    (*xdot)[kOmega + i] = WheelSpinRates(x[kOmega + i], u.drive_torque_Nm[i], u.brake_torque_Nm[i],
+                                         outputs.wheel[i].longitudinal_force_N, p.wheel_radius_m,
+                                         c.inv_wheel_inertia);
   }
 }
 

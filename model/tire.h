@@ -18,6 +18,7 @@
 
 #include <cmath>
 
+#include "model/lanes.h"
 #include "model/vehicle_params.h"
 
 namespace yawlab {
@@ -62,40 +63,48 @@ struct DugoffSlipTerms {
 };
 
 // The slip terms of one tire at slip ratio lambda (clamped to [-1, 1]), tan of the slip angle, with
-// vehicle speed vx_mps in the friction reduction factor.
-template <class T>
-DugoffSlipTerms<T> DugoffSlips(const DugoffParams<T>& tire, T lambda, const T& tan_alpha,
+// vehicle speed vx_mps in the friction reduction factor. L: a lane of scalar T, one tire or two
+// (model/lanes.h).
+template <class L, class T>
+DugoffSlipTerms<L> DugoffSlips(const DugoffParams<T>& tire, L lambda, const L& tan_alpha,
                                const T& vx_mps) {
   using std::abs;
-  using std::sqrt;
-  if (lambda > T(1.0)) lambda = T(1.0);
-  if (lambda < T(-1.0)) lambda = T(-1.0);
-  DugoffSlipTerms<T> s{abs(lambda), tire.longitudinal_stiffness_N * lambda,
-                       tire.cornering_stiffness_N_per_rad * tan_alpha, T(0.0), T(0.0)};
-  s.combined_N = sqrt(s.c_lambda * s.c_lambda + s.c_alpha * s.c_alpha +
-                      T(kDugoffForceEpsilon_N * kDugoffForceEpsilon_N));
+  lambda = Choose(
+      lambda > T(1.0), [] { return Broadcast<L>(T(1.0)); }, [&] { return lambda; });
+  lambda = Choose(
+      lambda < T(-1.0), [] { return Broadcast<L>(T(-1.0)); }, [&] { return lambda; });
+  DugoffSlipTerms<L> s{LaneAbs(lambda), tire.longitudinal_stiffness_N * lambda,
+                       tire.cornering_stiffness_N_per_rad * tan_alpha, L{}, L{}};
+  s.combined_N = LaneSqrt(s.c_lambda * s.c_lambda + s.c_alpha * s.c_alpha +
+                          T(kDugoffForceEpsilon_N * kDugoffForceEpsilon_N));
   s.reduction = T(1.0) - tire.road_adhesion_reduction_s_per_m * abs(vx_mps) *
-                             sqrt(lambda * lambda + tan_alpha * tan_alpha +
-                                  T(kDugoffSlipEpsilon * kDugoffSlipEpsilon));
-  if (s.reduction < T(0.0)) s.reduction = T(0.0);
+                             LaneSqrt(lambda * lambda + tan_alpha * tan_alpha +
+                                      T(kDugoffSlipEpsilon * kDugoffSlipEpsilon));
+  s.reduction = Choose(
+      s.reduction < T(0.0), [] { return L{}; }, [&] { return s.reduction; });
   return s;
 }
 
-// Forces of one tire with slip terms `slip` at normal load F_z >= 0 and friction mu.
-template <class T>
-TireForces<T> DugoffForcesAt(const DugoffSlipTerms<T>& slip, const T& normal_load_N, const T& mu) {
-  const T q = mu * normal_load_N * slip.reduction / (T(2.0) * slip.combined_N);  // s/(1-|lambda|)
-  const T s = q * (T(1.0) - slip.abs_lambda);
+// Forces of one tire (a lane L of them) with slip terms `slip` at normal load F_z >= 0 and
+// friction mu.
+template <class L>
+TireForces<L> DugoffForcesAt(const DugoffSlipTerms<L>& slip, const L& normal_load_N, const L& mu) {
+  using S = typename LaneScalar<L>::type;
+  const L q = mu * normal_load_N * slip.reduction / (S(2.0) * slip.combined_N);  // s/(1-|lambda|)
+  const L s = q * (S(1.0) - slip.abs_lambda);
   // factor = f(s) / (1 - |lambda|); in the saturated branch s >= 1 keeps 1 - |lambda| > 0.
-  const T factor = s < T(1.0) ? q * (T(2.0) - s) : T(1.0) / (T(1.0) - slip.abs_lambda);
+  const L factor = Choose(
+      s < S(1.0), [&] { return L(q * (S(2.0) - s)); },
+      [&] { return L(S(1.0) / (S(1.0) - slip.abs_lambda)); });
   return {slip.c_lambda * factor, slip.c_alpha * factor};
 }
 
-// Forces of one tire at slip ratio lambda (clamped to [-1, 1]), tan of the slip angle, normal load
-// F_z >= 0 and friction mu, with vehicle speed vx_mps in the friction reduction factor.
-template <class T>
-TireForces<T> DugoffForces(const DugoffParams<T>& tire, T lambda, const T& tan_alpha,
-                           const T& normal_load_N, const T& mu, const T& vx_mps) {
+// Forces of one tire (a lane L of them) at slip ratio lambda (clamped to [-1, 1]), tan of the slip
+// angle, normal load F_z >= 0 and friction mu, with vehicle speed vx_mps in the friction reduction
+// factor.
+template <class L, class T>
+TireForces<L> DugoffForces(const DugoffParams<T>& tire, L lambda, const L& tan_alpha,
+                           const L& normal_load_N, const L& mu, const T& vx_mps) {
   return DugoffForcesAt(DugoffSlips(tire, lambda, tan_alpha, vx_mps), normal_load_N, mu);
 }
 
