@@ -14,6 +14,11 @@ constexpr double kNarrowEnough = 1e-4;
 // and c / m above it (m = 1 - |lambda|), all with the sign `sign`.
 struct PiecewiseForce {
   double rise[4], bend[4], top[4], knee[4];  // 2 c k, c k^2 m, c / m, 1 / (k m): sign applied
+  double At(double mu) const {
+    double sum = 0.0;
+    for (int i = 0; i < 4; ++i) sum += mu < knee[i] ? mu * (rise[i] - bend[i] * mu) : top[i];
+    return sum;
+  }
   double SlopeAt(double mu) const {
     double slope = 0.0;
     for (int i = 0; i < 4; ++i) slope += mu < knee[i] ? rise[i] - 2.0 * bend[i] * mu : 0.0;
@@ -83,25 +88,40 @@ double FourTireLateral::Force(double mu) const {
   return std::abs(sum);
 }
 
-double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi) {
+double MuForLateralForceByBisection(const FourTireLateral& tires, double target_N, double lo,
+                                    double hi) {
   if (tires.Force(lo) >= target_N) return lo;
   if (tires.Force(hi) <= target_N) return hi;
-  PiecewiseForce f;
-  double root = std::numeric_limits<double>::quiet_NaN(), doubt = root;
-  if (MakePiecewise(tires, &f)) {
-    root = Root(f, target_N, lo, hi);
-    // A midpoint nearer the root than its rounding error (about 1e-15 * target / slope, with a
-    // thousandfold margin) is evaluated.
-    const double slope = f.SlopeAt(root);
-    if (slope > 0.0) doubt = 1e-9 + 1e-12 * target_N / slope;
-  }
-  if (!(doubt >= 0.0)) doubt = std::numeric_limits<double>::infinity();
   for (int it = 0; it < kMaxHalvings && hi - lo > kNarrowEnough; ++it) {
     const double mid = 0.5 * (lo + hi);
-    // A select, not a branch: the side is as likely one way as the other.
-    const double side = std::abs(mid - root) > doubt ? root - mid : target_N - tires.Force(mid);
-    lo = side > 0.0 ? mid : lo;
-    hi = side > 0.0 ? hi : mid;
+    (tires.Force(mid) < target_N ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi) {
+  PiecewiseForce f;
+  if (!MakePiecewise(tires, &f)) return MuForLateralForceByBisection(tires, target_N, lo, hi);
+  // The ends, decided as the bisection's tests decide them, unless the closed form is too near the
+  // target to tell: its rounding differs from the tires' by about 1e-15 of the force.
+  const double at_lo = f.At(lo), at_hi = f.At(hi);
+  const auto too_near = [&](double at) {
+    return std::abs(at - target_N) <= 1e-9 * (target_N + at);
+  };
+  if (too_near(at_lo) ? tires.Force(lo) >= target_N : at_lo >= target_N) return lo;
+  if (too_near(at_hi) ? tires.Force(hi) <= target_N : at_hi <= target_N) return hi;
+  const double root = Root(f, target_N, lo, hi);
+  const double slope = f.SlopeAt(root);
+  if (!(slope > 0.0)) return MuForLateralForceByBisection(tires, target_N, lo, hi);
+  // A midpoint nearer the root than the root's rounding error (about 1e-15 * target / slope, with
+  // a thousandfold margin) is evaluated.
+  const double doubt = 1e-9 + 1e-12 * target_N / slope;
+  for (int it = 0; it < kMaxHalvings && hi - lo > kNarrowEnough; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    double above = root - mid;  // > 0: the root lies above mid (exactly when mid < root)
+    if (std::abs(above) <= doubt) above = target_N - tires.Force(mid);
+    lo = above > 0.0 ? mid : lo;  // selects of a double, not branches: either side is as likely
+    hi = above > 0.0 ? hi : mid;
   }
   return 0.5 * (lo + hi);
 }

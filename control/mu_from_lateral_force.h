@@ -12,9 +12,9 @@
 // / (2 * combined_i), a tire's lateral force is c_alpha,i * k_i * mu * (2 - k_i (1 - |lambda_i|)
 // mu); above it, c_alpha,i / (1 - |lambda_i|). Where every tire pushes the same way, |F| is
 // therefore non-decreasing and piecewise quadratic, and its crossing of the target is solved in
-// closed form. Each halving is then decided by comparing its midpoint with that root; a midpoint
-// too close to the root to tell is decided by evaluating F, as the bisection does. Tires pushing
-// both ways (|F| need not be monotonic): every midpoint is evaluated.
+// closed form. The ends and each halving are then decided from the closed form and that root; a
+// value too close to call is decided by evaluating F, as the bisection does. Tires pushing both
+// ways (|F| need not be monotonic): the bisection itself.
 #pragma once
 
 #include <array>
@@ -31,5 +31,8 @@ struct FourTireLateral {
 };
 
 double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi);
+// That bisection itself: the definition, and the way where the tires push both ways.
+double MuForLateralForceByBisection(const FourTireLateral& tires, double target_N, double lo,
+                                    double hi);
 
 }  // namespace yawlab

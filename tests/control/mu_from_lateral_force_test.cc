@@ -1,5 +1,6 @@
 // The closed-form inversion (control/mu_from_lateral_force.h) gives the bisection's answer to the
-// bit, on random tires of every kind: pushing one way or both, saturated, locked, unloaded.
+// bit, on random tires of every kind (pushing one way or both, saturated, locked, unloaded) and on
+// ties.
 #include "control/mu_from_lateral_force.h"
 
 #include <gtest/gtest.h>
@@ -12,17 +13,6 @@
 
 namespace yawlab {
 namespace {
-
-// The definition: the bisection the friction estimator ran before the closed form.
-double Bisection(const FourTireLateral& tires, double target, double lo, double hi) {
-  if (tires.Force(lo) >= target) return lo;
-  if (tires.Force(hi) <= target) return hi;
-  for (int it = 0; it < 24 && hi - lo > 1e-4; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    (tires.Force(mid) < target ? lo : hi) = mid;
-  }
-  return 0.5 * (lo + hi);
-}
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
@@ -52,12 +42,28 @@ TEST(MuFromLateralForce, GivesTheBisectionsAnswerToTheBit) {
     const FourTireLateral tires = RandomTires(rng, n % 4 == 0);
     // Targets across the whole range the forces span on [0.1, 1], and beyond it.
     const double target = (0.05 + 1.1 * unit(rng)) * tires.Force(1.0);
-    const double expected = Bisection(tires, target, 0.1, 1.0);
+    const double expected = MuForLateralForceByBisection(tires, target, 0.1, 1.0);
     const double got = MuForLateralForce(tires, target, 0.1, 1.0);
     ASSERT_TRUE(SameBits(got, expected)) << "case " << n << ": " << got << " against " << expected;
     inside += expected > 0.1 && expected < 1.0;
   }
   EXPECT_GT(inside, 100000);  // most cases were bisected, not answered at an end
+}
+
+// Ties: a target equal to the force at an end or at the bisection's first midpoints, where the
+// closed form cannot tell the side and the tires must be evaluated.
+TEST(MuFromLateralForce, GivesTheBisectionsAnswerOnTies) {
+  std::mt19937_64 rng(3);
+  const double first = 0.5 * (0.1 + 1.0), second = 0.5 * (0.1 + first), third = 0.5 * (first + 1.0);
+  for (int n = 0; n < 20000; ++n) {
+    const FourTireLateral tires = RandomTires(rng, false);
+    for (double mu : {0.1, 1.0, first, second, third}) {
+      const double target = tires.Force(mu);
+      ASSERT_TRUE(SameBits(MuForLateralForce(tires, target, 0.1, 1.0),
+                           MuForLateralForceByBisection(tires, target, 0.1, 1.0)))
+          << "case " << n << ", target the force at mu = " << mu;
+    }
+  }
 }
 
 TEST(MuFromLateralForce, TheAnswerBracketsTheTarget) {
