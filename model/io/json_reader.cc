@@ -55,64 +55,91 @@ std::string ParseErrorDetail(const std::string& what) {
   return detail;
 }
 
-// Rejects a key repeated within one object while nlohmann parses (it would keep the last one),
-// naming the repeated key by its full path.
-class DuplicateKeyCheck {
+// Builds the document as nlohmann's parser does, and rejects a key repeated within one object (the
+// parser would keep the last one), naming the repeated key by its full path, and nesting deeper
+// than kMaxNesting. A SAX handler: the duplicate test is a lookup in the object being built.
+class CheckedDomBuilder {
  public:
   static constexpr size_t kMaxNesting = 100;
-  explicit DuplicateKeyCheck(const std::string& file) : file_(file) {}
+  explicit CheckedDomBuilder(const std::string& file) : file_(file) {}
+  json Take() { return std::move(root_); }
 
-  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
-    switch (event) {
-      case json::parse_event_t::object_start:
-      case json::parse_event_t::array_start:
-        CountElement();
-        // No yawlab file nests deeper than a few levels; nlohmann's dump() and copies recurse once
-        // per level, so a file nested tens of thousands deep would overflow the stack.
-        if (frames_.size() >= kMaxNesting) {
-          throw InputError(file_ + ": invalid JSON: arrays and objects nested deeper than " +
-                           std::to_string(kMaxNesting) + " levels");
-        }
-        frames_.push_back(Frame{event == json::parse_event_t::object_start, {}, "", -1});
-        break;
-      case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end:
-        if (!frames_.empty()) frames_.pop_back();
-        break;
-      case json::parse_event_t::key: {
-        if (frames_.empty()) break;
-        Frame& top = frames_.back();
-        top.key = parsed.get<std::string>();
-        if (!top.keys.insert(top.key).second) {
-          throw InputError(file_ + ": duplicate key '" + Path() +
-                           "' (a key may appear only once in an object)");
-        }
-        break;
-      }
-      case json::parse_event_t::value:
-        CountElement();
-        break;
+  bool null() { return Add(nullptr); }
+  bool boolean(bool value) { return Add(value); }
+  bool number_integer(json::number_integer_t value) { return Add(value); }
+  bool number_unsigned(json::number_unsigned_t value) { return Add(value); }
+  bool number_float(json::number_float_t value, const std::string&) { return Add(value); }
+  bool string(std::string& value) { return Add(std::move(value)); }
+  bool binary(json::binary_t& value) { return Add(json::binary(std::move(value))); }
+  bool start_object(std::size_t) { return Open(json::value_t::object); }
+  bool start_array(std::size_t) { return Open(json::value_t::array); }
+  bool end_object() { return Close(); }
+  bool end_array() { return Close(); }
+  bool key(std::string& name) {
+    Frame& top = frames_.back();
+    top.key = std::move(name);
+    if (top.value->contains(top.key)) {
+      throw InputError(file_ + ": duplicate key '" + Path() +
+                       "' (a key may appear only once in an object)");
     }
     return true;
+  }
+  template <class Exception>
+  bool parse_error(std::size_t, const std::string&, const Exception& e) {
+    throw e;  // as nlohmann's own parser does: ParseJsonText turns it into a message
   }
 
  private:
   struct Frame {
-    bool object;
-    std::set<std::string> keys;
+    json* value;      // the object or array being read
     std::string key;  // object: the key being read
     int index;        // array: the element being read
   };
 
-  void CountElement() {
-    if (!frames_.empty() && !frames_.back().object) ++frames_.back().index;
+  // Puts a value where the innermost container expects it; returns it.
+  template <class Value>
+  json* Place(Value&& value) {
+    if (frames_.empty()) {
+      root_ = json(std::forward<Value>(value));
+      return &root_;
+    }
+    Frame& top = frames_.back();
+    if (top.value->is_array()) {
+      ++top.index;
+      auto& array = top.value->get_ref<json::array_t&>();
+      array.emplace_back(std::forward<Value>(value));
+      return &array.back();
+    }
+    auto& object = top.value->get_ref<json::object_t&>();
+    return &object.emplace(top.key, std::forward<Value>(value))
+                .first->second;  // the key stays for Path
+  }
+  template <class Value>
+  bool Add(Value&& value) {
+    Place(std::forward<Value>(value));
+    return true;
+  }
+  bool Open(json::value_t kind) {
+    // No yawlab file nests deeper than a few levels; nlohmann's dump() and copies recurse once per
+    // level, so a file nested tens of thousands deep would overflow the stack.
+    if (frames_.size() >= kMaxNesting) {
+      throw InputError(file_ + ": invalid JSON: arrays and objects nested deeper than " +
+                       std::to_string(kMaxNesting) + " levels");
+    }
+    json* opened = Place(json(kind));
+    frames_.push_back(Frame{opened, "", -1});
+    return true;
+  }
+  bool Close() {
+    frames_.pop_back();
+    return true;
   }
 
   // The path of the key being read in the innermost object.
   std::string Path() const {
     std::string path;
     for (const Frame& frame : frames_) {
-      if (frame.object) {
+      if (frame.value->is_object()) {
         path += (path.empty() ? "" : ".") + frame.key;
       } else {
         path += "[" + std::to_string(frame.index) + "]";
@@ -122,6 +149,7 @@ class DuplicateKeyCheck {
   }
 
   std::string file_;
+  json root_;
   std::vector<Frame> frames_;
 };
 
@@ -228,8 +256,10 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
     throw InputError(file + ": empty file (expected a JSON object)");
   }
   try {
-    return json::parse(text, DuplicateKeyCheck(file), /*allow_exceptions=*/true,
-                       /*ignore_comments=*/false);
+    CheckedDomBuilder builder(file);
+    json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true,
+                    /*ignore_comments=*/false);
+    return builder.Take();
   } catch (const json::parse_error& e) {
     // e.byte counts the characters read, the offending one included.
     const size_t offset = e.byte > 0 ? e.byte - 1 : 0;
