@@ -63,7 +63,7 @@ TraceCsvWriter::TraceCsvWriter(const std::string& path)
 void TraceCsvWriter::Add(const TraceRow& row) {
   if (line_.empty()) {  // the first row: the header first (none for an empty trace)
     size_t columns = 0;
-    chunk_ = TraceCsvHeader(&columns);
+    chunk_ += TraceCsvHeader(&columns);  // into the reserved buffer: = would replace it
     line_ = TraceCsvLineBuffer(columns);
   }
   AppendTraceCsvLine(row, &line_, &chunk_);
