@@ -366,21 +366,22 @@ std::string ControllerSpecProblem(const ControllerSpec& spec) {
 ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
   ControllerSpec spec;
   if (name_or_path == "none") return spec;
-  const nlohmann::json doc = ParseJsonFile(name_or_path);
+  nlohmann::json doc = ParseJsonFile(name_or_path);
   JsonObjectReader r(doc, name_or_path);
   spec.file = name_or_path;
   spec.type = r.String("type", ControllerTypeNames());
   spec.name = r.StringOr("name", spec.type);
   spec.description = r.StringOr("description", "");
-  if (r.Has("provenance")) {
-    spec.provenance = r.Get("provenance");
-    if (!spec.provenance.is_object()) {
-      throw InputError(name_or_path + ": key 'provenance': expected an object");
-    }
+  const bool has_provenance = r.Has("provenance");
+  if (has_provenance && !r.Get("provenance").is_object()) {
+    throw InputError(name_or_path + ": key 'provenance': expected an object");
   }
   const std::unique_ptr<ControllerType> type = FindType(spec.type);
   type->read(r, &spec);  // registered: String() checked it
   r.Finish();
+  // Moved out of the document, which nothing reads any more: a copy would double the largest part
+  // of a tuned controller's file in memory.
+  if (has_provenance) spec.provenance = std::move(doc["provenance"]);
   return spec;
 }
 
