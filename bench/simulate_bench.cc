@@ -153,8 +153,9 @@ void BM_MsmcPaperTunedControllerSteps(benchmark::State& state) {
 }
 BENCHMARK(BM_MsmcPaperTunedControllerSteps)->Unit(benchmark::kMillisecond);
 
-// `yawlab simulate` of jturn_slippery closed loop (msmc_paper_tuned), trace.csv and metrics.json
-// written, three ways in each iteration: the run alone in-process (files read, nothing written:
+// `yawlab simulate` of jturn_slippery closed loop (Arg controller: 0 msmc_default, the command's
+// default, with its friction estimator; 1 msmc_paper_tuned), trace.csv and metrics.json written,
+// three ways in each iteration: the run alone in-process (files read, nothing written:
 // run_ms), the verb in-process (cli::RunVerb, output written, its printing discarded:
 // in_process_ms) and the whole process (posix_spawn of the command, waited for: the benchmark's
 // time). process_over_run and process_over_in_process are ratios of the sums, measured in the
@@ -192,7 +193,9 @@ void BM_SimulateProcessVsInProcess(benchmark::State& state) {
     return;
   }
   const std::string scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json";
-  const std::string controller = YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json";
+  const std::string controller = state.range(1) == 0
+                                     ? YAWLAB_DATA_DIR "/controllers/msmc_default.json"
+                                     : YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json";
   const std::vector<std::string> verb_args = {"--scenario", scenario, "--controller",
                                               controller,   "--out",  dir + "/in_process"};
   std::vector<std::string> process_args = {YAWLAB_BINARY, "simulate",      "--scenario",
@@ -231,9 +234,10 @@ void BM_SimulateProcessVsInProcess(benchmark::State& state) {
   std::filesystem::remove_all(dir, ignored);
 }
 BENCHMARK(BM_SimulateProcessVsInProcess)
-    ->ArgName("shm")
-    ->Arg(0)
-    ->Arg(1)
+    ->ArgNames({"shm", "controller"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
