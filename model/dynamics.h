@@ -127,8 +127,9 @@ inline L WheelSpinRates(const L& omega, const L& drive_Nm, const L& brake_Nm,
                         const L& longitudinal_N, const T& wheel_radius_m,
                         const T& inv_wheel_inertia) {
   const L net_torque = drive_Nm - brake_Nm - wheel_radius_m * longitudinal_N;
-  return Choose((omega <= T(0.0)) & (net_torque < T(0.0)), [] { return L{}; },
-                [&] { return L(net_torque * inv_wheel_inertia); });
+  return Choose(
+      BothTrue(omega <= T(0.0), net_torque < T(0.0)), [] { return L{}; },
+      [&] { return L(net_torque * inv_wheel_inertia); });
 }
 
 // xdot = f(x, u, params), the parameters' constants `c` computed beforehand (from the same `p`).

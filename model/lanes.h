@@ -61,6 +61,7 @@ template <class Chosen, class Other>
 inline auto Choose(bool condition, Chosen chosen, Other other) {
   return condition ? chosen() : other();
 }
+inline bool BothTrue(bool a, bool b) { return a && b; }  // lanes of two comparisons
 // Every lane x.
 template <class L, class S>
 inline L Broadcast(const S& x) {
@@ -119,6 +120,7 @@ inline DoublePair LaneSqrt(const DoublePair& x) {
   return DoublePair{std::sqrt(x[0]), std::sqrt(x[1])};
 #endif
 }
+inline LaneMask BothTrue(const LaneMask& a, const LaneMask& b) { return a & b; }
 template <class Chosen, class Other>
 inline DoublePair Choose(const LaneMask& condition, Chosen chosen, Other other) {
   const DoublePair a = chosen(), b = other();

@@ -31,7 +31,6 @@ inline OneLane abs(OneLane a) { return OneLane(std::abs(a.v)); }
 inline OneLane sqrt(OneLane a) { return OneLane(std::sqrt(a.v)); }
 inline OneLane sin(OneLane a) { return OneLane(std::sin(a.v)); }
 inline OneLane cos(OneLane a) { return OneLane(std::cos(a.v)); }
-inline double ToDouble(OneLane a) { return a.v; }
 
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
