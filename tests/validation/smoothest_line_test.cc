@@ -71,6 +71,23 @@ TEST(SmoothestLine, TheBodyAlongItHitsNoConeAndItAsksForFarLessCurvatureThanTheC
   }
 }
 
+// Where the paper sedan stops passing ISO 3888-1 on mu 0.6 (81 km/h with the shipped controller;
+// issue 9 asks for 84), the line the driver follows asks for nearly all of the road's friction at
+// its sharpest point: a point mass on it at 84 km/h needs 0.84 of mu g, about the most this plant
+// gives at all (docs/tuning-to-standards.md, "Where ISO 3888-1 on mu 0.6 fails").
+TEST(SmoothestLine, TheDoubleLaneChangeLineAsksForMostOfMuPoint6GAt84KmH) {
+  const Scenario base = Base();
+  const BodyGeometry body = DefaultBody(base.vehicle);
+  const Track t = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, body.width_m, 30.0);
+  DriverLine line;
+  line.smoothest = true;
+  line.clearance_m = 0.1;
+  const double v = 84.0 / 3.6, mu_g = 0.6 * 9.81;
+  const double ay = v * v * PeakCurvature(SmoothestDriverPath(t, base.vehicle, body, line, 60.0));
+  EXPECT_GT(ay, 0.8 * mu_g) << "peak lateral acceleration along the line " << ay;
+  EXPECT_LT(ay, 0.9 * mu_g) << "peak lateral acceleration along the line " << ay;
+}
+
 // A 1.6 m wide body, 2 m ahead of and behind its CG, kept 0.1 m from the boundaries.
 LineBody SmallBody() { return {2.0, 2.0, 0.8, 0.1}; }
 
