@@ -24,7 +24,7 @@ double MeasuredSlip(const VehicleParamsd& p, const Measurement& m, int i) {
 
 FrictionEstimator::FrictionEstimator(const VehicleParamsd& nominal,
                                      const FrictionEstimatorConfig& config)
-    : p_(nominal), config_(config) {
+    : p_(nominal), config_(config), min_tan_slip_(std::tan(config.min_slip_angle_rad)) {
   Reset();
 }
 
@@ -42,7 +42,7 @@ double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, doub
   // An axle (two tires), the mean of the two axles: the slip angles are summed below.
   const double c = p_.front_cornering_stiffness_N_per_rad + p_.rear_cornering_stiffness_N_per_rad;
   const double linear = c * (tan_front + tan_rear);
-  if (std::abs(tan_front) + std::abs(tan_rear) < 2.0 * std::tan(config_.min_slip_angle_rad)) {
+  if (std::abs(tan_front) + std::abs(tan_rear) < 2.0 * min_tan_slip_) {
     return nan;
   }
   if (force * linear <= 0.0) return nan;  // force against the slip angles: no tire explains it

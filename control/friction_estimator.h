@@ -69,6 +69,7 @@ class FrictionEstimator {
 
   VehicleParamsd p_;
   FrictionEstimatorConfig config_;
+  double min_tan_slip_;  // tan(config_.min_slip_angle_rad), once
   double mu_ = 1.0;
   double used_ = 0.0;
   double evidence_mu_ = 0.0;
