@@ -33,10 +33,11 @@ void FrictionEstimator::Reset() {
   used_ = 0.0;
   tan_front_ = tan_rear_ = 0.0;
   evidence_mu_ = std::numeric_limits<double>::quiet_NaN();
+  path_ = BisectionPath();
 }
 
 double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, double tan_rear,
-                                    double vx) const {
+                                    double vx) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double force = p_.mass_kg * m.ay_mps2;  // Fyf + Fyr: no yaw inertia, no yaw acceleration
   // An axle (two tires), the mean of the two axles: the slip angles are summed below.
@@ -73,7 +74,7 @@ double FrictionEstimator::LateralMu(const Measurement& m, double tan_front, doub
     tires.slips[i] = DugoffSlips(IsFront(i) ? tire_front : tire_rear, lambda[i],
                                  IsFront(i) ? tan_front : tan_rear, vx);
   }
-  return MuForLateralForce(tires, std::abs(force), config_.min_mu, config_.max_mu);
+  return MuForLateralForce(tires, std::abs(force), config_.min_mu, config_.max_mu, &path_);
 }
 
 double FrictionEstimator::Update(const Measurement& m, const FrictionEvidence& e, double dt_s) {

@@ -19,6 +19,7 @@
 #pragma once
 
 #include "control/controller.h"
+#include "control/mu_from_lateral_force.h"
 #include "model/first_order_filter.h"
 #include "model/vehicle_params.h"
 
@@ -65,7 +66,7 @@ class FrictionEstimator {
   double evidence_mu() const { return evidence_mu_; }
 
  private:
-  double LateralMu(const Measurement& m, double tan_front, double tan_rear, double vx) const;
+  double LateralMu(const Measurement& m, double tan_front, double tan_rear, double vx);
 
   VehicleParamsd p_;
   FrictionEstimatorConfig config_;
@@ -74,6 +75,7 @@ class FrictionEstimator {
   double used_ = 0.0;
   double evidence_mu_ = 0.0;
   double tan_front_ = 0.0, tan_rear_ = 0.0;  // lagged as the tires lag
+  BisectionPath path_;                       // the last inversion's, for the next (a cache)
   FirstOrderBlend track_, rise_, used_blend_;
 };
 

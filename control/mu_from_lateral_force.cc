@@ -99,7 +99,9 @@ double MuForLateralForceByBisection(const FourTireLateral& tires, double target_
   return 0.5 * (lo + hi);
 }
 
-double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi) {
+double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi,
+                         BisectionPath* memory) {
+  static_assert(BisectionPath::kMaxLevels == kMaxHalvings);
   PiecewiseForce f;
   if (!MakePiecewise(tires, &f)) return MuForLateralForceByBisection(tires, target_N, lo, hi);
   // The ends, decided as the bisection's tests decide them, unless the closed form is too near the
@@ -116,14 +118,36 @@ double MuForLateralForce(const FourTireLateral& tires, double target_N, double l
   // A midpoint nearer the root than the root's rounding error (about 1e-15 * target / slope, with
   // a thousandfold margin) is evaluated.
   const double doubt = 1e-9 + 1e-12 * target_N / slope;
-  for (int it = 0; it < kMaxHalvings && hi - lo > kNarrowEnough; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    double above = root - mid;  // > 0: the root lies above mid (exactly when mid < root)
-    if (std::abs(above) <= doubt) above = target_N - tires.Force(mid);
-    lo = above > 0.0 ? mid : lo;  // selects of a double, not branches: either side is as likely
-    hi = above > 0.0 ? hi : mid;
+  // > 0: the root lies above mid (exactly when mid < root), as the bisection's test would say.
+  const auto above = [&](double mid) {
+    const double side = root - mid;
+    return std::abs(side) <= doubt ? target_N - tires.Force(mid) : side;
+  };
+  BisectionPath scratch;
+  BisectionPath& path = memory != nullptr ? *memory : scratch;
+  int level = 0;
+  if (path.lo == lo && path.hi == hi) {  // the previous path, as far as the sides agree
+    while (level < path.levels && (above(path.mid[level]) > 0.0) == path.rose[level]) ++level;
+    if (level == path.levels) return path.answer;
+    lo = path.low_end[level];
+    hi = path.high_end[level];
+  } else {
+    path.lo = lo;
+    path.hi = hi;
   }
-  return 0.5 * (lo + hi);
+  for (; level < kMaxHalvings && hi - lo > kNarrowEnough; ++level) {
+    const double mid = 0.5 * (lo + hi);
+    const double side = above(mid);
+    path.low_end[level] = lo;
+    path.high_end[level] = hi;
+    path.mid[level] = mid;
+    path.rose[level] = side > 0.0;
+    lo = side > 0.0 ? mid : lo;  // selects of a double, not branches: either side is as likely
+    hi = side > 0.0 ? hi : mid;
+  }
+  path.levels = level;
+  path.answer = 0.5 * (lo + hi);
+  return path.answer;
 }
 
 }  // namespace yawlab

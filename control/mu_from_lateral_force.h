@@ -15,6 +15,13 @@
 // closed form. The ends and each halving are then decided from the closed form and that root; a
 // value too close to call is decided by evaluating F, as the bisection does. Tires pushing both
 // ways (|F| need not be monotonic): the bisection itself.
+//
+// Memory. The halvings are one dependent chain. Given the previous call's path (its brackets,
+// midpoints and sides, level by level), a call whose root lies on the same sides of the first
+// levels' midpoints follows the same path there: those levels are checked by comparisons that do
+// not depend on one another, and the chain resumes at the first level whose side differs. The
+// friction estimator's root moves little from one sample to the next. The answer is the same with
+// or without a memory.
 #pragma once
 
 #include <array>
@@ -30,7 +37,18 @@ struct FourTireLateral {
   double Force(double mu) const;
 };
 
-double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi);
+// The halvings of one call, for the next (see Memory above).
+struct BisectionPath {
+  static constexpr int kMaxLevels = 24;
+  double lo = 0.0, hi = -1.0;  // the bracket it started from (none yet)
+  int levels = 0;
+  double low_end[kMaxLevels], high_end[kMaxLevels], mid[kMaxLevels];  // before each halving
+  bool rose[kMaxLevels];  // the root lay above the midpoint: the low end rose to it
+  double answer = 0.0;
+};
+
+double MuForLateralForce(const FourTireLateral& tires, double target_N, double lo, double hi,
+                         BisectionPath* memory = nullptr);
 // That bisection itself: the definition, and the way where the tires push both ways.
 double MuForLateralForceByBisection(const FourTireLateral& tires, double target_N, double lo,
                                     double hi);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 
@@ -64,6 +65,32 @@ TEST(MuFromLateralForce, GivesTheBisectionsAnswerOnTies) {
           << "case " << n << ", target the force at mu = " << mu;
     }
   }
+}
+
+// With a memory of the previous call's path, as the friction estimator calls it: targets and
+// tires that drift from sample to sample (the path is reused for some levels), jump now and then
+// (it is not), and ties.
+TEST(MuFromLateralForce, WithAMemoryOfThePathGivesTheBisectionsAnswerToTheBit) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  BisectionPath memory;
+  FourTireLateral tires = RandomTires(rng, false);
+  double share = 0.5;  // of the force at mu = 1
+  int reused = 0;
+  for (int n = 0; n < 100000; ++n) {
+    if (n % 500 == 0) tires = RandomTires(rng, n % 1000 == 0);  // a jump, now and then mixed
+    for (double& load : tires.load_N) load *= 1.0 + 1e-4 * (unit(rng) - 0.5);
+    share = std::clamp(share + 1e-3 * (unit(rng) - 0.5), 0.02, 1.1);
+    double target = share * tires.Force(1.0);
+    if (n % 97 == 0) target = tires.Force(0.5 * (0.1 + 1.0));  // a tie at the first midpoint
+    const BisectionPath before = memory;
+    const double got = MuForLateralForce(tires, target, 0.1, 1.0, &memory);
+    const double expected = MuForLateralForceByBisection(tires, target, 0.1, 1.0);
+    ASSERT_TRUE(SameBits(got, expected)) << "case " << n << ": " << got << " against " << expected;
+    reused += before.levels >= 4 && memory.levels >= 4 &&
+              std::equal(before.rose, before.rose + 4, memory.rose);
+  }
+  EXPECT_GT(reused, 50000);  // most calls share their first levels with the previous one
 }
 
 TEST(MuFromLateralForce, TheAnswerBracketsTheTarget) {
