@@ -39,6 +39,9 @@ endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-fno-semantic-interposition)
+  # Each function and object in its own section, so that a link with --gc-sections (the static
+  # command, cli/CMakeLists.txt) drops what it does not reach.
+  add_compile_options(-ffunction-sections -fdata-sections)
 endif()
 
 include(GNUInstallDirs)

@@ -57,10 +57,11 @@ target_link_libraries(yawlab PRIVATE yawlab_commands_light)
 # run on threads), so it links none (tuning/CMakeLists.txt, YAWLAB_WITHOUT_MPI). Not with the
 # sanitizers, whose runtimes need a dynamic executable, nor with a compiler other than GCC: then
 # --as-needed keeps the shared libraries the light verbs do not call (Ceres's) unrecorded, so they
-# are not loaded either.
+# are not loaded either. --gc-sections drops the functions it never reaches: text 3.30 -> 2.64 MB,
+# 9 page faults fewer and 0.4 ms off the whole `yawlab simulate` (docs/model.md, "Speed").
 set_target_properties(yawlab PROPERTIES YAWLAB_WITHOUT_MPI ON)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND NOT YAWLAB_SANITIZE)
-  target_link_options(yawlab PRIVATE -static)
+  target_link_options(yawlab PRIVATE -static -Wl,--gc-sections)
 else()
   target_link_options(yawlab PRIVATE -Wl,--as-needed)
 endif()
