@@ -126,14 +126,12 @@ double MuForLateralForce(const FourTireLateral& tires, double target_N, double l
   BisectionPath scratch;
   BisectionPath& path = memory != nullptr ? *memory : scratch;
   int level = 0;
-  if (path.lo == lo && path.hi == hi) {  // the previous path, as far as the sides agree
+  if (path.levels > 0 && path.low_end[0] == lo && path.high_end[0] == hi) {
+    // The previous path, as far as the sides agree.
     while (level < path.levels && (above(path.mid[level]) > 0.0) == path.rose[level]) ++level;
     if (level == path.levels) return path.answer;
     lo = path.low_end[level];
     hi = path.high_end[level];
-  } else {
-    path.lo = lo;
-    path.hi = hi;
   }
   for (; level < kMaxHalvings && hi - lo > kNarrowEnough; ++level) {
     const double mid = 0.5 * (lo + hi);

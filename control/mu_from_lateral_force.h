@@ -40,8 +40,7 @@ struct FourTireLateral {
 // The halvings of one call, for the next (see Memory above).
 struct BisectionPath {
   static constexpr int kMaxLevels = 24;
-  double lo = 0.0, hi = -1.0;  // the bracket it started from (none yet)
-  int levels = 0;
+  int levels = 0;  // none yet; low_end[0], high_end[0] are the bracket it started from
   double low_end[kMaxLevels], high_end[kMaxLevels], mid[kMaxLevels];  // before each halving
   bool rose[kMaxLevels];  // the root lay above the midpoint: the low end rose to it
   double answer = 0.0;
