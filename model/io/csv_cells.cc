@@ -67,40 +67,46 @@ size_t FormatShort(double value, char* buffer) {
     n = 100000000u;
     ++exponent;
   }
-  char digits[kDigits];
-  digits[0] = static_cast<char>('0' + n / 100000000u);
-  n %= 100000000u;
-  for (int i = kDigits - 2; i > 0; i -= 2) {  // two at a time
-    std::memcpy(&digits[i], &kDigitPairs[2 * (n % 100)], 2);
-    n /= 100;
+  // The nine digits in fixed point: t / 2^57 = n / 10^8 to within n * 0.25 / 2^57 < 10^-8 / 5,
+  // so each multiplication by 100 brings the next two digits above the point exactly.
+  constexpr uint64_t kFraction = (uint64_t{1} << 57) - 1;
+  char digits[kMaxCsvNumberChars] = {};    // nine digits; the reads below run past them
+  uint64_t t = uint64_t{n} * 1441151881u;  // ceil(2^57 / 10^8)
+  digits[0] = static_cast<char>('0' + (t >> 57));
+  for (int i = 1; i < kDigits; i += 2) {
+    t = (t & kFraction) * 100;
+    std::memcpy(&digits[i], &kDigitPairs[2 * (t >> 57)], 2);
   }
-  int length = kDigits;  // %g drops the trailing zeros
-  while (length > 1 && digits[length - 1] == '0') --length;
+  // %g drops the trailing zeros: digits 1-8 as one little-endian word, a zero byte for each '0'.
+  static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__);
+  uint64_t word = 0;
+  std::memcpy(&word, &digits[1], sizeof word);
+  word ^= 0x3030303030303030u;
+  const int length = word == 0 ? 1 : kDigits - __builtin_clzll(word) / 8;
 
+  // The layouts copy whole words and then set the length: every byte they touch is within
+  // kMaxCsvNumberChars of `buffer` (at most 19 bytes).
   char* out = buffer;
   if (value < 0) *out++ = '-';
   if (exponent < -4 || exponent >= kDigits) {  // d.ddde+XX
-    *out++ = digits[0];
-    if (length > 1) {
-      *out++ = '.';
-      for (int i = 1; i < length; ++i) *out++ = digits[i];
-    }
+    out[0] = digits[0];
+    out[1] = '.';
+    std::memcpy(out + 2, &digits[1], 8);
+    out += length > 1 ? length + 1 : 1;
     *out++ = 'e';
     *out++ = exponent < 0 ? '-' : '+';
     const int e = exponent < 0 ? -exponent : exponent;  // at most 30 here
     *out++ = static_cast<char>('0' + e / 10);
     *out++ = static_cast<char>('0' + e % 10);
   } else if (exponent >= 0) {  // ddd.ddd: X + 1 digits before the point
-    for (int i = 0; i <= exponent; ++i) *out++ = i < length ? digits[i] : '0';
-    if (length > exponent + 1) {
-      *out++ = '.';
-      for (int i = exponent + 1; i < length; ++i) *out++ = digits[i];
-    }
+    std::memcpy(out, digits, 9);
+    out[exponent + 1] = '.';
+    std::memcpy(out + exponent + 2, &digits[exponent + 1], 8);
+    out += length > exponent + 1 ? length + 1 : exponent + 1;
   } else {  // 0.000ddd
-    *out++ = '0';
-    *out++ = '.';
-    for (int i = 0; i < -exponent - 1; ++i) *out++ = '0';
-    for (int i = 0; i < length; ++i) *out++ = digits[i];
+    std::memcpy(out, "0.000000", 8);
+    std::memcpy(out + 1 - exponent, digits, 9);
+    out += 1 - exponent + length;
   }
   return static_cast<size_t>(out - buffer);
 }
