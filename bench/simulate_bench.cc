@@ -186,21 +186,39 @@ int RunProcess(const std::vector<std::string>& args) {
   return WEXITSTATUS(status);
 }
 
+// The files of the run (Arg controller: 0 msmc_default, 1 msmc_paper_tuned) and an output folder
+// under /tmp (shm 0) or /dev/shm (shm 1); false if the folder cannot be made.
+struct SimulateCommand {
+  std::string dir, scenario, controller;
+  bool Make(const benchmark::State& state, int shm_arg, int controller_arg) {
+    dir = std::string(state.range(shm_arg) == 0 ? "/tmp" : "/dev/shm") + "/yawlab_bench_XXXXXX";
+    scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json";
+    controller = state.range(controller_arg) == 0 ? YAWLAB_DATA_DIR "/controllers/msmc_default.json"
+                                                  : YAWLAB_DATA_DIR
+                     "/controllers/msmc_paper_tuned.json";
+    return mkdtemp(dir.data()) != nullptr;
+  }
+  std::vector<std::string> Process() const {
+    return {YAWLAB_BINARY,  "simulate", "--scenario", scenario,
+            "--controller", controller, "--out",      dir + "/process"};
+  }
+  ~SimulateCommand() {
+    std::error_code ignored;
+    if (!dir.empty()) std::filesystem::remove_all(dir, ignored);
+  }
+};
+
 void BM_SimulateProcessVsInProcess(benchmark::State& state) {
-  std::string dir = std::string(state.range(0) == 0 ? "/tmp" : "/dev/shm") + "/yawlab_bench_XXXXXX";
-  if (mkdtemp(dir.data()) == nullptr) {
+  SimulateCommand command;
+  if (!command.Make(state, 0, 1)) {
     state.SkipWithError("cannot make an output folder");
     return;
   }
-  const std::string scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json";
-  const std::string controller = state.range(1) == 0
-                                     ? YAWLAB_DATA_DIR "/controllers/msmc_default.json"
-                                     : YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json";
+  const std::string& scenario = command.scenario;
+  const std::string& controller = command.controller;
   const std::vector<std::string> verb_args = {"--scenario", scenario, "--controller",
-                                              controller,   "--out",  dir + "/in_process"};
-  std::vector<std::string> process_args = {YAWLAB_BINARY, "simulate",      "--scenario",
-                                           scenario,      "--controller",  controller,
-                                           "--out",       dir + "/process"};
+                                              controller,   "--out",  command.dir + "/in_process"};
+  const std::vector<std::string> process_args = command.Process();
   NullBuffer null;
   double run_s = 0.0, in_process_s = 0.0, process_s = 0.0;
   for (auto _ : state) {
@@ -230,12 +248,38 @@ void BM_SimulateProcessVsInProcess(benchmark::State& state) {
   state.counters["in_process_ms"] = 1e3 * in_process_s / n;
   state.counters["process_over_run"] = process_s / run_s;
   state.counters["process_over_in_process"] = process_s / in_process_s;
-  std::error_code ignored;
-  std::filesystem::remove_all(dir, ignored);
 }
 BENCHMARK(BM_SimulateProcessVsInProcess)
     ->ArgNames({"shm", "controller"})
     ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+// The same command spawned again and again with nothing between (Arg controller as above, output
+// under /dev/shm): the process as a script that runs it repeatedly sees it, its code still in the
+// caches from the last run. BM_SimulateProcessVsInProcess spawns it right after the run in-process,
+// which reads about 0.3-0.5 ms more.
+void BM_SimulateProcessBackToBack(benchmark::State& state) {
+  SimulateCommand command;
+  if (!command.Make(state, 0, 1)) {
+    state.SkipWithError("cannot make an output folder");
+    return;
+  }
+  const std::vector<std::string> process_args = command.Process();
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    const int code = RunProcess(process_args);
+    state.SetIterationTime(Seconds(start));
+    if (code != 0) {
+      state.SkipWithError("yawlab simulate failed");
+      break;
+    }
+  }
+}
+BENCHMARK(BM_SimulateProcessBackToBack)
+    ->ArgNames({"shm", "controller"})
     ->Args({1, 0})
     ->Args({1, 1})
     ->UseManualTime()
