@@ -187,16 +187,18 @@ int RunProcess(const std::vector<std::string>& args) {
 }
 
 // The files of the run (Arg controller: 0 msmc_default, 1 msmc_paper_tuned) and an output folder
-// under /tmp (shm 0) or /dev/shm (shm 1); false if the folder cannot be made.
+// under /tmp (shm 0) or /dev/shm (shm 1), removed at the end; Make is false if it cannot be made.
 struct SimulateCommand {
-  std::string dir, scenario, controller;
+  std::string dir, scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json", controller;
+  bool made = false;
   bool Make(const benchmark::State& state, int shm_arg, int controller_arg) {
     dir = std::string(state.range(shm_arg) == 0 ? "/tmp" : "/dev/shm") + "/yawlab_bench_XXXXXX";
-    scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json";
-    controller = state.range(controller_arg) == 0 ? YAWLAB_DATA_DIR "/controllers/msmc_default.json"
-                                                  : YAWLAB_DATA_DIR
-                     "/controllers/msmc_paper_tuned.json";
-    return mkdtemp(dir.data()) != nullptr;
+    controller = YAWLAB_DATA_DIR "/controllers/msmc_default.json";
+    if (state.range(controller_arg) != 0) {
+      controller = YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json";
+    }
+    made = mkdtemp(dir.data()) != nullptr;
+    return made;
   }
   std::vector<std::string> Process() const {
     return {YAWLAB_BINARY,  "simulate", "--scenario", scenario,
@@ -204,7 +206,7 @@ struct SimulateCommand {
   }
   ~SimulateCommand() {
     std::error_code ignored;
-    if (!dir.empty()) std::filesystem::remove_all(dir, ignored);
+    if (made) std::filesystem::remove_all(dir, ignored);
   }
 };
 
@@ -258,9 +260,9 @@ BENCHMARK(BM_SimulateProcessVsInProcess)
     ->Unit(benchmark::kMillisecond);
 
 // The same command spawned again and again with nothing between (Arg controller as above, output
-// under /dev/shm): the process as a script that runs it repeatedly sees it, its code still in the
-// caches from the last run. BM_SimulateProcessVsInProcess spawns it right after the run in-process,
-// which reads about 0.3-0.5 ms more.
+// under /dev/shm), as a script that runs it repeatedly sees it. BM_SimulateProcessVsInProcess,
+// which spawns it right after running the same simulation in-process, reads 0.3-0.5 ms more
+// (docs/model.md, "Speed", has what else slows a spawn that follows other work).
 void BM_SimulateProcessBackToBack(benchmark::State& state) {
   SimulateCommand command;
   if (!command.Make(state, 0, 1)) {
