@@ -186,15 +186,16 @@ int RunProcess(const std::vector<std::string>& args) {
   return WEXITSTATUS(status);
 }
 
-// The files of the run (Arg controller: 0 msmc_default, 1 msmc_paper_tuned) and an output folder
-// under /tmp (shm 0) or /dev/shm (shm 1), removed at the end; Make is false if it cannot be made.
+// The files of the run and an output folder, from the Args {shm, controller}: the folder under /tmp
+// (shm 0) or /dev/shm (shm 1), removed at the end; controller 0 msmc_default, 1 msmc_paper_tuned.
+// Make is false if the folder cannot be made.
 struct SimulateCommand {
   std::string dir, scenario = YAWLAB_DATA_DIR "/scenarios/jturn_slippery.json", controller;
   bool made = false;
-  bool Make(const benchmark::State& state, int shm_arg, int controller_arg) {
-    dir = std::string(state.range(shm_arg) == 0 ? "/tmp" : "/dev/shm") + "/yawlab_bench_XXXXXX";
+  bool Make(const benchmark::State& state) {
+    dir = std::string(state.range(0) == 0 ? "/tmp" : "/dev/shm") + "/yawlab_bench_XXXXXX";
     controller = YAWLAB_DATA_DIR "/controllers/msmc_default.json";
-    if (state.range(controller_arg) != 0) {
+    if (state.range(1) != 0) {
       controller = YAWLAB_DATA_DIR "/controllers/msmc_paper_tuned.json";
     }
     made = mkdtemp(dir.data()) != nullptr;
@@ -212,7 +213,7 @@ struct SimulateCommand {
 
 void BM_SimulateProcessVsInProcess(benchmark::State& state) {
   SimulateCommand command;
-  if (!command.Make(state, 0, 1)) {
+  if (!command.Make(state)) {
     state.SkipWithError("cannot make an output folder");
     return;
   }
@@ -265,7 +266,7 @@ BENCHMARK(BM_SimulateProcessVsInProcess)
 // (docs/model.md, "Speed", has what else slows a spawn that follows other work).
 void BM_SimulateProcessBackToBack(benchmark::State& state) {
   SimulateCommand command;
-  if (!command.Make(state, 0, 1)) {
+  if (!command.Make(state)) {
     state.SkipWithError("cannot make an output folder");
     return;
   }
