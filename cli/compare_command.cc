@@ -55,7 +55,7 @@ int Compare(const std::vector<std::string>& argv) {
   }
   std::vector<ControllerSpec> controllers;
   for (const std::string& c : SplitList(args.Get("controllers", default_controllers))) {
-    controllers.push_back(LoadControllerSpec(c));
+    controllers.push_back(LoadControllerSpec(c, ProvenanceRead::kCheckOnly));
   }
   if (scenarios.empty() || controllers.empty()) {
     throw UsageError("need at least one scenario and one controller");

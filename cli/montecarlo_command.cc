@@ -64,7 +64,7 @@ int MonteCarlo(const std::vector<std::string>& argv) {
   options.plots = args.Plots(/*fallback=*/true);
   options.progress = !args.Flag("quiet");
   options.controller_file = args.Get("controller", data + "/controllers/msmc_default.json");
-  options.controller = LoadControllerSpec(options.controller_file);
+  options.controller = LoadControllerSpec(options.controller_file, ProvenanceRead::kCheckOnly);
   for (const std::string& f :
        SplitList(args.Get("scenarios", data + "/scenarios/jturn_slippery.json"))) {
     options.scenarios.push_back(LoadScenario(f));

@@ -15,7 +15,7 @@ SimulationRun LoadSimulationFiles(const std::string& scenario_file,
   if (vehicle_file) {
     run.scenario = WithVehicle(run.scenario, LoadVehicle(*vehicle_file), *vehicle_file);
   }
-  run.controller = LoadControllerSpec(controller_file);
+  run.controller = LoadControllerSpec(controller_file, ProvenanceRead::kCheckOnly);
   return run;
 }
 

@@ -50,7 +50,8 @@ int Verify(const std::vector<std::string>& argv) {
     return 0;
   }
   if (!args.Has("controller")) throw UsageError("--controller FILE is required");
-  const ControllerSpec spec = LoadControllerSpec(args.Get("controller", ""));
+  const ControllerSpec spec =
+      LoadControllerSpec(args.Get("controller", ""), ProvenanceRead::kCheckOnly);
   if (spec.type != "msmc") {
     throw UsageError("--controller: the gain bounds are those of the MSMC; '" + spec.name +
                      "' is of type '" + spec.type + "'");

@@ -2,7 +2,9 @@
 // controller file. The loader may reject it only with an InputError. A controller it accepts must
 // save (ControllerSpecToJson) to a file that loads back to the same controller (numbers equal to
 // 1e-12 relative: the degree-valued limits go through a unit conversion), and must construct
-// (MakeController). Anything else aborts.
+// (MakeController). Loaded with the provenance only checked (ProvenanceRead::kCheckOnly), the same
+// input must give the same error, or the same controller without its provenance. Anything else
+// aborts.
 
 #include <algorithm>
 #include <cmath>
@@ -61,13 +63,40 @@ void CheckLoaded(const ControllerSpec& spec) {
   if (MakeController(spec) == nullptr) fuzz::Die("MakeController returned nothing");
 }
 
+// Loads `path` keeping the provenance, and again only checking it; the two must agree.
+void LoadBothWays(const std::string& path) {
+  std::string checked_error;
+  nlohmann::json checked;
+  try {
+    checked = ControllerSpecToJson(LoadControllerSpec(path, ProvenanceRead::kCheckOnly));
+  } catch (const InputError& e) {
+    checked_error = e.what();
+  }
+  ControllerSpec kept;
+  try {
+    kept = LoadControllerSpec(path);
+  } catch (const InputError& e) {
+    if (checked_error != e.what()) {
+      fuzz::Die(std::string("the provenance-checking load says \"") + checked_error +
+                "\" where the full load says \"" + e.what() + "\"");
+    }
+    throw;
+  }
+  if (!checked_error.empty()) {
+    fuzz::Die("only the provenance-checking load rejects the file: " + checked_error);
+  }
+  nlohmann::json without = ControllerSpecToJson(kept);
+  without.erase("provenance");
+  if (checked != without) fuzz::Die("the provenance-checking load gives another controller");
+  CheckLoaded(kept);
+}
+
 }  // namespace
 }  // namespace yawlab
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = yawlab::fuzz::WorkDir() + "/controller.json";
   yawlab::fuzz::WriteFile(path, data, size);
-  yawlab::fuzz::ExpectOnlyInputErrors(
-      path, [&] { yawlab::CheckLoaded(yawlab::LoadControllerSpec(path)); });
+  yawlab::fuzz::ExpectOnlyInputErrors(path, [&] { yawlab::LoadBothWays(path); });
   return 0;
 }

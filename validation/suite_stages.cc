@@ -67,7 +67,7 @@ SuiteInputs LoadSuiteInputs(const SuiteOptions& options) {
     for (Scenario& s : in.paper) s = WithVehicle(s, vehicle, options.vehicle_file);
   }
   in.specs = {LoadControllerSpec("none")};
-  in.tested = LoadControllerSpec(options.controller);
+  in.tested = LoadControllerSpec(options.controller, ProvenanceRead::kCheckOnly);
   if (in.tested.type != "none") in.specs.push_back(in.tested);
   return in;
 }

@@ -363,10 +363,12 @@ std::string ControllerSpecProblem(const ControllerSpec& spec) {
   return "";
 }
 
-ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
+ControllerSpec LoadControllerSpec(const std::string& name_or_path, ProvenanceRead provenance) {
   ControllerSpec spec;
   if (name_or_path == "none") return spec;
-  nlohmann::json doc = ParseJsonFile(name_or_path);
+  std::vector<std::string> skimmed;
+  if (provenance == ProvenanceRead::kCheckOnly) skimmed.push_back("provenance");
+  nlohmann::json doc = ParseJsonFile(name_or_path, skimmed);
   JsonObjectReader r(doc, name_or_path);
   spec.file = name_or_path;
   spec.type = r.String("type", ControllerTypeNames());
@@ -381,7 +383,9 @@ ControllerSpec LoadControllerSpec(const std::string& name_or_path) {
   r.Finish();
   // Moved out of the document, which nothing reads any more: a copy would double the largest part
   // of a tuned controller's file in memory.
-  if (has_provenance) spec.provenance = std::move(doc["provenance"]);
+  if (has_provenance && provenance == ProvenanceRead::kKeep) {
+    spec.provenance = std::move(doc["provenance"]);
+  }
   return spec;
 }
 

@@ -84,8 +84,14 @@ std::vector<SpecField> NumericFields(ControllerSpec* spec);
 // (whose decision vector can cross those lines) both use it.
 std::string ControllerSpecProblem(const ControllerSpec& spec);
 
+// Whether a loaded spec keeps its file's provenance, for a caller that writes the spec back, or
+// only checks it (a JSON object), for one that runs the controller: the record of a tuned file is
+// most of its text, and building it took a fifth of a millisecond of each `yawlab simulate`.
+enum class ProvenanceRead { kKeep, kCheckOnly };
+
 // "none" (the uncontrolled car) or a path to a controller file.
-ControllerSpec LoadControllerSpec(const std::string& name_or_path);
+ControllerSpec LoadControllerSpec(const std::string& name_or_path,
+                                  ProvenanceRead provenance = ProvenanceRead::kKeep);
 nlohmann::json ControllerSpecToJson(const ControllerSpec& spec);
 // A fresh controller for one run (controllers keep state). "none" is the uncontrolled car; a type
 // that is not registered is std::invalid_argument.

@@ -57,11 +57,13 @@ std::string ParseErrorDetail(const std::string& what) {
 
 // Builds the document as nlohmann's parser does, and rejects a key repeated within one object (the
 // parser would keep the last one), naming the repeated key by its full path, and nesting deeper
-// than kMaxNesting. A SAX handler: the duplicate test is a lookup in the object being built.
+// than kMaxNesting. A SAX handler: the duplicate test is a lookup in the object being built, or,
+// inside a skimmed value (which is not built), in the keys seen so far of that object.
 class CheckedDomBuilder {
  public:
   static constexpr size_t kMaxNesting = 100;
-  explicit CheckedDomBuilder(const std::string& file) : file_(file) {}
+  CheckedDomBuilder(const std::string& file, const std::vector<std::string>& skimmed_keys)
+      : file_(file), skimmed_keys_(skimmed_keys) {}
   json Take() { return std::move(root_); }
 
   bool null() { return Add(nullptr); }
@@ -78,7 +80,12 @@ class CheckedDomBuilder {
   bool key(std::string& name) {
     Frame& top = frames_.back();
     top.key = std::move(name);
-    if (top.value->contains(top.key)) {
+    const bool repeated =
+        top.value != nullptr
+            ? top.value->contains(top.key)
+            : std::find(top.seen_keys.begin(), top.seen_keys.end(), top.key) != top.seen_keys.end();
+    if (!repeated && top.value == nullptr) top.seen_keys.push_back(top.key);
+    if (repeated) {
       throw InputError(file_ + ": duplicate key '" + Path() +
                        "' (a key may appear only once in an object)");
     }
@@ -91,12 +98,24 @@ class CheckedDomBuilder {
 
  private:
   struct Frame {
-    json* value;      // the object or array being read
+    json* value;      // the object or array being read; null inside a skimmed value
+    bool is_object;   // else an array
     std::string key;  // object: the key being read
     int index;        // array: the element being read
+    std::vector<std::string> seen_keys;  // a skimmed object: its keys so far
   };
 
-  // Puts a value where the innermost container expects it; returns it.
+  // Whether the value being read is that of a skimmed top-level key, or lies inside one.
+  bool Skimming() const {
+    if (frames_.empty()) return false;
+    const Frame& top = frames_.back();
+    if (top.value == nullptr) return true;
+    return frames_.size() == 1 && top.is_object &&
+           std::find(skimmed_keys_.begin(), skimmed_keys_.end(), top.key) != skimmed_keys_.end();
+  }
+
+  // Puts a value where the innermost container expects it; returns it (null inside a skimmed
+  // value, where nothing is stored).
   template <class Value>
   json* Place(Value&& value) {
     if (frames_.empty()) {
@@ -104,6 +123,10 @@ class CheckedDomBuilder {
       return &root_;
     }
     Frame& top = frames_.back();
+    if (top.value == nullptr) {
+      if (!top.is_object) ++top.index;
+      return nullptr;
+    }
     if (top.value->is_array()) {
       ++top.index;
       auto& array = top.value->get_ref<json::array_t&>();
@@ -126,8 +149,10 @@ class CheckedDomBuilder {
       throw InputError(file_ + ": invalid JSON: arrays and objects nested deeper than " +
                        std::to_string(kMaxNesting) + " levels");
     }
-    json* opened = Place(json(kind));
-    frames_.push_back(Frame{opened, "", -1});
+    // A skimmed container is stored empty at the top level; what it holds is checked, not stored.
+    const bool skimmed = Skimming();
+    json* placed = Place(json(kind));
+    frames_.push_back(Frame{skimmed ? nullptr : placed, kind == json::value_t::object, "", -1, {}});
     return true;
   }
   bool Close() {
@@ -139,7 +164,7 @@ class CheckedDomBuilder {
   std::string Path() const {
     std::string path;
     for (const Frame& frame : frames_) {
-      if (frame.value->is_object()) {
+      if (frame.is_object) {
         path += (path.empty() ? "" : ".") + frame.key;
       } else {
         path += "[" + std::to_string(frame.index) + "]";
@@ -149,6 +174,7 @@ class CheckedDomBuilder {
   }
 
   std::string file_;
+  const std::vector<std::string>& skimmed_keys_;
   json root_;
   std::vector<Frame> frames_;
 };
@@ -251,12 +277,13 @@ std::string HintFor(const std::string& text, size_t offset, size_t bytes_read) {
 
 }  // namespace
 
-nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file,
+                             const std::vector<std::string>& skimmed_keys) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
     throw InputError(file + ": empty file (expected a JSON object)");
   }
   try {
-    CheckedDomBuilder builder(file);
+    CheckedDomBuilder builder(file, skimmed_keys);
     json::sax_parse(text, &builder, json::input_format_t::json, /*strict=*/true,
                     /*ignore_comments=*/false);
     return builder.Take();
@@ -284,8 +311,9 @@ nlohmann::json ParseJsonText(const std::string& text, const std::string& file) {
   }
 }
 
-nlohmann::json ParseJsonFile(const std::string& path) {
-  return ParseJsonText(ReadInputFile(path), path);
+nlohmann::json ParseJsonFile(const std::string& path,
+                             const std::vector<std::string>& skimmed_keys) {
+  return ParseJsonText(ReadInputFile(path), path, skimmed_keys);
 }
 
 std::string NearestName(const std::string& name, const std::vector<std::string>& candidates) {

@@ -30,10 +30,14 @@ namespace yawlab {
 // Reads and parses a JSON file. Throws InputError naming the file for a missing or unreadable file,
 // an empty file, a truncated or otherwise invalid document (with line:column), a number too large
 // for a double, and a key repeated within one object (nlohmann would silently keep the last one).
-nlohmann::json ParseJsonFile(const std::string& path);
+// The value of a top-level key named in `skimmed_keys` is checked in full but not stored: an object
+// or array reads back empty, a scalar as itself (for a record the caller does not read).
+nlohmann::json ParseJsonFile(const std::string& path,
+                             const std::vector<std::string>& skimmed_keys = {});
 
 // Parses JSON text as if it were the content of `file` (for tests and embedded defaults).
-nlohmann::json ParseJsonText(const std::string& text, const std::string& file);
+nlohmann::json ParseJsonText(const std::string& text, const std::string& file,
+                             const std::vector<std::string>& skimmed_keys = {});
 
 // The candidate closest to `name` (optimal string alignment distance, a transposition counts one,
 // case ignored), or "" if none is close enough to be a plausible typo. A candidate that extends

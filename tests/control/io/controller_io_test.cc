@@ -59,9 +59,9 @@ std::string WriteFile(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string LoadError(const std::string& path) {
+std::string LoadError(const std::string& path, ProvenanceRead read = ProvenanceRead::kKeep) {
   try {
-    LoadControllerSpec(path);
+    LoadControllerSpec(path, read);
   } catch (const InputError& e) {
     return e.what();
   }
@@ -198,6 +198,33 @@ TEST(ControllerReset, FromTheVehicleFileIsTheSameAsFromTheScenarioThatNamesIt) {
     bool differs = false;
     for (size_t i = 0; i < a.size() && !differs; ++i) differs = c[i].afs_rad != a[i].afs_rad;
     EXPECT_TRUE(differs) << file;
+  }
+}
+
+// A command that only runs the controller checks the provenance without keeping it; what it runs
+// is the same controller, to every key written back.
+TEST(ControllerProvenance, CheckedOnlyLoadsTheSameControllerWithoutTheRecord) {
+  const std::string file = kData + "/controllers/msmc_default.json";
+  const ControllerSpec kept = LoadControllerSpec(file);
+  const ControllerSpec checked = LoadControllerSpec(file, ProvenanceRead::kCheckOnly);
+  ASSERT_TRUE(kept.provenance.is_object());
+  EXPECT_FALSE(kept.provenance.empty());
+  EXPECT_TRUE(checked.provenance.is_null());
+  nlohmann::json without = ControllerSpecToJson(kept);
+  without.erase("provenance");
+  EXPECT_EQ(ControllerSpecToJson(checked), without);
+
+  const std::string not_object =
+      WriteFile("provenance_array.json", R"({"type": "msmc", "provenance": [1, 2]})");
+  const std::string repeated = WriteFile(
+      "provenance_repeated.json", R"({"type": "msmc", "provenance": {"a": {"b": 1, "b": 2}}})");
+  for (const ProvenanceRead read : {ProvenanceRead::kKeep, ProvenanceRead::kCheckOnly}) {
+    const std::string not_object_message = LoadError(not_object, read);
+    EXPECT_NE(not_object_message.find("key 'provenance': expected an object"), std::string::npos)
+        << not_object_message;
+    const std::string repeated_message = LoadError(repeated, read);
+    EXPECT_NE(repeated_message.find("duplicate key 'provenance.a.b'"), std::string::npos)
+        << repeated_message;
   }
 }
 

@@ -125,6 +125,32 @@ TEST(ParseJsonTextTest, DuplicateKeyNamesItsPath) {
       ParseJsonText(R"({"a": {"x": 1}, "b": {"x": 1}, "c": [{"x": 1}, {"x": 2}]})", "f.json"));
 }
 
+TEST(ParseJsonTextTest, ASkimmedKeyIsCheckedButNotStored) {
+  const std::vector<std::string> skimmed = {"record"};
+  const json doc = ParseJsonText(
+      R"({"a": {"record": [1]}, "record": {"t": [{"x": 1}, {"y": [2, {"z": 3}]}]}, "n": 2})",
+      "f.json", skimmed);
+  EXPECT_EQ(doc["record"], json::object());         // read back empty, of its kind
+  EXPECT_EQ(doc["a"]["record"], json::array({1}));  // only a top-level key is skimmed
+  EXPECT_EQ(doc["n"], 2);
+  EXPECT_EQ(ParseJsonText(R"({"record": [1, 2]})", "f.json", skimmed)["record"], json::array());
+  EXPECT_EQ(ParseJsonText(R"({"record": 7})", "f.json", skimmed)["record"], 7);
+  // What is not stored is still checked: a repeated key (its path counts skimmed array elements),
+  // a repeated skimmed key itself, and the syntax.
+  EXPECT_TRUE(Contains(ErrorOf([&] {
+                         ParseJsonText(R"({"record": {"t": [{"x": 1}, {"x": 2, "x": 3}]}})",
+                                       "f.json", skimmed);
+                       }),
+                       "f.json: duplicate key 'record.t[1].x'"));
+  EXPECT_TRUE(Contains(
+      ErrorOf([&] { ParseJsonText(R"({"record": {}, "record": {}})", "f.json", skimmed); }),
+      "duplicate key 'record'"));
+  EXPECT_TRUE(
+      Contains(ErrorOf([&] { ParseJsonText("{\"record\": {\"t\": [1,]}}", "f.json", skimmed); }),
+               "f.json:1:"));
+  EXPECT_NO_THROW(ParseJsonText(R"({"record": {"x": 1, "y": {"x": 1}}})", "f.json", skimmed));
+}
+
 TEST(NearestNameTest, TyposTranspositionsAndUnitSuffixes) {
   const std::vector<std::string> keys = {"friction_coefficient", "right_side_factor", "type",
                                          "mass_kg", "duration_s"};
