@@ -267,6 +267,7 @@ ConeCheck CheckCones(const Track& track, const std::vector<TraceRow>& trace,
       for (int side = 0; side < 2; ++side) {
         const bool left = side == 0;
         const double excess = left ? s->left_y_m - corner[1] : corner[1] - s->right_y_m;
+        check.min_clearance_m = std::min(check.min_clearance_m, -excess);
         if (excess <= 0.0) continue;
         check.max_excess_m = std::max(check.max_excess_m, excess);
         for (size_t k = 0; k < track.cones.size(); ++k) {

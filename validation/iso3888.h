@@ -134,8 +134,11 @@ std::array<std::array<double, 2>, 4> BodyCorners(double x_m, double y_m, double 
 
 struct ConeCheck {
   int cones_hit = 0;
-  std::vector<int> hit_cones;    // indices into Track::cones, ascending
-  double max_excess_m = 0.0;     // the largest distance of a corner beyond a gated boundary
+  std::vector<int> hit_cones;  // indices into Track::cones, ascending
+  double max_excess_m = 0.0;   // the largest distance of a corner beyond a gated boundary
+  // The smallest distance of a corner inside a gated boundary (< 0: beyond it, by max_excess_m);
+  // infinite when no corner was in a gated section.
+  double min_clearance_m = INFINITY;
   double first_hit_x_m = NAN;    // the corner's x at the first hit
   bool reached_end = false;      // the rear of the body passed the track's end
   double reached_end_t_s = NAN;  // the first trace sample at which it had

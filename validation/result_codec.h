@@ -126,6 +126,7 @@ void Fields(Io& io, R& r) {
   io(r.cones.cones_hit);
   io(r.cones.hit_cones);
   io(r.cones.max_excess_m);
+  io(r.cones.min_clearance_m);
   io(r.cones.first_hit_x_m);
   io(r.cones.reached_end);
   io(r.cones.reached_end_t_s);

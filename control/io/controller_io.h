@@ -85,8 +85,8 @@ std::vector<SpecField> NumericFields(ControllerSpec* spec);
 std::string ControllerSpecProblem(const ControllerSpec& spec);
 
 // Whether a loaded spec keeps its file's provenance, for a caller that writes the spec back, or
-// only checks it (a JSON object), for one that runs the controller: the record of a tuned file is
-// most of its text, and building it took a fifth of a millisecond of each `yawlab simulate`.
+// only checks it (valid JSON, an object) without building it, for one that runs the controller
+// (docs/model.md, "Speed": the record is most of a tuned file).
 enum class ProvenanceRead { kKeep, kCheckOnly };
 
 // "none" (the uncontrolled car) or a path to a controller file.

@@ -80,11 +80,14 @@ class CheckedDomBuilder {
   bool key(std::string& name) {
     Frame& top = frames_.back();
     top.key = std::move(name);
-    const bool repeated =
-        top.value != nullptr
-            ? top.value->contains(top.key)
-            : std::find(top.seen_keys.begin(), top.seen_keys.end(), top.key) != top.seen_keys.end();
-    if (!repeated && top.value == nullptr) top.seen_keys.push_back(top.key);
+    bool repeated = false;
+    if (top.value != nullptr) {
+      repeated = top.value->contains(top.key);
+    } else {  // a skimmed object keeps only its keys
+      repeated =
+          std::find(top.seen_keys.begin(), top.seen_keys.end(), top.key) != top.seen_keys.end();
+      top.seen_keys.push_back(top.key);
+    }
     if (repeated) {
       throw InputError(file_ + ": duplicate key '" + Path() +
                        "' (a key may appear only once in an object)");

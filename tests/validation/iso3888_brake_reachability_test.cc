@@ -58,9 +58,6 @@ const ControllerTypeRegistration kBrakeSchedule("brake_schedule_probe", BrakeSch
 struct Case {
   Scenario base;
   LaneChangeConfig config;  // the suite's: the LQ preview driver on the smoothest line
-  Track track;
-  VehicleParamsd plant;
-  BodyGeometry body;
 };
 
 Case MuPoint6() {
@@ -68,10 +65,6 @@ Case MuPoint6() {
   c.base = LoadScenario(std::string(YAWLAB_DATA_DIR) + "/scenarios/standard/base_80kmh_mu1.json");
   c.base.friction = FrictionMap();
   c.base.friction.mu = 0.6;
-  c.plant = c.base.Plant();
-  c.body = DefaultBody(c.plant);
-  c.track = MakeIso3888Track(Iso3888Part::kDoubleLaneChange, c.body.width_m, c.config.run_up_m,
-                             c.config.convention);
   return c;
 }
 
@@ -84,18 +77,9 @@ ControllerSpec Schedule(const std::vector<double>& knots) {
 
 // The smallest distance of a body corner inside a gate's boundaries over the run (m; < 0: beyond
 // one), 1 m less if the car did not pass the end or spun.
-double Clearance(const Case& c, const LaneChangeRun& run) {
-  double smallest = 1e9;
-  for (const TraceRow& row : run.trace) {
-    for (const auto& corner : BodyCorners(row.x_m, row.y_m, row.psi_rad, c.plant, c.body)) {
-      for (const TrackSection& s : c.track.sections) {
-        if (!s.gated || corner[0] < s.start_x_m || corner[0] > s.end_x_m()) continue;
-        smallest = std::min({smallest, corner[1] - s.left_y_m, s.right_y_m - corner[1]});
-      }
-    }
-  }
-  if (!run.cones.reached_end || run.spun_before_end) smallest -= 1.0;
-  return smallest;
+double Clearance(const LaneChangeRun& run) {
+  const bool completed = run.cones.reached_end && !run.spun_before_end;
+  return run.cones.min_clearance_m - (completed ? 0.0 : 1.0);
 }
 
 LaneChangeRun RunAt(const Case& c, const std::vector<double>& knots, double speed_kmh) {
@@ -124,7 +108,7 @@ TEST(Iso3888BrakeReachability, BrakesAloneLetTheSuitesDriverPassMuPoint6At84KmH)
   opt.set_max_objective(
       [](const std::vector<double>& x, std::vector<double>&, void* data) {
         const Case& cc = *static_cast<const Case*>(data);
-        return Clearance(cc, RunAt(cc, x, 84.0));
+        return Clearance(RunAt(cc, x, 84.0));
       },
       &c);
   double best = 0.0;
@@ -137,7 +121,7 @@ TEST(Iso3888BrakeReachability, BrakesAloneLetTheSuitesDriverPassMuPoint6At84KmH)
   // The harness's own verdict on the schedule found: every cone standing, the end passed, no spin.
   const LaneChangeRun braked = RunAt(c, knots, 84.0);
   EXPECT_TRUE(braked.passed) << "cones hit " << braked.cones.cones_hit;
-  EXPECT_GE(Clearance(c, braked), 0.010);
+  EXPECT_GE(Clearance(braked), 0.010);
   EXPECT_EQ(braked.status, RunStatus::kCompleted);
   // Modest brakes: the largest torque is well inside the actuator, and the speed holder keeps the
   // entry speed (the run is at 84 km/h, not slowed into a pass).
@@ -150,7 +134,7 @@ TEST(Iso3888BrakeReachability, BrakesAloneLetTheSuitesDriverPassMuPoint6At84KmH)
   std::printf(
       "schedule after %d evaluations: clearance %.4f m (bare car %.4f m), largest brake "
       "torque %.0f N*m, exit speed %.1f km/h\n",
-      opt.get_numevals(), Clearance(c, braked), Clearance(c, bare), largest, braked.exit_speed_kmh);
+      opt.get_numevals(), Clearance(braked), Clearance(bare), largest, braked.exit_speed_kmh);
   EXPECT_NEAR(braked.measured_entry_speed_kmh, 84.0, 0.5);
   EXPECT_GT(braked.exit_speed_kmh, 80.0);
 }
