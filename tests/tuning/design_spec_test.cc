@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 
 #include "model/io/errors.h"
@@ -67,6 +69,25 @@ TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   EXPECT_TRUE(s.requirements.iso7401_gain_of_neutral_steer);
   EXPECT_EQ(s.search.global_algorithm, "GN_ISRES");
   EXPECT_EQ(s.search.local_algorithm, "LN_BOBYQA");
+}
+
+// Every design problem the repository ships loads: its variables name controller keys of its start
+// controller, within bounds, and its scenarios, tests and requirements agree. A spec broken by a
+// renamed key would otherwise wait for a user to run it.
+TEST(DesignSpec, EveryShippedSpecLoads) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(kData + "/tune")) {
+    if (entry.path().extension() == ".json") files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 5u);  // standards, its AFS and preview-driver variants, the two alones
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    DesignSpec s;
+    ASSERT_NO_THROW(s = LoadDesignSpec(file, kData));
+    EXPECT_FALSE(s.variables.empty());
+    EXPECT_FALSE(s.name.empty());
+  }
 }
 
 TEST(DesignSpec, TheIso3888MarginIsOneNumberOrOnePerPart) {
