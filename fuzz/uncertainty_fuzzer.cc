@@ -34,6 +34,9 @@ void CheckLoaded(const UncertaintySet& set) {
   if (!(offsets.first <= offsets.second)) fuzz::Die("empty friction offset range");
   for (const UncertaintyCorner& corner : set.corners) {
     const Scenario scenario = ApplyCorner(BaseScenario(), corner);
+    if (corner.scenario_plant && scenario.plant_factors != BaseScenario().plant_factors) {
+      fuzz::Die("a corner with \"plant_factors\": \"scenario\" changed the scenario's factors");
+    }
     scenario.Plant().Visit([&](const char* name, const double& value, const FieldInfo&) {
       if (!std::isfinite(value)) fuzz::Die(std::string("non-finite plant field ") + name);
     });

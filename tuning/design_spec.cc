@@ -209,13 +209,26 @@ void ReadRequirements(JsonObjectReader& r, DesignSpec* spec_out) {
       std::vector<std::pair<std::string, double>>* list;
       double max;
       const char* unit;
+      bool as_shipped;  // read on the corner that is the scenario as shipped
     };
     for (const PerScenario& l :
-         {PerScenario{"peak_beta_rad", &req.peak_beta_rad, 3.2, "rad"},
-          PerScenario{"peak_beta_rad_nominal_plant", &req.peak_beta_rad_nominal_plant, 3.2, "rad"},
+         {PerScenario{"peak_beta_rad", &req.peak_beta_rad, 3.2, "rad", false},
+          PerScenario{"peak_beta_rad_nominal_plant", &req.peak_beta_rad_nominal_plant, 3.2, "rad",
+                      false},
           PerScenario{"yaw_rate_rms_radps_nominal_plant", &req.yaw_rate_rms_radps_nominal_plant,
-                      10.0, "rad/s"}}) {
+                      10.0, "rad/s", false},
+          PerScenario{"peak_beta_rad_as_shipped", &req.peak_beta_rad_as_shipped, 3.2, "rad", true},
+          PerScenario{"yaw_rate_rms_radps_as_shipped", &req.yaw_rate_rms_radps_as_shipped, 10.0,
+                      "rad/s", true}}) {
       if (!q.Has(l.section)) continue;
+      const std::vector<UncertaintyCorner>& corners = spec.uncertainty.corners;
+      if (l.as_shipped && !corners.empty() &&
+          std::none_of(corners.begin(), corners.end(),
+                       [](const UncertaintyCorner& c) { return c.AsShipped(); })) {
+        q.Fail(l.section, "needs a corner of the uncertainty set (" + spec.uncertainty.file +
+                              ") with \"plant_factors\": \"scenario\" and no friction offset: the "
+                              "scenarios as shipped");
+      }
       JsonObjectReader pb = q.Object(l.section);
       for (const std::string& key : pb.Keys()) {
         check_name(pb, key, key);

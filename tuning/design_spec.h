@@ -40,6 +40,10 @@
 //                          plant factors, so that is the nominal plant (none such: every corner)
 //                        yaw_rate_rms_radps_nominal_plant: {scenario name: limit}, the RMS of the
 //                          yaw rate's error from the scenario's reference (rad/s), on that corner
+//                        peak_beta_rad_as_shipped, yaw_rate_rms_radps_as_shipped: the same, on the
+//                          scenario as shipped: the corner with "plant_factors": "scenario" and no
+//                          friction offset (tuning/uncertainty.h), which the uncertainty set must
+//                          hold (without an uncertainty set every run is the scenario as shipped)
 //                        iso7401_yaw_gain_of: "uncontrolled" (default) or "neutral_steer": what
 //                          the floor below is a fraction of; a neutral-steer car's gain is
 //                          vx/(l*i_s) at the test speed (the nominal vehicle's wheelbase and
@@ -84,6 +88,8 @@ struct DesignRequirements {
   std::vector<std::pair<std::string, double>> peak_beta_rad;  // in key order
   std::vector<std::pair<std::string, double>> peak_beta_rad_nominal_plant;
   std::vector<std::pair<std::string, double>> yaw_rate_rms_radps_nominal_plant;
+  std::vector<std::pair<std::string, double>> peak_beta_rad_as_shipped;
+  std::vector<std::pair<std::string, double>> yaw_rate_rms_radps_as_shipped;
   bool has_iso7401_gain_floor = false;
   double iso7401_yaw_gain_floor = 0.0;
   bool iso7401_gain_of_neutral_steer = false;  // iso7401_yaw_gain_of: "neutral_steer"

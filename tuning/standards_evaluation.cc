@@ -155,6 +155,7 @@ size_t StandardsEvaluator::RequirementCount() const {
   return (q.fmvss126_compliant ? 1 : 0) + (q.has_iso3888_margin ? spec_.iso3888.size() : 0) +
          q.no_spin.size() + (q.has_max_wheel_lock ? 1 : 0) + q.peak_beta_rad.size() +
          q.peak_beta_rad_nominal_plant.size() + q.yaw_rate_rms_radps_nominal_plant.size() +
+         q.peak_beta_rad_as_shipped.size() + q.yaw_rate_rms_radps_as_shipped.size() +
          (q.has_iso7401_gain_floor ? 1 : 0);
 }
 
@@ -372,13 +373,22 @@ void StandardsEvaluator::ScenarioRequirements(const StandardsFigures& f,
   const size_t n_corners = std::max<size_t>(1, spec_.uncertainty.corners.size());
   // The corner without factors or friction offset: corners replace the scenario's plant factors,
   // so it is the nominal plant (none such: n_corners, every corner).
-  size_t shipped = n_corners;
+  size_t nominal = n_corners;
   for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
     const UncertaintyCorner& k = spec_.uncertainty.corners[c];
-    bool plain = k.friction_offset == 0.0;
+    bool plain = !k.scenario_plant && k.friction_offset == 0.0;
     for (const auto& [field, factor] : k.plant_factors) plain = plain && factor == 1.0;
     if (plain) {
-      shipped = c;
+      nominal = c;
+      break;
+    }
+  }
+  // The corner that is the scenario as shipped; without corners, the one run of each scenario
+  // (the spec loader refuses an `_as_shipped` requirement on a set without such a corner).
+  size_t as_shipped = 0;
+  for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
+    if (spec_.uncertainty.corners[c].AsShipped()) {
+      as_shipped = c;
       break;
     }
   }
@@ -438,27 +448,38 @@ void StandardsEvaluator::ScenarioRequirements(const StandardsFigures& f,
     AddRequirement(r, false, out);
   }
   const std::string nominal_detail =
-      shipped < n_corners ? "the nominal plant (the corner without factors or offset)"
+      nominal < n_corners ? "the nominal plant (the corner without factors or offset)"
                           : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
-  struct NominalLimit {
+  const std::string shipped_detail =
+      spec_.uncertainty.corners.empty()
+          ? std::string("the scenario as shipped (no uncertainty set)")
+          : "the scenario as shipped (corner '" + spec_.uncertainty.corners[as_shipped].name + "')";
+  struct OneCornerLimit {
     const char* prefix;
     const char* unit;
     const std::vector<std::pair<std::string, double>>& limits;
     const std::vector<double>& per_run;
+    size_t corner;
+    const std::string& detail;
   };
-  for (const NominalLimit& l :
-       {NominalLimit{"peak_beta_rad_nominal_plant.", "rad", q.peak_beta_rad_nominal_plant,
-                     f.cost.peak_beta_rad},
-        NominalLimit{"yaw_rate_rms_radps_nominal_plant.", "rad/s",
-                     q.yaw_rate_rms_radps_nominal_plant, f.cost.yaw_rate_rms_error_radps}}) {
+  for (const OneCornerLimit& l :
+       {OneCornerLimit{"peak_beta_rad_nominal_plant.", "rad", q.peak_beta_rad_nominal_plant,
+                       f.cost.peak_beta_rad, nominal, nominal_detail},
+        OneCornerLimit{"yaw_rate_rms_radps_nominal_plant.", "rad/s",
+                       q.yaw_rate_rms_radps_nominal_plant, f.cost.yaw_rate_rms_error_radps, nominal,
+                       nominal_detail},
+        OneCornerLimit{"peak_beta_rad_as_shipped.", "rad", q.peak_beta_rad_as_shipped,
+                       f.cost.peak_beta_rad, as_shipped, shipped_detail},
+        OneCornerLimit{"yaw_rate_rms_radps_as_shipped.", "rad/s", q.yaw_rate_rms_radps_as_shipped,
+                       f.cost.yaw_rate_rms_error_radps, as_shipped, shipped_detail}}) {
     for (const auto& [name, limit] : l.limits) {
       RequirementResult r;
       r.name = l.prefix + name;
       r.unit = l.unit;
-      r.value = scenario_max(name, l.per_run, shipped);
+      r.value = scenario_max(name, l.per_run, l.corner);
       r.limit = limit;
       r.constraint = (r.value - r.limit) / r.limit;
-      r.detail = nominal_detail;
+      r.detail = l.detail;
       AddRequirement(r, false, out);
     }
   }

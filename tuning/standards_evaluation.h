@@ -2,9 +2,11 @@
 // `yawlab tune --spec`: the cost terms of the scenarios on every uncertainty corner (the
 // objective, tuning/cost.h; 0 with no scenarios), and each requirement the spec names, in the
 // order fmvss126_compliant, iso3888_<part>_mu<mu>, no_spin.<scenario>, max_wheel_lock_s,
-// peak_beta_rad[_nominal_plant].<scenario>, iso7401_yaw_gain, with its value, limit, margin (its
-// own unit, >= 0 met) and normalised constraint (<= 0 met). Definitions of every value, limit
-// and constraint: docs/tuning-to-standards.md, "Requirements".
+// peak_beta_rad[_nominal_plant].<scenario>, yaw_rate_rms_radps_nominal_plant.<scenario>,
+// peak_beta_rad_as_shipped.<scenario>, yaw_rate_rms_radps_as_shipped.<scenario>,
+// iso7401_yaw_gain, with its value, limit, margin (its own unit, >= 0 met) and normalised
+// constraint (<= 0 met). Definitions of every value, limit and constraint:
+// docs/tuning-to-standards.md, "Requirements".
 //
 // Prepare computes the uncontrolled car's figures once, on the same base scenario (so on the
 // same vehicle). Verify / EvaluateFull run everything (the SIS and the whole sine-with-dwell

@@ -15,6 +15,7 @@ std::map<std::string, std::pair<double, double>> UncertaintySet::FactorRanges() 
   }
   for (auto& [field, range] : ranges) {
     for (const UncertaintyCorner& c : corners) {
+      if (c.scenario_plant) continue;
       const auto it = c.plant_factors.find(field);
       const double f = it == c.plant_factors.end() ? 1.0 : it->second;
       range.first = std::min(range.first, f);
@@ -48,7 +49,10 @@ UncertaintySet LoadUncertaintySet(const std::string& path, bool require_corners)
   for (JsonObjectReader& c : corners) {
     UncertaintyCorner corner;
     corner.name = c.String("name");
-    if (c.Has("plant_factors")) {
+    if (c.Has("plant_factors") && c.Get("plant_factors").is_string()) {
+      c.String("plant_factors", {"scenario"});
+      corner.scenario_plant = true;
+    } else if (c.Has("plant_factors")) {
       JsonObjectReader factors = c.Object("plant_factors");
       for (const std::string& key : factors.Keys()) {
         if (std::find(fields.begin(), fields.end(), key) == fields.end()) {
@@ -83,7 +87,7 @@ UncertaintySet NominalOnly() {
 
 Scenario ApplyCorner(const Scenario& scenario, const UncertaintyCorner& corner) {
   Scenario s = scenario;
-  s.plant_factors = corner.plant_factors;
+  if (!corner.scenario_plant) s.plant_factors = corner.plant_factors;
   s.name = scenario.name + "@" + corner.name;
   CheckVehicle(s.Plant(), corner.file.empty() ? scenario.source_file : corner.file,
                "corners[" + std::to_string(corner.index) + "].plant_factors",

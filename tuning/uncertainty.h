@@ -8,6 +8,9 @@
 //                ...]}
 // A corner replaces the scenario's own plant_factors (it defines the plant relative to the
 // nominal vehicle) and adds friction_offset to every friction value of the road (floored at 0.05).
+// "plant_factors": "scenario" keeps the scenario's own factors instead: with no friction offset,
+// that corner is each scenario as shipped (the `_as_shipped` requirements of a design spec read
+// it). Its factors are the scenarios', so FactorRanges leaves it out.
 // The shipped default (docs/tuning.md, "Uncertainty sets"): the nominal plant and the corners +10 %
 // mass, +15 % yaw inertia, -15 % tire stiffness, each at the scenario's mu and at mu - 0.1: eight
 // corners. A file may also (or instead) hold "distributions" (tuning/distributions.h): what `yawlab
@@ -26,7 +29,10 @@ namespace yawlab {
 struct UncertaintyCorner {
   std::string name;
   std::map<std::string, double> plant_factors;
+  bool scenario_plant = false;  // "plant_factors": "scenario": the scenario's own factors kept
   double friction_offset = 0.0;
+  // The scenario exactly as shipped: its own plant and road.
+  bool AsShipped() const { return scenario_plant && friction_offset == 0.0; }
   std::string file;  // the uncertainty file it came from, for messages
   size_t index = 0;  // its place in "corners"
 };
@@ -38,7 +44,8 @@ struct UncertaintySet {
   std::vector<UncertaintyCorner> corners;
   std::vector<UncertaintyDistribution> distributions;
   // The box the corners span: per vehicle field the smallest and largest factor (1 where a corner
-  // leaves the field alone), and the friction offsets.
+  // leaves the field alone; corners that keep the scenario's plant are left out), and the friction
+  // offsets.
   std::map<std::string, std::pair<double, double>> FactorRanges() const;
   std::pair<double, double> FrictionOffsetRange() const;
 };

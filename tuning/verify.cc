@@ -428,7 +428,9 @@ struct CornerList {
 };
 
 VehicleParamsd CornerPlant(const Scenario& s, const CornerList& list, size_t k) {
-  return list.own_plant ? s.Plant() : ApplyFactors(s.vehicle, list.corners[k].plant_factors);
+  return list.own_plant || list.corners[k].scenario_plant
+             ? s.Plant()
+             : ApplyFactors(s.vehicle, list.corners[k].plant_factors);
 }
 
 void EvaluateSamples(Context* c, const std::vector<Scenario>& scenarios, const CornerList& list) {

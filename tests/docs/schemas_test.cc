@@ -306,10 +306,14 @@ Json ControllerSchema() {
 }
 
 Json UncertaintySchema() {
-  Json corner = Object({{"name", String()},
-                        {"plant_factors", PlantFactors()},
-                        {"friction_offset", Number(-1, 1, "", "added to every mu")}},
-                       {"name"});
+  Json corner = Object(
+      {{"name", String()},
+       {"plant_factors",
+        {{"oneOf",
+          {PlantFactors(),
+           {{"const", "scenario"}, {"description", "keep each scenario's own plant factors"}}}}}},
+       {"friction_offset", Number(-1, 1, "", "added to every mu")}},
+      {"name"});
   Json keys = ArrayOf(
       {{"type", "string"},
        {"pattern",
@@ -381,6 +385,9 @@ Json DesignSpecSchema() {
   const Json limits = {{"type", "object"},
                        {"additionalProperties", Number(1e-6, 3.2, "rad")},
                        {"description", "scenario name: limit"}};
+  const Json rms_limits = {{"type", "object"},
+                           {"additionalProperties", Number(1e-6, 10, "rad/s")},
+                           {"description", "scenario name: limit"}};
   Json requirements =
       Object({{"fmvss126_compliant", Boolean()},
               {"iso3888_margin_kmh",
@@ -391,10 +398,9 @@ Json DesignSpecSchema() {
               {"max_wheel_lock_s", Number(0.001, 100, "s")},
               {"peak_beta_rad", limits},
               {"peak_beta_rad_nominal_plant", limits},
-              {"yaw_rate_rms_radps_nominal_plant",
-               {{"type", "object"},
-                {"additionalProperties", Number(1e-6, 10, "rad/s")},
-                {"description", "scenario name: limit"}}},
+              {"yaw_rate_rms_radps_nominal_plant", rms_limits},
+              {"peak_beta_rad_as_shipped", limits},
+              {"yaw_rate_rms_radps_as_shipped", rms_limits},
               {"iso7401_yaw_gain_floor", Number(0, 10, "")},
               {"iso7401_yaw_gain_of", Enum({"uncontrolled", "neutral_steer"})}});
   Json search = Object({{"algorithm", String("GLOBAL or GLOBAL+LOCAL (NLopt names)")},

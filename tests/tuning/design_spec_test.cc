@@ -169,6 +169,53 @@ TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
   }
 }
 
+// An `_as_shipped` requirement reads the corner that keeps the scenario's plant: a set without one
+// is an error naming the requirement; without any set, every run is the scenario as shipped.
+TEST(DesignSpec, AnAsShippedRequirementNeedsTheScenarioAsShipped) {
+  nlohmann::json j = TinySpec();
+  j["requirements"]["yaw_rate_rms_radps_as_shipped"] = {{"jturn_slippery", 0.01}};
+  EXPECT_EQ(LoadError("shipped_none", j), "");
+  j["evaluation"]["uncertainty"] = kData + "/uncertainty/paper_corners.json";
+  const std::string message = LoadError("shipped_missing", j);
+  EXPECT_NE(message.find("'requirements.yaw_rate_rms_radps_as_shipped'"), std::string::npos)
+      << message;
+  EXPECT_NE(message.find("\"plant_factors\": \"scenario\""), std::string::npos) << message;
+  j["evaluation"]["uncertainty"] = kData + "/uncertainty/paper_corners_and_shipped.json";
+  EXPECT_EQ(LoadError("shipped_present", j), "");
+}
+
+// The as-shipped corner's figures are those of the scenario run with no uncertainty set (its own
+// plant), and differ from the nominal plant's: jturn_slippery is shipped with +10 % mass, +15 %
+// yaw inertia and -15 % tires.
+TEST(StandardsEvaluation, TheAsShippedRequirementsReadTheScenarioAsShipped) {
+  nlohmann::json j = TinySpec();
+  j["evaluation"].erase("standard_tests");
+  j["requirements"] = {{"peak_beta_rad_as_shipped", {{"jturn_slippery", 0.2}}},
+                       {"yaw_rate_rms_radps_as_shipped", {{"jturn_slippery", 0.05}}},
+                       {"yaw_rate_rms_radps_nominal_plant", {{"jturn_slippery", 0.05}}}};
+  const auto figures = [&](const std::string& name, const nlohmann::json& spec_json) {
+    const DesignSpec spec = LoadDesignSpec(Write(name, spec_json), kData);
+    return StandardsEvaluator(spec, 2).EvaluateFull(LoadControllerSpec(spec.start_controller));
+  };
+  const StandardsFigures alone = figures("shipped_alone", j);
+  j["evaluation"]["uncertainty"] = kData + "/uncertainty/paper_corners_and_shipped.json";
+  const StandardsFigures nine = figures("shipped_nine", j);
+  const auto value = [](const StandardsFigures& f, const std::string& name) {
+    for (const RequirementResult& r : f.requirements) {
+      if (r.name == name) return r;
+    }
+    ADD_FAILURE() << "no requirement " << name;
+    return RequirementResult();
+  };
+  for (const char* name : {"peak_beta_rad_as_shipped.jturn_slippery",
+                           "yaw_rate_rms_radps_as_shipped.jturn_slippery"}) {
+    EXPECT_EQ(value(nine, name).value, value(alone, name).value) << name;
+    EXPECT_NE(value(nine, name).detail.find("'as_shipped'"), std::string::npos) << name;
+  }
+  EXPECT_NE(value(nine, "yaw_rate_rms_radps_as_shipped.jturn_slippery").value,
+            value(nine, "yaw_rate_rms_radps_nominal_plant.jturn_slippery").value);
+}
+
 TEST(StandardsEvaluation, ReturnsTheSpecsRequirementsInOrderWithConsistentMargins) {
   const DesignSpec spec = LoadDesignSpec(Write("eval", TinySpec()), kData);
   StandardsEvaluator evaluator(spec, 2);
