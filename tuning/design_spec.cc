@@ -221,10 +221,8 @@ void ReadRequirements(JsonObjectReader& r, DesignSpec* spec_out) {
           PerScenario{"yaw_rate_rms_radps_as_shipped", &req.yaw_rate_rms_radps_as_shipped, 10.0,
                       "rad/s", true}}) {
       if (!q.Has(l.section)) continue;
-      const std::vector<UncertaintyCorner>& corners = spec.uncertainty.corners;
-      if (l.as_shipped && !corners.empty() &&
-          std::none_of(corners.begin(), corners.end(),
-                       [](const UncertaintyCorner& c) { return c.AsShipped(); })) {
+      const UncertaintySet& set = spec.uncertainty;
+      if (l.as_shipped && !set.corners.empty() && set.AsShippedCorner() == set.corners.size()) {
         q.Fail(l.section, "needs a corner of the uncertainty set (" + spec.uncertainty.file +
                               ") with \"plant_factors\": \"scenario\" and no friction offset: the "
                               "scenarios as shipped");

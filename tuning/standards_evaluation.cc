@@ -370,28 +370,13 @@ void StandardsEvaluator::Iso3888Requirements(const StandardsFigures& f,
 void StandardsEvaluator::ScenarioRequirements(const StandardsFigures& f,
                                               std::vector<RequirementResult>* out) const {
   const DesignRequirements& q = spec_.requirements;
-  const size_t n_corners = std::max<size_t>(1, spec_.uncertainty.corners.size());
-  // The corner without factors or friction offset: corners replace the scenario's plant factors,
-  // so it is the nominal plant (none such: n_corners, every corner).
-  size_t nominal = n_corners;
-  for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
-    const UncertaintyCorner& k = spec_.uncertainty.corners[c];
-    bool plain = !k.scenario_plant && k.friction_offset == 0.0;
-    for (const auto& [field, factor] : k.plant_factors) plain = plain && factor == 1.0;
-    if (plain) {
-      nominal = c;
-      break;
-    }
-  }
-  // The corner that is the scenario as shipped; without corners, the one run of each scenario
-  // (the spec loader refuses an `_as_shipped` requirement on a set without such a corner).
-  size_t as_shipped = 0;
-  for (size_t c = 0; c < spec_.uncertainty.corners.size(); ++c) {
-    if (spec_.uncertainty.corners[c].AsShipped()) {
-      as_shipped = c;
-      break;
-    }
-  }
+  const UncertaintySet& set = spec_.uncertainty;
+  const size_t n_corners = std::max<size_t>(1, set.corners.size());
+  // The nominal plant's corner (none such: n_corners, every corner), and the corner that is the
+  // scenario as shipped: without corners the one run of each scenario (the spec loader refuses an
+  // `_as_shipped` requirement on a set of corners without one).
+  const size_t nominal = set.NominalCorner() < set.corners.size() ? set.NominalCorner() : n_corners;
+  const size_t as_shipped = set.corners.empty() ? 0 : set.AsShippedCorner();
   // The largest per-run figure (scenario-major, corners inner) of scenario `name` on `corner`, or
   // on every corner when corner == n_corners.
   const auto scenario_max = [&](const std::string& name, const std::vector<double>& per_run,
@@ -451,9 +436,9 @@ void StandardsEvaluator::ScenarioRequirements(const StandardsFigures& f,
       nominal < n_corners ? "the nominal plant (the corner without factors or offset)"
                           : "no plain corner: max over " + std::to_string(n_corners) + " corner(s)";
   const std::string shipped_detail =
-      spec_.uncertainty.corners.empty()
-          ? std::string("the scenario as shipped (no uncertainty set)")
-          : "the scenario as shipped (corner '" + spec_.uncertainty.corners[as_shipped].name + "')";
+      as_shipped < set.corners.size()
+          ? "the scenario as shipped (corner '" + set.corners[as_shipped].name + "')"
+          : std::string("the scenario as shipped (no uncertainty set)");
   struct OneCornerLimit {
     const char* prefix;
     const char* unit;

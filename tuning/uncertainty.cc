@@ -34,6 +34,23 @@ std::pair<double, double> UncertaintySet::FrictionOffsetRange() const {
   return r;
 }
 
+size_t UncertaintySet::NominalCorner() const {
+  for (size_t c = 0; c < corners.size(); ++c) {
+    const UncertaintyCorner& k = corners[c];
+    bool plain = !k.scenario_plant && k.friction_offset == 0.0;
+    for (const auto& [field, factor] : k.plant_factors) plain = plain && factor == 1.0;
+    if (plain) return c;
+  }
+  return corners.size();
+}
+
+size_t UncertaintySet::AsShippedCorner() const {
+  for (size_t c = 0; c < corners.size(); ++c) {
+    if (corners[c].AsShipped()) return c;
+  }
+  return corners.size();
+}
+
 UncertaintySet LoadUncertaintySet(const std::string& path, bool require_corners) {
   const nlohmann::json doc = ParseJsonFile(path);
   JsonObjectReader r(doc, path);
@@ -85,9 +102,14 @@ UncertaintySet NominalOnly() {
   return set;
 }
 
+const std::map<std::string, double>& CornerFactors(const Scenario& scenario,
+                                                   const UncertaintyCorner& corner) {
+  return corner.scenario_plant ? scenario.plant_factors : corner.plant_factors;
+}
+
 Scenario ApplyCorner(const Scenario& scenario, const UncertaintyCorner& corner) {
   Scenario s = scenario;
-  if (!corner.scenario_plant) s.plant_factors = corner.plant_factors;
+  s.plant_factors = CornerFactors(scenario, corner);
   s.name = scenario.name + "@" + corner.name;
   CheckVehicle(s.Plant(), corner.file.empty() ? scenario.source_file : corner.file,
                "corners[" + std::to_string(corner.index) + "].plant_factors",

@@ -48,6 +48,10 @@ struct UncertaintySet {
   // offsets.
   std::map<std::string, std::pair<double, double>> FactorRanges() const;
   std::pair<double, double> FrictionOffsetRange() const;
+  // The first corner without factors or friction offset (the nominal plant: corners replace the
+  // scenario's factors), and the first that is each scenario as shipped; corners.size() if none.
+  size_t NominalCorner() const;
+  size_t AsShippedCorner() const;
 };
 
 // Loads an uncertainty file. "corners" is required (at least one) when `require_corners`, as tune
@@ -59,5 +63,9 @@ UncertaintySet NominalOnly();
 // key path, when the corner makes the scenario's plant physically impossible (a sprung mass above
 // the total, a roll mass matrix that is not positive definite: the checks of a vehicle file).
 Scenario ApplyCorner(const Scenario& scenario, const UncertaintyCorner& corner);
+// The plant factors of `scenario` on `corner`: the corner's, or the scenario's own where the corner
+// keeps them (what ApplyCorner sets, without its checks).
+const std::map<std::string, double>& CornerFactors(const Scenario& scenario,
+                                                   const UncertaintyCorner& corner);
 
 }  // namespace yawlab

@@ -428,9 +428,7 @@ struct CornerList {
 };
 
 VehicleParamsd CornerPlant(const Scenario& s, const CornerList& list, size_t k) {
-  return list.own_plant || list.corners[k].scenario_plant
-             ? s.Plant()
-             : ApplyFactors(s.vehicle, list.corners[k].plant_factors);
+  return list.own_plant ? s.Plant() : ApplyFactors(s.vehicle, CornerFactors(s, list.corners[k]));
 }
 
 void EvaluateSamples(Context* c, const std::vector<Scenario>& scenarios, const CornerList& list) {
