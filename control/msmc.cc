@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "control/nominal_model.h"
 
@@ -83,6 +84,7 @@ void MsmcController::Reset(const VehicleParamsd& nominal) {
   friction_ = std::make_unique<FrictionBelief>(p_, config_.friction);
   applied_ = ActuatorCommand();
   yaw_rate_filtered_ = 0.0;
+  sustained_yaw_rate_ = 0.0;
   brakes_engaged_ = config_.brake_engage_radps <= 0.0;
 }
 
@@ -110,7 +112,19 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   const double t1 = std::tanh(s1 / config_.phi1_rad);
   // The yaw-rate channel lowers the tracked yaw rate by K1*tanh(S1/phi1): with beta_dot = ay/vx - r
   // that makes S1 decay at K1 (its derivative is left out of zeta2).
-  const double r_target = ref.yaw_rate_radps + (yaw_channel ? config_.k1_radps * t1 : 0.0);
+  const double r_tracked = ref.yaw_rate_radps + (yaw_channel ? config_.k1_radps * t1 : 0.0);
+  // The friction-drop reserve (header): a car that keeps yawing beyond the ceiling has its target
+  // capped there, and no deadband.
+  const double ceiling =
+      config_.reserve_friction > 0.0
+          ? config_.reserve_friction * p_.gravity_mps2 / vx +
+                std::sqrt(2.0 * config_.reserve_yaw_decel_radps2 *
+                          std::max(config_.reserve_sideslip_rad - std::abs(beta), 0.0))
+          : std::numeric_limits<double>::infinity();
+  sustained_yaw_rate_ +=
+      sustained_blend_(dt_s, config_.reserve_time_constant_s) * (std::abs(r) - sustained_yaw_rate_);
+  const bool above_ceiling = sustained_yaw_rate_ > ceiling;
+  const double r_target = above_ceiling ? std::clamp(r_tracked, -ceiling, ceiling) : r_tracked;
   const double error = r - r_target;
   // Understeer (the car yaws less than its target: error against the target's sign) has its own
   // band: a car lags its reference in every quick transient, which is no instability.
@@ -118,8 +132,9 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   // Both bands are shares of the adhesion-limited yaw rate 0.85*mu*g/vx (eq. 23 at the belief): the
   // same share is a wide band on a dry road and a narrow one on ice.
   const double r_limit = 0.85 * mu * p_.gravity_mps2 / vx;
-  const double db =
-      r_limit * (understeer ? config_.understeer_deadband_share : config_.oversteer_deadband_share);
+  const double db = above_ceiling ? 0.0
+                                  : r_limit * (understeer ? config_.understeer_deadband_share
+                                                          : config_.oversteer_deadband_share);
   const double s2 = error - std::clamp(error, -db, db);
   const double zeta2 = ref.yaw_rate_dot_radps2;
   const double t2 = std::tanh(s2 / config_.phi2_radps);

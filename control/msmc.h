@@ -78,6 +78,19 @@ struct MsmcConfig {
   // edge), and beyond the sideslip bound it always acts in full.
   double oversteer_deadband_share = 0.0;
   double understeer_deadband_share = 0.0;
+  // [decision] A yaw-rate ceiling that keeps a sudden friction drop catchable (docs/controller.md,
+  // "The friction-drop reserve"; reserve_friction 0, the default, leaves it off). On a road of
+  // reserve_friction the tires hold at most r_low = reserve_friction*g/vx, so after a drop the
+  // sideslip grows at about r - r_low while the brakes take the yaw rate back at some yaw
+  // deceleration alpha (reserve_yaw_decel_radps2): from r0 and beta0 it peaks near
+  // |beta0| + (r0 - r_low)^2 / (2 alpha). Keeping that below reserve_sideslip_rad caps the target
+  // at r_low + sqrt(2 alpha (reserve_sideslip_rad - |beta|)) once the yaw rate has been above it
+  // for a while (|r| through a first-order filter of reserve_time_constant_s, 0: at once), and
+  // beyond that ceiling the yaw-rate deadbands do not apply.
+  double reserve_friction = 0.0;
+  double reserve_yaw_decel_radps2 = 0.15;
+  double reserve_sideslip_rad = 0.26;
+  double reserve_time_constant_s = 0.0;
   SlipControllerConfig slip;
   ObserverConfig observer;
   bool use_true_beta = false;  // ablation: the plant's beta instead of the observer's
@@ -125,7 +138,9 @@ class MsmcController final : public Controller {
   ActuatorCommand applied_;
   bool brakes_engaged_ = false;
   double yaw_rate_filtered_ = 0.0;
-  FirstOrderBlend yaw_rate_blend_;  // tau = 0 passes the measurement through
+  FirstOrderBlend yaw_rate_blend_;   // tau = 0 passes the measurement through
+  double sustained_yaw_rate_ = 0.0;  // |r| filtered for the friction-drop reserve
+  FirstOrderBlend sustained_blend_;
 };
 
 // The bounded-beta allocation on its own (for tests): minimises |A U - c|^2 with

@@ -76,6 +76,12 @@ std::vector<SpecField> BuiltinNumericFields(ControllerSpec* s) {
     f.push_back(
         {"upper_layer.understeer_deadband_share", &m.understeer_deadband_share, 0.0, 2.0, ""});
     f.push_back({"upper_layer.brake_engage_radps", &m.brake_engage_radps, 0.0, 2.0, "rad/s"});
+    f.push_back({"upper_layer.reserve_friction", &m.reserve_friction, 0.0, 1.5, ""});
+    f.push_back({"upper_layer.reserve_yaw_decel_radps2", &m.reserve_yaw_decel_radps2, 1e-3, 100.0,
+                 "rad/s^2"});
+    f.push_back({"upper_layer.reserve_sideslip_rad", &m.reserve_sideslip_rad, 0.0, 1.5, "rad"});
+    f.push_back(
+        {"upper_layer.reserve_time_constant_s", &m.reserve_time_constant_s, 0.0, 10.0, "s"});
     f.push_back({"upper_layer.brake_release_ratio", &m.brake_release_ratio, 0.0, 1.0, ""});
     f.push_back({"upper_layer.afs_rate_share", &m.afs_rate_share, 0.0, 1.0, ""});
     f.push_back({"allocation.beta_weight", &m.beta_weight, 0.0, 1e6, ""});

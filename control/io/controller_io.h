@@ -27,8 +27,9 @@
 //               "outside"), upper_layer {k1_radps, k2_radps2, phi1_rad, phi2_radps,
 //               sideslip_channel ("yaw_rate" | "lateral_force"), oversteer_deadband_share,
 //               understeer_deadband_share, brake_engage_radps, brake_release_ratio,
-//               yaw_rate_filter_time_constant_s, afs_rate_share}, allocation {beta_weight, epsilon,
-//               dyc_reference_force_N}
+//               reserve_friction, reserve_yaw_decel_radps2, reserve_sideslip_rad,
+//               reserve_time_constant_s, yaw_rate_filter_time_constant_s, afs_rate_share},
+//               allocation {beta_weight, epsilon, dyc_reference_force_N}
 //   mac only:   allocation_mode ("weighted" | "paper" | "full"), adaptation
 //   {gamma_front_per_rad2_s,
 //               gamma_rear_per_rad2_s, normalisation_per_rad2, min/max_stiffness_factor,

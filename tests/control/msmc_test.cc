@@ -212,6 +212,66 @@ TEST(Msmc, TheDeadbandLeavesSmallErrorsAloneAndTheBrakesEngageWithHysteresis) {
   EXPECT_EQ(d.mz_cmd_Nm, 0.0);
 }
 
+// The friction-drop reserve (MsmcConfig::reserve_friction): once the car yaws beyond
+// r_low + sqrt(2 alpha (beta_max - |beta|)), a ceiling that falls as the sideslip grows, its target
+// is capped there and it gets no deadband; with reserve_time_constant_s only a sustained excess
+// counts.
+TEST(Msmc, TheFrictionDropReserveCapsTheTargetOfACarYawingBeyondIt) {
+  const Scenario s = Shipped("jturn_slippery");
+  MsmcConfig c;
+  c.use_true_beta = true;
+  c.friction.source = FrictionSource::kTrue;
+  c.oversteer_deadband_share = 0.3;
+  c.understeer_deadband_share = 0.3;
+  c.coordination.chi_low = 0.0;  // rho = 1: the allocation prefers the brakes when it may
+  c.coordination.chi_high = 0.01;
+  const auto run = [&](const MsmcConfig& config, double yaw_rate, double beta, int steps) {
+    MsmcController ctl(config);
+    ctl.Reset(s.vehicle);
+    Measurement m = RightTurnOnMu04(yaw_rate, 8.0, beta);
+    m.truth.mu = {1.0, 1.0, 1.0, 1.0};  // a dry road: the adhesion-limited target is high
+    m.delta_driver_rad = 0.1;
+    ControllerDiagnostics d;
+    for (int k = 0; k < steps; ++k) ctl.Step(m, 1e-3, &d);
+    return d;
+  };
+  const double g = 9.81, vx = 22.0;
+  const double open_target = run(c, 0.3, -0.02, 1000).yaw_rate_target_radps;
+  ASSERT_GT(open_target, 0.85 * g / vx - 1e-3);  // on the adhesion bound, about 0.379 rad/s
+
+  MsmcConfig reserve = c;
+  reserve.reserve_friction = 0.2;
+  reserve.reserve_yaw_decel_radps2 = 0.12;
+  reserve.reserve_sideslip_rad = 0.26;
+  const auto ceiling = [&](double beta) {
+    return 0.2 * g / vx + std::sqrt(2.0 * 0.12 * (0.26 - std::abs(beta)));
+  };
+  ASSERT_LT(ceiling(-0.02), open_target - 0.04);
+  ASSERT_LT(ceiling(-0.15), ceiling(-0.02) - 0.05);
+  // Below the ceiling the target is the open one; beyond it, the ceiling of that sideslip.
+  EXPECT_NEAR(run(reserve, ceiling(-0.02) - 0.02, -0.02, 1000).yaw_rate_target_radps, open_target,
+              1e-9);
+  EXPECT_NEAR(run(reserve, ceiling(-0.02) + 0.02, -0.02, 1000).yaw_rate_target_radps,
+              ceiling(-0.02), 1e-6);
+  EXPECT_NEAR(run(reserve, ceiling(-0.15) + 0.02, -0.15, 1000).yaw_rate_target_radps,
+              ceiling(-0.15), 1e-6);
+  // 0.02 rad/s beyond the ceiling, inside the open target's understeer band: left alone without
+  // the reserve, braked against the yaw with it.
+  const double r = ceiling(-0.02) + 0.02;
+  const ControllerDiagnostics open = run(c, r, -0.02, 1000);
+  EXPECT_EQ(open.s2, 0.0);
+  EXPECT_EQ(open.mz_cmd_Nm, 0.0);
+  const ControllerDiagnostics capped = run(reserve, r, -0.02, 1000);
+  EXPECT_NEAR(capped.s2, 0.02, 1e-6);
+  EXPECT_LT(capped.mz_cmd_Nm, 0.0);
+  // With a 0.2 s time constant, 50 ms beyond the ceiling is not yet sustained; 1 s is.
+  MsmcConfig slow = reserve;
+  slow.reserve_time_constant_s = 0.2;
+  EXPECT_NEAR(run(slow, r, -0.02, 50).yaw_rate_target_radps,
+              run(c, r, -0.02, 50).yaw_rate_target_radps, 1e-9);
+  EXPECT_NEAR(run(slow, r, -0.02, 1000).yaw_rate_target_radps, ceiling(-0.02), 1e-6);
+}
+
 // afs_rate_share: the reaching term asked of the AFS lies on the switching curve of its rate
 // limit, |b*(delta - delta_eq)| <= sqrt(2*b*q*R*|S2|) with b = a*2*C_alpha/Izz, where delta_eq
 // is the command without reaching term (K2 = 0). Without the curve the same small yaw-rate error
