@@ -60,12 +60,13 @@ std::string ReadStandardTests(JsonObjectReader& ev, const std::string& path,
   std::string base_file = data_dir + "/scenarios/standard/base_80kmh_mu1.json";
   if (!ev.Has("standard_tests")) return base_file;
   JsonObjectReader st = ev.Object("standard_tests");
-  const std::vector<std::string> known = {"base_scenario", "fmvss126", "iso3888", "iso3888_driver",
-                                          "iso7401"};
+  const std::vector<std::string> known = {"base_scenario",  "fmvss126", "iso3888",
+                                          "iso3888_driver", "iso7401",  "iso4138"};
   for (const std::string& key : st.Keys()) {
     if (std::find(known.begin(), known.end(), key) == known.end()) {
       st.Fail(key, "unknown standard test '" + key +
-                       "' (known: fmvss126, iso3888, iso7401; and base_scenario, iso3888_driver)" +
+                       "' (known: fmvss126, iso3888, iso7401, iso4138; and base_scenario, "
+                       "iso3888_driver)" +
                        Suggest(key, known));
     }
   }
@@ -93,6 +94,10 @@ std::string ReadStandardTests(JsonObjectReader& ev, const std::string& path,
   if (st.Has("iso7401")) {
     st.Object("iso7401").Finish();
     spec.iso7401 = true;
+  }
+  if (st.Has("iso4138")) {
+    st.Object("iso4138").Finish();
+    spec.iso4138 = true;
   }
   st.Finish();
   return base_file;
@@ -127,7 +132,8 @@ void ReadEvaluation(JsonObjectReader& r, const std::string& path, const std::str
   const std::string base_file = ReadStandardTests(ev, path, data_dir, &spec);
   ev.Finish();
   spec.base = LoadScenario(base_file);
-  if (spec.scenarios.empty() && !spec.fmvss126 && spec.iso3888.empty() && !spec.iso7401) {
+  if (spec.scenarios.empty() && !spec.fmvss126 && spec.iso3888.empty() && !spec.iso7401 &&
+      !spec.iso4138) {
     r.Fail("evaluation", "nothing to evaluate: no scenarios and no standard tests");
   }
 }
@@ -243,6 +249,11 @@ void ReadRequirements(JsonObjectReader& r, DesignSpec* spec_out) {
       }
       if (!spec.iso7401)
         q.Fail("iso7401_yaw_gain_floor", "needs evaluation.standard_tests.iso7401");
+    }
+    if (q.Has("iso4138_max_ay_floor")) {
+      req.has_iso4138_max_ay_floor = true;
+      req.iso4138_max_ay_floor = q.Number("iso4138_max_ay_floor", 0.0, 2.0);
+      if (!spec.iso4138) q.Fail("iso4138_max_ay_floor", "needs evaluation.standard_tests.iso4138");
     }
     q.Finish();
   }

@@ -20,7 +20,9 @@
 //                           iso3888: [{part: 1 | 2, mu: friction}, ...] (highest entry speed),
 //                           iso3888_driver: "lq_preview" (default) | "preview" (who drives
 //                             them: validation/iso3888.h, LaneChangeDriver),
-//                           iso7401: {} (step steer at 4 m/s^2, the uncontrolled car's angle)}}
+//                           iso7401: {} (step steer at 4 m/s^2, the uncontrolled car's angle),
+//                           iso4138: {} (the suite's ramp: 80 km/h held, 0.5 deg/s up to twice
+//                             the uncontrolled car's A, validation/iso7401.h)}}
 //                        a name in standard_tests other than these is an error naming it
 //   cost_weights         {yaw_rate_rms, sideslip_violation, brake_effort, afs_effort, chattering,
 //                         speed_loss} (tuning/cost.h; absent terms keep their defaults)
@@ -50,6 +52,9 @@
 //                          steering ratio), which an oversteering car's own gain exceeds
 //                        iso7401_yaw_gain_floor: fraction, the steady-state yaw-rate gain of the
 //                          step steer >= this times the uncontrolled car's
+//                        iso4138_max_ay_floor: fraction, the largest |ay| of the ISO 4138 ramp
+//                          >= this times the uncontrolled car's: the steady grip the controller
+//                          leaves the driver
 //                        scenario names are the scenario files' `name`s; one not in the
 //                        evaluation set is an error naming the key
 //   search               {algorithm "GLOBAL+LOCAL" (default GN_ISRES+LN_BOBYQA), max_evaluations,
@@ -93,6 +98,8 @@ struct DesignRequirements {
   bool has_iso7401_gain_floor = false;
   double iso7401_yaw_gain_floor = 0.0;
   bool iso7401_gain_of_neutral_steer = false;  // iso7401_yaw_gain_of: "neutral_steer"
+  bool has_iso4138_max_ay_floor = false;
+  double iso4138_max_ay_floor = 0.0;
 };
 
 struct DesignSearch {
@@ -119,6 +126,7 @@ struct DesignSpec {
   std::vector<Iso3888Case> iso3888;
   LaneChangeDriver iso3888_driver = LaneChangeDriver::kLqPreview;
   bool iso7401 = false;
+  bool iso4138 = false;
   CostWeights weights;
   DesignRequirements requirements;
   DesignSearch search;

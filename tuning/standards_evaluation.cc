@@ -156,7 +156,7 @@ size_t StandardsEvaluator::RequirementCount() const {
          q.no_spin.size() + (q.has_max_wheel_lock ? 1 : 0) + q.peak_beta_rad.size() +
          q.peak_beta_rad_nominal_plant.size() + q.yaw_rate_rms_radps_nominal_plant.size() +
          q.peak_beta_rad_as_shipped.size() + q.yaw_rate_rms_radps_as_shipped.size() +
-         (q.has_iso7401_gain_floor ? 1 : 0);
+         (q.has_iso7401_gain_floor ? 1 : 0) + (q.has_iso4138_max_ay_floor ? 1 : 0);
 }
 
 void StandardsEvaluator::ComputeUncontrolled() {
@@ -174,7 +174,8 @@ void StandardsEvaluator::ComputeUncontrolled() {
         },
         [&lane, i](auto& io) { io(lane[i]); }));
   }
-  if (spec_.iso7401) {
+  double max_steer_deg = NAN;
+  if (spec_.iso7401 || spec_.iso4138) {
     jobs.push_back(MakeJob(
         [&]() {
           const SisRun left = RunSlowlyIncreasingSteer(spec_.base, none, -1, fmvss_);
@@ -182,13 +183,24 @@ void StandardsEvaluator::ComputeUncontrolled() {
           const double a = CombineA(left, right, nullptr);
           Iso4138Config r;
           if (std::isfinite(a)) r.max_steer_deg = std::min(r.max_steer_deg, 2.0 * a);
+          max_steer_deg = r.max_steer_deg;
           ramp = RunSteadyStateRamp(spec_.base, none, iso7401_.direction, r,
                                     iso7401_.target_ay_mps2, false);
         },
-        [&ramp](auto& io) { io(ramp); }));
+        [&ramp, &max_steer_deg](auto& io) {
+          io(ramp);
+          io(max_steer_deg);
+        }));
   }
   RunJobs(jobs_, jobs);
   for (const SpeedSearch& s : lane) uncontrolled_.iso3888_kmh.push_back(s.highest_passed_kmh);
+  uncontrolled_.iso4138_max_steer_deg = max_steer_deg;
+  uncontrolled_.iso4138_max_ay_mps2 = ramp.max_ay_mps2;
+  if (spec_.iso4138 && !(ramp.ok && ramp.max_ay_mps2 > 0.0)) {
+    throw std::runtime_error("ISO 4138: the uncontrolled car's ramp on " + spec_.base.name +
+                             " gave no lateral acceleration" +
+                             (ramp.error.empty() ? "" : " (" + ramp.error + ")"));
+  }
   if (spec_.iso7401) {
     if (!std::isfinite(ramp.steer_at_target_ay_deg)) {
       throw std::runtime_error("ISO 7401: the uncontrolled car's ISO 4138 ramp on " +
@@ -204,9 +216,19 @@ void StandardsEvaluator::ComputeUncontrolled() {
 
 void StandardsEvaluator::Prepare(const ControllerSpec& start) { ComputeUncontrolled(); }
 
-void StandardsEvaluator::AddIso7401AndCases(const ControllerSpec& spec, StandardsFigures* f,
-                                            std::vector<CostFunction::CaseResult>* cases,
-                                            std::vector<ParallelJob>* jobs) const {
+void StandardsEvaluator::AddSteerTestsAndCases(const ControllerSpec& spec, StandardsFigures* f,
+                                               std::vector<CostFunction::CaseResult>* cases,
+                                               std::vector<ParallelJob>* jobs) const {
+  if (spec_.iso4138) {
+    jobs->push_back(MakeJob(
+        [this, &spec, f]() {
+          Iso4138Config r;
+          r.max_steer_deg = uncontrolled_.iso4138_max_steer_deg;
+          f->iso4138 = RunSteadyStateRamp(spec_.base, spec, iso7401_.direction, r,
+                                          iso7401_.target_ay_mps2, false);
+        },
+        [f](auto& io) { io(f->iso4138); }));
+  }
   if (spec_.iso7401) {
     jobs->push_back(MakeJob(
         [this, &spec, f]() {
@@ -249,7 +271,7 @@ StandardsFigures StandardsEvaluator::EvaluateFull(const ControllerSpec& spec) {
           [&sis, k](auto& io) { io(sis[k]); }));
     }
   }
-  AddIso7401AndCases(spec, &f, &cases, &jobs);
+  AddSteerTestsAndCases(spec, &f, &cases, &jobs);
   RunJobs(jobs_, jobs);
   f.cost = cost_.Sum(cases);
   for (const SpeedSearch& s : lane) f.iso3888_kmh.push_back(s.highest_passed_kmh);
@@ -319,7 +341,7 @@ StandardsFigures StandardsEvaluator::EvaluateSearch(const ControllerSpec& spec) 
         },
         [&f, i](auto& io) { io(f.swd[i]); }));
   }
-  AddIso7401AndCases(spec, &f, &cases, &jobs);
+  AddSteerTestsAndCases(spec, &f, &cases, &jobs);
   RunJobs(jobs_, jobs);
   f.cost = cost_.Sum(cases);
   for (size_t k = 0; k < n_lane && lane_needed; ++k) {
@@ -338,6 +360,7 @@ void StandardsEvaluator::Requirements(StandardsFigures* f) const {
   if (q.has_iso3888_margin) Iso3888Requirements(*f, out);
   ScenarioRequirements(*f, out);
   if (q.has_iso7401_gain_floor) AddRequirement(Iso7401Requirement(*f), true, out);
+  if (q.has_iso4138_max_ay_floor) AddRequirement(Iso4138Requirement(*f), true, out);
 }
 
 void StandardsEvaluator::Iso3888Requirements(const StandardsFigures& f,
@@ -489,6 +512,20 @@ RequirementResult StandardsEvaluator::Iso7401Requirement(const StandardsFigures&
   return r;
 }
 
+RequirementResult StandardsEvaluator::Iso4138Requirement(const StandardsFigures& f) const {
+  RequirementResult r;
+  r.name = "iso4138_max_ay";
+  r.unit = "of uncontrolled";
+  r.limit = spec_.requirements.iso4138_max_ay_floor;
+  const double ay = f.iso4138.ok ? f.iso4138.max_ay_mps2 : NAN;
+  r.value = ay / uncontrolled_.iso4138_max_ay_mps2;
+  r.constraint = std::isfinite(r.value) ? (r.limit - r.value) / r.limit : 1.0;
+  r.detail = "largest |ay| " + FixedOrDash(ay, 3) + " m/s^2, uncontrolled " +
+             FixedOrDash(uncontrolled_.iso4138_max_ay_mps2, 3) + " m/s^2 (ramp to " +
+             FixedOrDash(uncontrolled_.iso4138_max_steer_deg, 1) + " deg)";
+  return r;
+}
+
 TunePoint StandardsEvaluator::ToPoint(const StandardsFigures& f) const {
   TunePoint p;
   p.terms = f.cost;
@@ -590,6 +627,10 @@ void StandardsEvaluator::AddProvenance(nlohmann::json* provenance) const {
   if (spec_.iso7401) {
     tests["iso7401"] = {{"uncontrolled_yaw_gain_per_s", uncontrolled_.iso7401_gain},
                         {"uncontrolled_amplitude_deg", uncontrolled_.iso7401_amplitude_deg}};
+  }
+  if (spec_.iso4138) {
+    tests["iso4138"] = {{"max_steer_deg", uncontrolled_.iso4138_max_steer_deg},
+                        {"uncontrolled_max_ay_mps2", uncontrolled_.iso4138_max_ay_mps2}};
   }
   p["standard_tests"] = tests;
   p["fmvss126_critical_runs"] = spec_.search.fmvss126_critical_runs;

@@ -4,8 +4,8 @@
 // order fmvss126_compliant, iso3888_<part>_mu<mu>, no_spin.<scenario>, max_wheel_lock_s,
 // peak_beta_rad[_nominal_plant].<scenario>, yaw_rate_rms_radps_nominal_plant.<scenario>,
 // peak_beta_rad_as_shipped.<scenario>, yaw_rate_rms_radps_as_shipped.<scenario>,
-// iso7401_yaw_gain, with its value, limit, margin (its own unit, >= 0 met) and normalised
-// constraint (<= 0 met). Definitions of every value, limit and constraint:
+// iso7401_yaw_gain, iso4138_max_ay, with its value, limit, margin (its own unit, >= 0 met) and
+// normalised constraint (<= 0 met). Definitions of every value, limit and constraint:
 // docs/tuning-to-standards.md, "Requirements".
 //
 // Prepare computes the uncontrolled car's figures once, on the same base scenario (so on the
@@ -47,6 +47,7 @@ struct StandardsFigures {
   std::vector<double> iso3888_kmh;     // full: the highest entry speed passed per case
   std::vector<double> iso3888_search;  // search: the constraint value per case
   Iso7401Result iso7401;
+  Iso4138Result iso4138;  // the ramp (no trace)
   std::vector<RequirementResult> requirements;
   bool all_met() const;
 };
@@ -56,6 +57,8 @@ struct UncontrolledFigures {
   std::vector<double> iso3888_kmh;  // NaN: even the lowest speed fails
   double iso7401_gain = NAN;
   double iso7401_amplitude_deg = NAN;
+  double iso4138_max_steer_deg = NAN;  // where the ramp ends: twice the uncontrolled car's A
+  double iso4138_max_ay_mps2 = NAN;
 };
 
 // Requirement results as JSON (for the provenance) and as text lines (for the command).
@@ -89,6 +92,7 @@ class StandardsEvaluator : public TuneEvaluator {
   void Iso3888Requirements(const StandardsFigures& f, std::vector<RequirementResult>* out) const;
   void ScenarioRequirements(const StandardsFigures& f, std::vector<RequirementResult>* out) const;
   RequirementResult Iso7401Requirement(const StandardsFigures& f) const;
+  RequirementResult Iso4138Requirement(const StandardsFigures& f) const;
   // ISO 3888 case k: the entry speed to reach (the uncontrolled car's + the margin, at most the
   // search's maximum), and the figure of a car that passes no speed (the search's minimum less
   // one step): a limit at or below it is met by any car.
@@ -96,10 +100,11 @@ class StandardsEvaluator : public TuneEvaluator {
   double Iso3888FloorKmh() const;
   TunePoint ToPoint(const StandardsFigures& f) const;
   void UpdateCritical(const StandardsFigures& full);
-  // The ISO 7401 step steer (when the spec has it) and every scenario case, as jobs of a batch.
-  void AddIso7401AndCases(const ControllerSpec& spec, StandardsFigures* f,
-                          std::vector<CostFunction::CaseResult>* cases,
-                          std::vector<ParallelJob>* jobs) const;
+  // The ISO 7401 step steer and the ISO 4138 ramp (when the spec has them) and every scenario
+  // case, as jobs of a batch.
+  void AddSteerTestsAndCases(const ControllerSpec& spec, StandardsFigures* f,
+                             std::vector<CostFunction::CaseResult>* cases,
+                             std::vector<ParallelJob>* jobs) const;
 
   DesignSpec spec_;
   int jobs_;

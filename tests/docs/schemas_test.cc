@@ -370,7 +370,8 @@ Json DesignSpecSchema() {
                                   {"part", "mu"}),
                            1)},
        {"iso3888_driver", {{"enum", {"preview", "lq_preview"}}}},
-       {"iso7401", Object(Json::object())}});
+       {"iso7401", Object(Json::object())},
+       {"iso4138", Object(Json::object())}});
   Json evaluation = Object({{"scenarios", ArrayOf(String("scenario file"))},
                             {"uncertainty", String("uncertainty file")},
                             {"standard_tests", standard_tests}});
@@ -402,7 +403,8 @@ Json DesignSpecSchema() {
               {"peak_beta_rad_as_shipped", limits},
               {"yaw_rate_rms_radps_as_shipped", rms_limits},
               {"iso7401_yaw_gain_floor", Number(0, 10, "")},
-              {"iso7401_yaw_gain_of", Enum({"uncontrolled", "neutral_steer"})}});
+              {"iso7401_yaw_gain_of", Enum({"uncontrolled", "neutral_steer"})},
+              {"iso4138_max_ay_floor", Number(0, 2, "")}});
   Json search = Object({{"algorithm", String("GLOBAL or GLOBAL+LOCAL (NLopt names)")},
                         {"max_evaluations", Integer(1, 10000000)},
                         {"seed", Integer(0, 2147483647)},

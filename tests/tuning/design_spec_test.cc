@@ -67,6 +67,8 @@ TEST(DesignSpec, TheShippedStandardsSpecLoads) {
   EXPECT_DOUBLE_EQ(s.requirements.yaw_rate_rms_radps_nominal_plant[0].second, 0.006);
   EXPECT_DOUBLE_EQ(s.requirements.iso7401_yaw_gain_floor, 0.8);
   EXPECT_TRUE(s.requirements.iso7401_gain_of_neutral_steer);
+  EXPECT_TRUE(s.iso4138);
+  EXPECT_DOUBLE_EQ(s.requirements.iso4138_max_ay_floor, 0.97);
   EXPECT_EQ(s.search.global_algorithm, "GN_ISRES");
   EXPECT_EQ(s.search.local_algorithm, "LN_BOBYQA");
 }
@@ -141,6 +143,8 @@ TEST(DesignSpec, EveryBadSpecIsAnInputErrorNamingTheKey) {
       {"spin_name", R"({"requirements": {"no_spin": ["dlc_gravel"]}})", "requirements.no_spin[0]"},
       {"needs_test", R"({"requirements": {"iso7401_yaw_gain_floor": 0.8}})",
        "requirements.iso7401_yaw_gain_floor"},
+      {"needs_ramp", R"({"requirements": {"iso4138_max_ay_floor": 0.97}})",
+       "requirements.iso4138_max_ay_floor"},
       {"shipped_name", R"({"requirements": {"peak_beta_rad_nominal_plant": {"jturn_ice": 0.1}}})",
        "requirements.peak_beta_rad_nominal_plant.jturn_ice"},
       {"rms_name", R"({"requirements": {"yaw_rate_rms_radps_nominal_plant": {"jturn": 0.01}}})",
@@ -237,6 +241,36 @@ TEST(StandardsEvaluation, ReturnsTheSpecsRequirementsInOrderWithConsistentMargin
   // The search evaluation covers the same requirements.
   evaluator.Verify(start, TunePoint());
   EXPECT_EQ(evaluator.EvaluateSearch(start).requirements.size(), 4u);
+}
+
+// The ISO 4138 floor reads the ramp's largest |ay| against the uncontrolled car's on the same
+// ramp: the uncontrolled car itself scores exactly 1, and a controller whose friction-drop reserve
+// caps the yaw rate at about 0.26 rad/s (4.6 m/s^2 at 80 km/h) takes the rest of the grip away.
+TEST(StandardsEvaluation, TheIso4138FloorCatchesAControllerThatTakesTheSteadyGrip) {
+  nlohmann::json j = TinySpec();
+  j["evaluation"].erase("scenarios");
+  j["evaluation"]["standard_tests"] = {{"iso4138", nlohmann::json::object()}};
+  j["requirements"] = {{"iso4138_max_ay_floor", 0.97}};
+  j["start_controller"] = kData + "/controllers/msmc_default.json";
+  const DesignSpec spec = LoadDesignSpec(Write("ramp", j), kData);
+  StandardsEvaluator evaluator(spec, 2);
+  const auto ramp = [&](const ControllerSpec& c) {
+    const StandardsFigures f = evaluator.EvaluateFull(c);
+    EXPECT_EQ(f.requirements.size(), 1u);
+    return f.requirements.empty() ? RequirementResult() : f.requirements[0];
+  };
+  const RequirementResult none = ramp(LoadControllerSpec("none"));
+  EXPECT_EQ(none.name, "iso4138_max_ay");
+  EXPECT_DOUBLE_EQ(none.value, 1.0);
+  EXPECT_GT(evaluator.uncontrolled().iso4138_max_ay_mps2, 6.0);  // 2A at 80 km/h on mu 1
+  EXPECT_TRUE(none.met);
+  ControllerSpec capped = LoadControllerSpec(spec.start_controller);
+  capped.msmc.reserve_friction = 0.2;
+  capped.msmc.reserve_yaw_decel_radps2 = 0.06;  // 0.088 + sqrt(2 * 0.06 * 0.26) = 0.265 rad/s
+  const RequirementResult taken = ramp(capped);
+  EXPECT_LT(taken.value, 0.8);
+  EXPECT_FALSE(taken.met);
+  EXPECT_LT(taken.margin, 0.0);
 }
 
 TEST(StandardsEvaluation, AnotherVehicleChangesTheFigures) {
