@@ -362,6 +362,25 @@ TEST(MsmcDefault, KeepsThePaperScenariosSideslipLimitsWithoutReadingTheRoadsFric
   }
 }
 
+// The default keeps jturn_ice_entry from spinning only because its friction estimate reads low on
+// the dry part: told the true friction, it spins. msmc_reserve's friction-drop reserve keeps the
+// car catchable either way, and below the default's sideslip with the estimate.
+TEST(MsmcReserve, KeepsTheIceEntryCatchableWithTheTrueFrictionWhereTheDefaultSpins) {
+  const auto peak = [](const std::string& file, bool true_friction) {
+    ControllerSpec spec = LoadControllerSpec(std::string(YAWLAB_DATA_DIR) + "/controllers/" + file);
+    if (true_friction) spec.msmc.friction.source = FrictionSource::kTrue;
+    SimulationOptions o;
+    o.actuator_limits = spec.limits;
+    const auto ctl = MakeController(spec);
+    return Simulate(Shipped("jturn_ice_entry"), ctl.get(), o).metrics.peak_abs_beta_rad;
+  };
+  const double spin = 15 * kDegToRad;
+  EXPECT_GT(peak("msmc_default.json", true), spin);
+  EXPECT_LT(peak("msmc_default.json", false), spin);
+  EXPECT_LT(peak("msmc_reserve.json", true), 0.22);
+  EXPECT_LT(peak("msmc_reserve.json", false), peak("msmc_default.json", false) - 0.02);
+}
+
 // The first issue's acceptance 1 and 2, with the paper-tuned MSMC and the observer's beta.
 TEST(MsmcPaperTuned, KeepsTheJTurnOnTheSlipperyRoadWithinTheAcceptanceFigures) {
   const ControllerSpec spec =
