@@ -115,15 +115,17 @@ ActuatorCommand MsmcController::Step(const Measurement& m, double dt_s, Controll
   const double r_tracked = ref.yaw_rate_radps + (yaw_channel ? config_.k1_radps * t1 : 0.0);
   // The friction-drop reserve (header): a car that keeps yawing beyond the ceiling has its target
   // capped there, and no deadband.
-  const double ceiling =
-      config_.reserve_friction > 0.0
-          ? config_.reserve_friction * p_.gravity_mps2 / vx +
-                std::sqrt(2.0 * config_.reserve_yaw_decel_radps2 *
-                          std::max(config_.reserve_sideslip_rad - std::abs(beta), 0.0))
-          : std::numeric_limits<double>::infinity();
-  sustained_yaw_rate_ +=
-      sustained_blend_(dt_s, config_.reserve_time_constant_s) * (std::abs(r) - sustained_yaw_rate_);
-  const bool above_ceiling = sustained_yaw_rate_ > ceiling;
+  // Off (reserve_friction 0), none of it is computed.
+  double ceiling = std::numeric_limits<double>::infinity();
+  bool above_ceiling = false;
+  if (config_.reserve_friction > 0.0) {
+    ceiling = config_.reserve_friction * p_.gravity_mps2 / vx +
+              std::sqrt(2.0 * config_.reserve_yaw_decel_radps2 *
+                        std::max(config_.reserve_sideslip_rad - std::abs(beta), 0.0));
+    sustained_yaw_rate_ += sustained_blend_(dt_s, config_.reserve_time_constant_s) *
+                           (std::abs(r) - sustained_yaw_rate_);
+    above_ceiling = sustained_yaw_rate_ > ceiling;
+  }
   const double r_target = above_ceiling ? std::clamp(r_tracked, -ceiling, ceiling) : r_tracked;
   const double error = r - r_target;
   // Understeer (the car yaws less than its target: error against the target's sign) has its own

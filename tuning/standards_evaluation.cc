@@ -180,9 +180,7 @@ void StandardsEvaluator::ComputeUncontrolled() {
         [&]() {
           const SisRun left = RunSlowlyIncreasingSteer(spec_.base, none, -1, fmvss_);
           const SisRun right = RunSlowlyIncreasingSteer(spec_.base, none, 1, fmvss_);
-          const double a = CombineA(left, right, nullptr);
-          Iso4138Config r;
-          if (std::isfinite(a)) r.max_steer_deg = std::min(r.max_steer_deg, 2.0 * a);
+          const Iso4138Config r = RampToTwiceA(Iso4138Config(), CombineA(left, right, nullptr));
           max_steer_deg = r.max_steer_deg;
           ramp = RunSteadyStateRamp(spec_.base, none, iso7401_.direction, r,
                                     iso7401_.target_ay_mps2, false);

@@ -152,6 +152,11 @@ Iso7401Result RunStepSteerAtTargetAy(const Scenario& base, const ControllerSpec&
   return r;
 }
 
+Iso4138Config RampToTwiceA(Iso4138Config config, double a_deg) {
+  if (std::isfinite(a_deg)) config.max_steer_deg = std::min(config.max_steer_deg, 2.0 * a_deg);
+  return config;
+}
+
 Scenario SteadyStateRampScenario(const Scenario& base, int direction, const Iso4138Config& config) {
   Scenario s = IncreasingSteerScenario(base, config.speed_kmh, config.start_s,
                                        direction * config.rate_deg_per_s, config.max_steer_deg,

@@ -126,6 +126,9 @@ struct Iso4138Result {
   std::vector<TraceRow> trace;  // kept only when asked for
 };
 
+// The suite's ramp: `config` ended at twice the car's FMVSS 126 A (when A is finite), never beyond
+// its own max_steer_deg.
+Iso4138Config RampToTwiceA(Iso4138Config config, double a_deg);
 Scenario SteadyStateRampScenario(const Scenario& base, int direction, const Iso4138Config& config);
 // The understeer gradient from the ramp's trace; `target_ay_mps2` picks the steering angle the
 // step steer uses.

@@ -18,10 +18,7 @@ void RunSteerChain(const Scenario& base, const SuiteOptions& options, SuiteContr
   c->fmvss126.sis[0] = RunSlowlyIncreasingSteer(base, c->spec, -1, options.fmvss126);
   c->fmvss126.sis[1] = RunSlowlyIncreasingSteer(base, c->spec, 1, options.fmvss126);
   c->fmvss126.a_deg = CombineA(c->fmvss126.sis[0], c->fmvss126.sis[1], &c->fmvss126.error);
-  Iso4138Config ramp = options.iso4138;
-  if (std::isfinite(c->fmvss126.a_deg)) {
-    ramp.max_steer_deg = std::min(ramp.max_steer_deg, 2.0 * c->fmvss126.a_deg);
-  }
+  const Iso4138Config ramp = RampToTwiceA(options.iso4138, c->fmvss126.a_deg);
   c->iso4138[0] =
       RunSteadyStateRamp(base, c->spec, -1, ramp, options.iso7401.target_ay_mps2, false);
   c->iso4138[1] = RunSteadyStateRamp(base, c->spec, 1, ramp, options.iso7401.target_ay_mps2, true);
